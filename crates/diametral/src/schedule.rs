@@ -1,0 +1,93 @@
+//! The actuator schedule: the protrusion of every leg at every instant.
+//!
+//! Leg l (0-based) carries ends l and l+N. Counting ends without wrapping, end E is the
+//! front contact of cycle E-1 and the rear contact of cycle E, so leg l is in contact
+//! through ends E = l, l+N, l+2N, ... Between the lift-off of end E (braking of cycle E)
+//! and the touchdown of end E+N (end of cycle E+N-2) the leg is free and moves by a
+//! rest-to-rest quintic, p0 + (p1 - p0)(10 s^3 - 15 s^4 + 6 s^5), from its lift-off
+//! protrusion to the one its next touchdown needs. Before its first contact a leg holds its
+//! first touchdown protrusion; after a lift-off with no touchdown inside the run it holds.
+
+use serde::{Deserialize, Serialize};
+
+/// Which contact role an end plays in one segment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactRole {
+    /// Front contact Q of Phase I of `cycle`, then pivot of its Phase II.
+    Front,
+    /// Rear contact P of Phase I of `cycle`.
+    Rear,
+}
+
+/// One piece of a leg's timeline.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Segment {
+    /// The leg's end `end` (unwrapped index) is on the ground.
+    Contact {
+        /// Start time [s].
+        t0: f64,
+        /// End time [s].
+        t1: f64,
+        /// Unwrapped end index E.
+        end: u32,
+        /// Whether the leg's reference end (its lower-numbered one) is the contact end.
+        reference_end: bool,
+    },
+    /// Free: rest-to-rest quintic from `p0` to `p1` (protrusion of the reference end).
+    Move {
+        /// Start time [s].
+        t0: f64,
+        /// End time [s].
+        t1: f64,
+        /// Protrusion at `t0` [m].
+        p0: f64,
+        /// Protrusion at `t1` [m].
+        p1: f64,
+    },
+    /// Free and still at protrusion `p` [m].
+    Hold {
+        /// Start time [s].
+        t0: f64,
+        /// End time [s].
+        t1: f64,
+        /// Protrusion [m].
+        p: f64,
+    },
+}
+
+impl Segment {
+    /// Time span [s].
+    pub fn span(&self) -> (f64, f64) {
+        match *self {
+            Segment::Contact { t0, t1, .. } | Segment::Move { t0, t1, .. } | Segment::Hold { t0, t1, .. } => (t0, t1),
+        }
+    }
+}
+
+/// Rest-to-rest quintic blend: value, first and second derivative of s -> 10s^3-15s^4+6s^5.
+pub fn quintic_blend(s: f64) -> (f64, f64, f64) {
+    let s2 = s * s;
+    (
+        s2 * s * (10.0 - 15.0 * s + 6.0 * s2),
+        30.0 * s2 * (1.0 - 2.0 * s + s2),
+        60.0 * s * (1.0 - 3.0 * s + 2.0 * s2),
+    )
+}
+
+/// The timeline of every leg.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct LegSchedule {
+    /// `legs[l]` lists leg l's segments in time order, covering [0, end of run].
+    pub legs: Vec<Vec<Segment>>,
+}
+
+impl LegSchedule {
+    /// The segment of leg `leg` active at time `t` (the later one at a shared boundary).
+    pub fn segment(&self, leg: usize, t: f64) -> &Segment {
+        let segs = &self.legs[leg];
+        let i = segs.partition_point(|s| s.span().0 <= t);
+        &segs[i.saturating_sub(1)]
+    }
+}

@@ -1,0 +1,70 @@
+//! A minimal planar vector in the paper's frame: `z` forward, `y` up.
+
+use serde::{Deserialize, Serialize};
+use std::ops::{Add, Mul, Neg, Sub};
+
+/// A 2-vector (z forward, y up) [m, m/s or m/s^2 by context].
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Vec2 {
+    /// Forward component.
+    pub z: f64,
+    /// Upward component.
+    pub y: f64,
+}
+
+impl Vec2 {
+    /// Builds a vector from its forward and upward components.
+    pub const fn new(z: f64, y: f64) -> Self {
+        Self { z, y }
+    }
+    /// Dot product.
+    pub fn dot(self, o: Self) -> f64 {
+        self.z * o.z + self.y * o.y
+    }
+    /// Planar cross product z-component (positive = counter-clockwise, from +z towards +y).
+    pub fn cross(self, o: Self) -> f64 {
+        self.z * o.y - self.y * o.z
+    }
+    /// Euclidean norm.
+    pub fn norm(self) -> f64 {
+        self.z.hypot(self.y)
+    }
+    /// Squared norm.
+    pub fn norm2(self) -> f64 {
+        self.dot(self)
+    }
+    /// Unit vector at angle `a` [rad] from +z towards +y.
+    pub fn polar(a: f64) -> Self {
+        let (s, c) = a.sin_cos();
+        Self::new(c, s)
+    }
+    /// Rotated by +90 degrees.
+    pub fn perp(self) -> Self {
+        Self::new(-self.y, self.z)
+    }
+}
+
+impl Add for Vec2 {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        Self::new(self.z + o.z, self.y + o.y)
+    }
+}
+impl Sub for Vec2 {
+    type Output = Self;
+    fn sub(self, o: Self) -> Self {
+        Self::new(self.z - o.z, self.y - o.y)
+    }
+}
+impl Mul<f64> for Vec2 {
+    type Output = Self;
+    fn mul(self, k: f64) -> Self {
+        Self::new(self.z * k, self.y * k)
+    }
+}
+impl Neg for Vec2 {
+    type Output = Self;
+    fn neg(self) -> Self {
+        Self::new(-self.z, -self.y)
+    }
+}
