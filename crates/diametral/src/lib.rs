@@ -8,6 +8,7 @@
 #![warn(missing_docs)]
 
 pub mod checks;
+pub mod design;
 pub mod elliptic;
 pub mod error;
 pub mod gait;

@@ -1,0 +1,33 @@
+// Shared helpers for the integration tests (included with `mod common;`).
+#![allow(dead_code)]
+
+use diametral::*;
+
+/// The paper's simulation constants (Simulation 1) at a given theta0 and rate.
+pub fn paper_robot() -> Robot {
+    Robot {
+        core_radius_m: 0.15,
+        legs: 3,
+        leg_length_m: 0.6,
+        core_mass_kg: 5.0,
+        core_inertia_kgm2: Some(0.0562),
+        gravity_mps2: 9.81,
+        ..Robot::default()
+    }
+}
+
+pub fn gait(theta0_deg: f64, rate: f64) -> Gait {
+    Gait {
+        theta0_deg,
+        r10_m: 0.15,
+        profile: Profile::ConstantRate { rate_mps: rate },
+        impact_model: ImpactModel::Paper,
+    }
+}
+
+/// Angle at vertex `b` of the triangle a-b-c [rad], from coordinates alone.
+pub fn angle_at(a: Vec2, b: Vec2, c: Vec2) -> f64 {
+    let u = a - b;
+    let v = c - b;
+    (u.cross(v).abs()).atan2(u.dot(v))
+}
