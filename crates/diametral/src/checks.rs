@@ -54,7 +54,10 @@ pub fn static_checks(model: &Model) -> Vec<Check> {
         theta0 > lo && theta0 <= hi,
         m_theta,
         "deg",
-        format!("theta0 = {theta0} deg must lie in ({lo}, {hi}] for N = {}", robot.legs),
+        format!(
+            "theta0 = {theta0} deg must lie in ({lo}, {hi}] for N = {}",
+            robot.legs
+        ),
     )];
     let m_r10 = model.gait.r10_m - robot.min_protrusion_m;
     out.push(Check::new(
@@ -100,7 +103,8 @@ pub fn static_checks(model: &Model) -> Vec<Check> {
     let end = p1.state(p1.duration_s());
     let speed = end.velocity.norm();
     let probe = p1.state_from_extension(g.max_extension_m, 1.0, 0.0);
-    let gain = crate::transition::braking(model.gait.impact_model, p1, &probe, model.mass).rate_after
+    let gain = crate::transition::braking(model.gait.impact_model, p1, &probe, model.mass)
+        .rate_after
         / probe.velocity.norm();
     let need = model.required_beta_rate() / gain;
     let m_energy = speed - need;
@@ -136,7 +140,10 @@ pub fn dynamic_checks(sim: &Simulation) -> Vec<Check> {
     let mut prot = vec![0.0; n];
     for (ci, span) in sim.spans.iter().enumerate() {
         let c = ci as u32;
-        for (mode, t0, t1) in [(Mode::PhaseOne, span.t1s, span.t1e), (Mode::PhaseTwo, span.t1e, span.t2e)] {
+        for (mode, t0, t1) in [
+            (Mode::PhaseOne, span.t1s, span.t1e),
+            (Mode::PhaseTwo, span.t1e, span.t2e),
+        ] {
             let contact: &[usize] = &match mode {
                 Mode::PhaseOne => [ci % n_ends, (ci + 1) % n_ends],
                 Mode::PhaseTwo => [(ci + 1) % n_ends, usize::MAX],
@@ -164,7 +171,11 @@ pub fn dynamic_checks(sim: &Simulation) -> Vec<Check> {
                     let height = s.center.y + (r + p) * sin_a;
                     if swings.contains(&e) {
                         let locked = s.center.y + (r + x_ref) * sin_a;
-                        let ratio = if locked > 0.0 { height / locked } else { height };
+                        let ratio = if locked > 0.0 {
+                            height / locked
+                        } else {
+                            height
+                        };
                         if ratio < swing.0 {
                             swing = (ratio, Some(s.t_s), e);
                         }

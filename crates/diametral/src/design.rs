@@ -39,7 +39,11 @@ pub fn departures(legs: u32, theta0: f64) -> (f64, f64) {
 
 fn check_legs(legs: u32) -> Result<(), ParamError> {
     if !(2..=1000).contains(&legs) {
-        return Err(ParamError::new("legs", legs, "must be an integer in 2..=1000"));
+        return Err(ParamError::new(
+            "legs",
+            legs,
+            "must be an integer in 2..=1000",
+        ));
     }
     Ok(())
 }

@@ -96,7 +96,10 @@ mod tests {
             for &phi in &[0.1, 0.7, 1.2, std::f64::consts::FRAC_PI_2 - 1e-3] {
                 let q = quad(|t| 1.0 / (1.0 - m * t.sin().powi(2)).sqrt(), 0.0, phi);
                 let f = ellip_f(phi, m);
-                assert!((f - q).abs() < 1e-13 * q.max(1.0), "m={m} phi={phi}: {f} vs {q}");
+                assert!(
+                    (f - q).abs() < 1e-13 * q.max(1.0),
+                    "m={m} phi={phi}: {f} vs {q}"
+                );
             }
         }
     }

@@ -29,9 +29,7 @@ impl Model {
     /// from r_{1,0} to the largest extension (failing if it never gets there).
     pub fn new(robot: &Robot, gait: &Gait) -> Result<Self, ParamError> {
         let geometry = Geometry::new(robot, gait)?;
-        let profile = gait
-            .profile
-            .bind(gait.r10_m, geometry.max_extension_m)?;
+        let profile = gait.profile.bind(gait.r10_m, geometry.max_extension_m)?;
         Ok(Self {
             robot: robot.clone(),
             gait: gait.clone(),
@@ -66,7 +64,10 @@ impl Model {
     /// 1/2 J beta-dot^2 >= M_d g rho (1 - sin theta0) (the corrected Eq. 5) [rad/s].
     pub fn required_beta_rate(&self) -> f64 {
         let rho = self.geometry.pivot_radius_m;
-        let w = self.mass.mass_kg * self.robot.gravity_mps2 * rho * (1.0 - self.geometry.theta0_rad.sin());
+        let w = self.mass.mass_kg
+            * self.robot.gravity_mps2
+            * rho
+            * (1.0 - self.geometry.theta0_rad.sin());
         (2.0 * w / self.pivot_inertia()).sqrt()
     }
 

@@ -120,7 +120,11 @@ impl PhaseTwo {
             }
         } else {
             let apex_beta = energy.clamp(-1.0, 1.0).asin();
-            let apex_time_s = if w == 0.0 { 0.0 } else { p.time_to_apex(beta_start) };
+            let apex_time_s = if w == 0.0 {
+                0.0
+            } else {
+                p.time_to_apex(beta_start)
+            };
             PhaseTwoEnd::Stall {
                 apex_beta,
                 apex_time_s,
@@ -134,7 +138,9 @@ impl PhaseTwo {
         // e - sin(beta) = (e - 1) + 2 sin^2 x, x = (beta - 90)/2: exact near the top.
         let x = 0.5 * (beta - std::f64::consts::FRAC_PI_2);
         let sx = x.sin();
-        (2.0 * self.k * ((self.energy - 1.0) + 2.0 * sx * sx)).max(0.0).sqrt()
+        (2.0 * self.k * ((self.energy - 1.0) + 2.0 * sx * sx))
+            .max(0.0)
+            .sqrt()
     }
 
     /// Time from angle `beta` (below the apex) up to the apex, stall case only [s].
@@ -192,10 +198,10 @@ impl PhaseTwo {
             }
         };
         let mut beta_rate = self.rate_at(beta);
-        if let PhaseTwoEnd::Stall { apex_time_s, .. } = self.end {
-            if t > apex_time_s {
-                beta_rate = -beta_rate;
-            }
+        if let PhaseTwoEnd::Stall { apex_time_s, .. } = self.end
+            && t > apex_time_s
+        {
+            beta_rate = -beta_rate;
         }
         PhaseTwoState {
             beta,

@@ -252,13 +252,19 @@ fn solve_monotone(f: impl Fn(f64) -> Extension, target: f64, mut lo: f64, mut hi
         } else {
             hi = t;
         }
-        let newton = if e.rate > 0.0 { t - g / e.rate } else { f64::NAN };
+        let newton = if e.rate > 0.0 {
+            t - g / e.rate
+        } else {
+            f64::NAN
+        };
         let next = if newton > lo && newton < hi {
             newton
         } else {
             0.5 * (lo + hi)
         };
-        if (next - t).abs() <= 4.0 * f64::EPSILON * t.abs().max(1e-300) || hi - lo <= f64::EPSILON * hi {
+        if (next - t).abs() <= 4.0 * f64::EPSILON * t.abs().max(1e-300)
+            || hi - lo <= f64::EPSILON * hi
+        {
             return next;
         }
         t = next;

@@ -81,7 +81,11 @@ impl Robot {
     pub fn validate(&self) -> Result<(), ParamError> {
         positive("robot.core_radius_m", self.core_radius_m)?;
         if self.legs < 2 {
-            return Err(ParamError::new("robot.legs", self.legs, "must be an integer >= 2"));
+            return Err(ParamError::new(
+                "robot.legs",
+                self.legs,
+                "must be an integer >= 2",
+            ));
         }
         if self.legs > 1000 {
             return Err(ParamError::new("robot.legs", self.legs, "must be <= 1000"));

@@ -61,7 +61,9 @@ impl Segment {
     /// Time span [s].
     pub fn span(&self) -> (f64, f64) {
         match *self {
-            Segment::Contact { t0, t1, .. } | Segment::Move { t0, t1, .. } | Segment::Hold { t0, t1, .. } => (t0, t1),
+            Segment::Contact { t0, t1, .. }
+            | Segment::Move { t0, t1, .. }
+            | Segment::Hold { t0, t1, .. } => (t0, t1),
         }
     }
 }

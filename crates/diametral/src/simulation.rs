@@ -44,11 +44,19 @@ impl SimulationParams {
     /// Validates the fields.
     pub fn validate(&self) -> Result<(), ParamError> {
         if !(1..=10_000).contains(&self.cycles) {
-            return Err(ParamError::new("simulation.cycles", self.cycles, "must be in 1..=10000"));
+            return Err(ParamError::new(
+                "simulation.cycles",
+                self.cycles,
+                "must be in 1..=10000",
+            ));
         }
         non_negative("simulation.sample_rate_hz", self.sample_rate_hz)?;
         if self.sample_rate_hz > 1.0e6 {
-            return Err(ParamError::new("simulation.sample_rate_hz", self.sample_rate_hz, "must be <= 1e6"));
+            return Err(ParamError::new(
+                "simulation.sample_rate_hz",
+                self.sample_rate_hz,
+                "must be <= 1e6",
+            ));
         }
         if !(8..=100_000).contains(&self.check_points_per_mode) {
             return Err(ParamError::new(
@@ -302,7 +310,10 @@ pub fn simulate(model: &Model, params: &SimulationParams) -> Result<Simulation, 
     };
     // Geometric checks decide whether the robot can take the start pose and perform Phase I
     // at all; the energy check does not: a short Phase II is simulated up to its stall.
-    if let Some(failed) = checks.iter().find(|c| !c.ok && c.name != checks::PHASE2_ENERGY) {
+    if let Some(failed) = checks
+        .iter()
+        .find(|c| !c.ok && c.name != checks::PHASE2_ENERGY)
+    {
         sim.outcome.reason = format!("static check `{}` failed: {}", failed.name, failed.detail);
         sim.checks = checks;
         return Ok(sim);
@@ -355,7 +366,10 @@ fn run_cycles(sim: &mut Simulation) {
             end_z_m: None,
         };
         match p2.end {
-            PhaseTwoEnd::Touchdown { duration_s, beta_rate } => {
+            PhaseTwoEnd::Touchdown {
+                duration_s,
+                beta_rate,
+            } => {
                 let t2e = t1e + duration_s;
                 let td = touchdown(model.gait.impact_model, p1, beta_rate, model.mass);
                 record_jump(&mut rec, model, &td, &start);
@@ -373,11 +387,18 @@ fn run_cycles(sim: &mut Simulation) {
                 completed += 1;
                 t = t2e;
             }
-            PhaseTwoEnd::Stall { apex_beta, apex_time_s } => {
+            PhaseTwoEnd::Stall {
+                apex_beta,
+                apex_time_s,
+            } => {
                 rec.phase2_apex_deg = apex_beta.to_degrees();
                 rec.phase2_apex_s = apex_time_s.is_finite().then_some(t1e + apex_time_s);
                 sim.cycles.push(rec);
-                let t2e = if apex_time_s.is_finite() { t1e + 2.0 * apex_time_s } else { t1e };
+                let t2e = if apex_time_s.is_finite() {
+                    t1e + 2.0 * apex_time_s
+                } else {
+                    t1e
+                };
                 sim.spans.push(CycleSpan {
                     t1s,
                     t1e,
@@ -426,12 +447,21 @@ fn apex_time_over_top(p2: &PhaseTwo) -> f64 {
     p2.end_time_s() * 0.5
 }
 
-fn record_jump(rec: &mut CycleRecord, model: &Model, td: &Impact, start: &crate::phase_one::PhaseOneState) {
+fn record_jump(
+    rec: &mut CycleRecord,
+    model: &Model,
+    td: &Impact,
+    start: &crate::phase_one::PhaseOneState,
+) {
     let p1 = &model.phase_one;
     let j = p1.center_tangent(model.geometry.theta0_rad);
     let v_impact = j * td.rate_after;
     let dv = start.velocity - v_impact;
-    let forward = if start.velocity.norm() > 0.0 { start.velocity } else { v_impact };
+    let forward = if start.velocity.norm() > 0.0 {
+        start.velocity
+    } else {
+        v_impact
+    };
     let sign = if dv.dot(forward) >= 0.0 { 1.0 } else { -1.0 };
     let ke_profile = model.mass.kinetic_energy(start.velocity, start.theta_rate);
     rec.speed_before_touchdown_mps = Some(td.speed_before_mps);
@@ -516,7 +546,10 @@ fn touchdown_time(spans: &[CycleSpan], e: u32) -> Option<f64> {
     if e <= 1 {
         return Some(0.0);
     }
-    spans.get(e as usize - 2).filter(|s| s.completed).map(|s| s.t2e)
+    spans
+        .get(e as usize - 2)
+        .filter(|s| s.completed)
+        .map(|s| s.t2e)
 }
 
 fn liftoff_time(spans: &[CycleSpan], e: u32) -> Option<f64> {
@@ -530,8 +563,20 @@ fn build_schedule(sim: &Simulation) -> LegSchedule {
     let g = &model.geometry;
     let t_end = sim.end_time_s;
     let spans = &sim.spans;
-    let reference = |leg: u32, e: u32, ext: f64| if e % (2 * n) == leg { ext } else { travel - ext };
-    let touchdown_ext = |e: u32| if e == 0 { g.min_extension_m } else { g.max_extension_m };
+    let reference = |leg: u32, e: u32, ext: f64| {
+        if e % (2 * n) == leg {
+            ext
+        } else {
+            travel - ext
+        }
+    };
+    let touchdown_ext = |e: u32| {
+        if e == 0 {
+            g.min_extension_m
+        } else {
+            g.max_extension_m
+        }
+    };
     let mut legs = Vec::with_capacity(n as usize);
     for leg in 0..n {
         let mut segs = Vec::new();
@@ -576,7 +621,11 @@ fn build_schedule(sim: &Simulation) -> LegSchedule {
                             e = next;
                         }
                         None => {
-                            segs.push(Segment::Hold { t0: lo, t1: t_end, p: p_lo });
+                            segs.push(Segment::Hold {
+                                t0: lo,
+                                t1: t_end,
+                                p: p_lo,
+                            });
                             break;
                         }
                     }
@@ -604,9 +653,15 @@ pub fn leg_protrusion(sim: &Simulation, leg: usize, state: &Sample) -> (f64, f64
             let (b, db, _) = quintic_blend(s);
             (p0 + (p1 - p0) * b, (p1 - p0) * db / dt)
         }
-        Segment::Contact { end, reference_end, .. } => {
+        Segment::Contact {
+            end, reference_end, ..
+        } => {
             let (ext, rate) = contact_extension(sim, end, state);
-            if reference_end { (ext, rate) } else { (travel - ext, -rate) }
+            if reference_end {
+                (ext, rate)
+            } else {
+                (travel - ext, -rate)
+            }
         }
     }
 }
@@ -617,11 +672,17 @@ fn contact_extension(sim: &Simulation, end: u32, state: &Sample) -> (f64, f64) {
     let c = state.cycle;
     match state.mode {
         Mode::PhaseOne if end == c => {
-            let s = sim.model.phase_one.state(state.t_s - sim.spans[c as usize].t1s);
+            let s = sim
+                .model
+                .phase_one
+                .state(state.t_s - sim.spans[c as usize].t1s);
             (s.r1, s.r1_rate)
         }
         Mode::PhaseOne if end == c + 1 => {
-            let s = sim.model.phase_one.state(state.t_s - sim.spans[c as usize].t1s);
+            let s = sim
+                .model
+                .phase_one
+                .state(state.t_s - sim.spans[c as usize].t1s);
             (s.r2, s.r2_rate)
         }
         Mode::PhaseTwo if end == c + 1 => (g.min_extension_m, 0.0),
@@ -637,21 +698,56 @@ fn fill_samples(sim: &mut Simulation) {
     for ci in 0..n_spans {
         let span = sim.spans[ci];
         let c = ci as u32;
-        let first_event = if ci == 0 { EventKind::Start } else { EventKind::Touchdown };
-        push_mode(sim, &mut samples, Mode::PhaseOne, c, span.t1s, span.t1e, rate, first_event, EventKind::Braking, None);
+        let first_event = if ci == 0 {
+            EventKind::Start
+        } else {
+            EventKind::Touchdown
+        };
+        push_mode(
+            sim,
+            &mut samples,
+            Mode::PhaseOne,
+            c,
+            span.t1s,
+            span.t1e,
+            rate,
+            first_event,
+            EventKind::Braking,
+            None,
+        );
         let last = ci + 1 == n_spans;
         let (end_event, apex) = if span.completed {
-            (if last { EventKind::End } else { EventKind::Touchdown }, None)
+            (
+                if last {
+                    EventKind::End
+                } else {
+                    EventKind::Touchdown
+                },
+                None,
+            )
         } else {
             let apex = match span.phase_two.end {
-                PhaseTwoEnd::Stall { apex_time_s, .. } if apex_time_s.is_finite() && apex_time_s > 0.0 => {
+                PhaseTwoEnd::Stall { apex_time_s, .. }
+                    if apex_time_s.is_finite() && apex_time_s > 0.0 =>
+                {
                     Some(apex_time_s)
                 }
                 _ => None,
             };
             (EventKind::FallBack, apex)
         };
-        push_mode(sim, &mut samples, Mode::PhaseTwo, c, span.t1e, span.t2e, rate, EventKind::Braking, end_event, apex);
+        push_mode(
+            sim,
+            &mut samples,
+            Mode::PhaseTwo,
+            c,
+            span.t1e,
+            span.t2e,
+            rate,
+            EventKind::Braking,
+            end_event,
+            apex,
+        );
     }
     let n = sim.model.robot.legs as usize;
     let mut prot = Vec::with_capacity(samples.len() * n);
@@ -669,7 +765,11 @@ fn fill_samples(sim: &mut Simulation) {
             let rear = s.cycle % (2 * n as u32);
             let leg = (rear % n as u32) as usize;
             let (p, _) = leg_protrusion(sim, leg, s);
-            s.r1 = if (rear as usize) < n { p } else { sim.model.leg_travel_m() - p };
+            s.r1 = if (rear as usize) < n {
+                p
+            } else {
+                sim.model.leg_travel_m() - p
+            };
         }
     }
     sim.samples = samples;

@@ -71,7 +71,12 @@ impl Impact {
 
 /// Braking: both contact legs lock, the rear end lifts off and the robot starts to rotate
 /// rigidly about Q. `end` is the Phase I state at its end (C relative to P).
-pub fn braking(model: ImpactModel, phase: &PhaseOne, end: &PhaseOneState, mass: MassProperties) -> Impact {
+pub fn braking(
+    model: ImpactModel,
+    phase: &PhaseOne,
+    end: &PhaseOneState,
+    mass: MassProperties,
+) -> Impact {
     let g = &phase.geometry;
     let q = Vec2::new(g.step_length_m, 0.0);
     let r_qc = end.center - q;
@@ -98,7 +103,12 @@ pub fn braking(model: ImpactModel, phase: &PhaseOne, end: &PhaseOneState, mass: 
 
 /// Touchdown: the next end lands at beta = 180 - theta0 and the robot enters the next
 /// Phase I at theta = theta0, with the old pivot as its rear contact.
-pub fn touchdown(model: ImpactModel, next: &PhaseOne, beta_rate_before: f64, mass: MassProperties) -> Impact {
+pub fn touchdown(
+    model: ImpactModel,
+    next: &PhaseOne,
+    beta_rate_before: f64,
+    mass: MassProperties,
+) -> Impact {
     let g = &next.geometry;
     let theta0 = g.theta0_rad;
     let rho = g.pivot_radius_m;

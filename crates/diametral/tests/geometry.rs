@@ -15,16 +15,26 @@ fn paper_sim1_golden_values() {
     assert_relative_eq!(g.beta0_deg(), 50.0, epsilon = 1e-12);
     assert!((g.transition_height_m - 0.282).abs() < 5e-4);
     // Eq. (2) for N = 3: a = sqrt(3) R.
-    assert_relative_eq!(g.step_length_m, 3f64.sqrt() * g.circle_radius_m, max_relative = 1e-14);
+    assert_relative_eq!(
+        g.step_length_m,
+        3f64.sqrt() * g.circle_radius_m,
+        max_relative = 1e-14
+    );
     // Phase rotations quoted in the text: 20 deg (Phase I) and 40 deg (Phase II) at 70 deg,
     // and 40 / 20 deg at 80 deg.
     assert_relative_eq!(g.phase1_rotation_rad.to_degrees(), 20.0, epsilon = 1e-12);
     assert_relative_eq!(g.phase2_rotation_rad.to_degrees(), 40.0, epsilon = 1e-12);
-    let g2 = Model::new(&paper_robot(), &gait(80.0, 0.25)).unwrap().geometry;
+    let g2 = Model::new(&paper_robot(), &gait(80.0, 0.25))
+        .unwrap()
+        .geometry;
     assert_relative_eq!(g2.phase1_rotation_rad.to_degrees(), 40.0, epsilon = 1e-12);
     assert_relative_eq!(g2.phase2_rotation_rad.to_degrees(), 20.0, epsilon = 1e-12);
     // Eq. (4) factor for N = 3 is cos(theta0 - 30).
-    assert_relative_eq!(g.velocity_factor, 40f64.to_radians().cos(), max_relative = 1e-14);
+    assert_relative_eq!(
+        g.velocity_factor,
+        40f64.to_radians().cos(),
+        max_relative = 1e-14
+    );
 }
 
 #[test]
@@ -58,8 +68,16 @@ fn schemes_match_brute_force_for_many_n() {
         let step = (hi - lo) / n as f64;
         let s1 = scheme1(legs).unwrap();
         let s2 = scheme2(legs).unwrap();
-        assert!((s1.theta0_deg - arg1).abs() <= 2.0 * step, "N={legs}: {} vs {arg1}", s1.theta0_deg);
-        assert!((s2.theta0_deg - arg2).abs() <= 2.0 * step + 1e-6, "N={legs}: {} vs {arg2}", s2.theta0_deg);
+        assert!(
+            (s1.theta0_deg - arg1).abs() <= 2.0 * step,
+            "N={legs}: {} vs {arg1}",
+            s1.theta0_deg
+        );
+        assert!(
+            (s2.theta0_deg - arg2).abs() <= 2.0 * step + 1e-6,
+            "N={legs}: {} vs {arg2}",
+            s2.theta0_deg
+        );
         assert!(s1.q_max1_m_per_m.max(s1.q_max2_m_per_m) <= best1 + 1e-12);
         assert!(s2.q_max1_m_per_m + s2.q_max2_m_per_m <= best2 + 1e-12);
     }

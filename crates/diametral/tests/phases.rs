@@ -13,19 +13,43 @@ fn d1(f: &impl Fn(f64) -> f64, t: f64, h: f64) -> f64 {
 }
 
 fn arb_model() -> impl Strategy<Value = Model> {
-    (2u32..=8, 0.02f64..0.98, 0.05f64..0.4, 0.0f64..1.0, 0.05f64..2.0, 0usize..3, 0.0f64..1.0).prop_map(
-        |(n, frac, r, r10f, rate, kind, x)| {
+    (
+        2u32..=8,
+        0.02f64..0.98,
+        0.05f64..0.4,
+        0.0f64..1.0,
+        0.05f64..2.0,
+        0usize..3,
+        0.0f64..1.0,
+    )
+        .prop_map(|(n, frac, r, r10f, rate, kind, x)| {
             let (lo, hi) = theta0_range_deg(n);
             let profile = match kind {
                 0 => Profile::ConstantRate { rate_mps: rate },
-                1 => Profile::ConstantAcceleration { start_rate_mps: rate, acceleration_mps2: 4.0 * x },
-                _ => Profile::Smooth { start_rate_mps: rate, end_rate_mps: rate * (0.2 + 2.0 * x), duration_s: None },
+                1 => Profile::ConstantAcceleration {
+                    start_rate_mps: rate,
+                    acceleration_mps2: 4.0 * x,
+                },
+                _ => Profile::Smooth {
+                    start_rate_mps: rate,
+                    end_rate_mps: rate * (0.2 + 2.0 * x),
+                    duration_s: None,
+                },
             };
-            let robot = Robot { legs: n, core_radius_m: r, leg_length_m: 20.0, ..Robot::default() };
-            let gait = Gait { theta0_deg: lo + (hi - lo) * frac, r10_m: r * r10f, profile, impact_model: ImpactModel::Paper };
+            let robot = Robot {
+                legs: n,
+                core_radius_m: r,
+                leg_length_m: 20.0,
+                ..Robot::default()
+            };
+            let gait = Gait {
+                theta0_deg: lo + (hi - lo) * frac,
+                r10_m: r * r10f,
+                profile,
+                impact_model: ImpactModel::Paper,
+            };
             Model::new(&robot, &gait).unwrap()
-        },
-    )
+        })
 }
 
 proptest! {
@@ -116,13 +140,12 @@ fn integrate(k: f64, beta0: f64, rate0: f64, t_end: f64) -> (f64, f64) {
         OutputType::Sparse,
     );
     solver.integrate().unwrap();
-    let (x, y) = solver
-        .x_out()
-        .iter()
-        .zip(solver.y_out())
-        .last()
-        .unwrap();
-    assert!((x - t_end).abs() <= 1e-12 * t_end.max(1.0), "integrator stopped at {x}, not {t_end}");
+    let x = *solver.x_out().last().unwrap();
+    let y = *solver.y_out().last().unwrap();
+    assert!(
+        (x - t_end).abs() <= 1e-12 * t_end.max(1.0),
+        "integrator stopped at {x}, not {t_end}"
+    );
     (y[0], y[1])
 }
 
@@ -130,7 +153,13 @@ fn integrate(k: f64, beta0: f64, rate0: f64, t_end: f64) -> (f64, f64) {
 fn phase_two_matches_independent_integration_and_conserves_energy() {
     let m = Model::new(&paper_robot(), &gait(70.0, 0.3)).unwrap();
     let p2 = m.phase_two(2.3);
-    let PhaseTwoEnd::Touchdown { duration_s, beta_rate } = p2.end else { panic!("expected touchdown") };
+    let PhaseTwoEnd::Touchdown {
+        duration_s,
+        beta_rate,
+    } = p2.end
+    else {
+        panic!("expected touchdown")
+    };
     // Event time: integrate to the closed-form touchdown time; beta must be 180 - theta0
     // there to within (1e-9 s) * beta-dot.
     let (beta_end, rate_end) = integrate(p2.k, p2.beta_start, p2.beta_rate_start, duration_s);
@@ -145,10 +174,18 @@ fn phase_two_matches_independent_integration_and_conserves_energy() {
         let t = duration_s * f64::from(i) / 200.0;
         let (b_ode, _) = integrate(p2.k, p2.beta_start, p2.beta_rate_start, t);
         let s = p2.state(t);
-        assert!((s.beta - b_ode).abs() < 1e-10, "t={t}: {} vs {b_ode}", s.beta);
+        assert!(
+            (s.beta - b_ode).abs() < 1e-10,
+            "t={t}: {} vs {b_ode}",
+            s.beta
+        );
         let rate = d1(&|t| p2.state(t).beta, t, h);
         let e = 0.5 * rate * rate - p2.k * (1.0 - s.beta.sin());
-        assert!(((e - e0) / e0).abs() < 1e-9, "energy drift {} at t={t}", (e - e0) / e0);
+        assert!(
+            ((e - e0) / e0).abs() < 1e-9,
+            "energy drift {} at t={t}",
+            (e - e0) / e0
+        );
     }
 }
 
@@ -157,7 +194,13 @@ fn phase_two_stall_apex_and_fall_back() {
     let m = Model::new(&paper_robot(), &gait(70.0, 0.25)).unwrap();
     let need = m.required_beta_rate();
     let p2 = m.phase_two(0.9 * need);
-    let PhaseTwoEnd::Stall { apex_beta, apex_time_s } = p2.end else { panic!("expected stall") };
+    let PhaseTwoEnd::Stall {
+        apex_beta,
+        apex_time_s,
+    } = p2.end
+    else {
+        panic!("expected stall")
+    };
     // Apex from energy alone: 1/2 w0^2 = k (sin apex - sin theta0).
     let expected = (p2.beta_start.sin() + 0.5 * p2.beta_rate_start.powi(2) / p2.k).asin();
     assert!((apex_beta - expected).abs() < 1e-13);
@@ -178,7 +221,11 @@ fn phase_two_stall_apex_and_fall_back() {
         let (bi, wi) = integrate(p2.k, p2.beta_start, p2.beta_rate_start, f * apex_time_s);
         let s = p2.state(f * apex_time_s);
         assert!((s.beta - bi).abs() < 1e-9, "f={f}");
-        assert!((s.beta_rate - wi).abs() < 1e-7, "f={f}: {} vs {wi}", s.beta_rate);
+        assert!(
+            (s.beta_rate - wi).abs() < 1e-7,
+            "f={f}: {} vs {wi}",
+            s.beta_rate
+        );
     }
 }
 
