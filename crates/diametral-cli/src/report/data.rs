@@ -1,0 +1,598 @@
+//! A run's output files, parsed: `summary.json`, `trajectory.csv`, `legs.csv` and, when the
+//! forces were computed, `forces.csv`. The CSV files are read by column name, not position,
+//! and extra columns or JSON fields are ignored. Empty CSV fields read as NaN (no value).
+
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use serde_json::{Map, Value};
+
+/// Name of the summary file.
+pub const SUMMARY_FILE: &str = "summary.json";
+/// Name of the trajectory file.
+pub const TRAJECTORY_FILE: &str = "trajectory.csv";
+/// Name of the leg file.
+pub const LEGS_FILE: &str = "legs.csv";
+/// Name of the optional force file.
+pub const FORCES_FILE: &str = "forces.csv";
+
+/// Everything the report shows, read from one run's output files.
+#[derive(Debug, Clone)]
+pub struct RunData {
+    /// `summary.json`.
+    pub summary: Summary,
+    /// `trajectory.csv`.
+    pub trajectory: Trajectory,
+    /// `legs.csv`.
+    pub legs: Legs,
+    /// `forces.csv`, if the run computed forces.
+    pub forces: Option<Forces>,
+}
+
+impl RunData {
+    /// Reads the output files of the run in `dir` (`forces.csv` is optional).
+    pub fn from_dir(dir: &Path) -> Result<Self> {
+        let read = |name: &str| {
+            let path = dir.join(name);
+            std::fs::read(&path).with_context(|| format!("cannot read `{}`", path.display()))
+        };
+        let summary = read(SUMMARY_FILE)?;
+        let trajectory = read(TRAJECTORY_FILE)?;
+        let legs = read(LEGS_FILE)?;
+        let forces_path = dir.join(FORCES_FILE);
+        let forces = if forces_path.exists() {
+            Some(read(FORCES_FILE)?)
+        } else {
+            None
+        };
+        Self::from_bytes(&summary, &trajectory, &legs, forces.as_deref())
+            .with_context(|| format!("invalid run outputs in `{}`", dir.display()))
+    }
+
+    /// Parses the contents of the output files (what `simulate` is about to write).
+    pub fn from_bytes(
+        summary: &[u8],
+        trajectory: &[u8],
+        legs: &[u8],
+        forces: Option<&[u8]>,
+    ) -> Result<Self> {
+        let summary = Summary::parse(summary).context("cannot parse `summary.json`")?;
+        let trajectory = Trajectory::parse(trajectory).context("cannot parse `trajectory.csv`")?;
+        let legs = Legs::parse(legs, summary.robot.legs).context("cannot parse `legs.csv`")?;
+        if legs.rows() != trajectory.len() {
+            bail!(
+                "`legs.csv` has {} rows but `trajectory.csv` has {}",
+                legs.rows(),
+                trajectory.len()
+            );
+        }
+        let forces = forces
+            .map(|b| Forces::parse(b).context("cannot parse `forces.csv`"))
+            .transpose()?;
+        Ok(Self {
+            summary,
+            trajectory,
+            legs,
+            forces,
+        })
+    }
+
+    /// Whether there is any motion to show (the run started and wrote samples).
+    pub fn has_motion(&self) -> bool {
+        !self.trajectory.is_empty()
+    }
+}
+
+/// The robot parameters the drawings need.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotParams {
+    /// Core radius r [m].
+    pub core_radius_m: f64,
+    /// Number of legs N.
+    pub legs: usize,
+    /// Leg length L [m].
+    pub leg_length_m: f64,
+    /// Available friction coefficient, if given.
+    pub friction_coefficient: Option<f64>,
+}
+
+impl RobotParams {
+    /// Number of leg ends, 2N.
+    pub fn ends(&self) -> usize {
+        2 * self.legs
+    }
+
+    /// Sum of the protrusions of a leg's two ends, L - 2r [m].
+    pub fn leg_travel_m(&self) -> f64 {
+        self.leg_length_m - 2.0 * self.core_radius_m
+    }
+}
+
+/// How the run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// `completed`, `stalled` or `not_started`.
+    pub status: String,
+    /// One line saying why.
+    pub reason: String,
+    /// Cycles that reached their touchdown.
+    pub cycles_completed: Option<u64>,
+}
+
+/// One feasibility check.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckRow {
+    /// Its name.
+    pub name: String,
+    /// Whether it passed.
+    pub ok: bool,
+    /// Signed margin (NaN when not finite).
+    pub margin: f64,
+    /// Unit of the margin.
+    pub unit: String,
+    /// One line of detail.
+    pub detail: String,
+    /// Worst instant [s], if the check varies in time.
+    pub worst_time_s: Option<f64>,
+}
+
+/// `summary.json`: the typed fields the report relies on, and the whole document.
+#[derive(Debug, Clone)]
+pub struct Summary {
+    /// The whole document.
+    pub raw: Value,
+    /// Tool name (`diametral`).
+    pub tool_name: String,
+    /// Tool version.
+    pub tool_version: String,
+    /// Robot parameters from `config.robot`.
+    pub robot: RobotParams,
+    /// Whether every check passed and every cycle completed.
+    pub feasible: bool,
+    /// How the run ended.
+    pub outcome: Outcome,
+    /// Every check.
+    pub checks: Vec<CheckRow>,
+    /// The `cycles` records, field by field.
+    pub cycles: Vec<Map<String, Value>>,
+}
+
+fn str_at<'a>(v: &'a Value, pointer: &str) -> Option<&'a str> {
+    v.pointer(pointer).and_then(Value::as_str)
+}
+
+/// The number at `pointer` in `v`, if there is one (null reads as `None`).
+pub fn f64_at(v: &Value, pointer: &str) -> Option<f64> {
+    v.pointer(pointer).and_then(Value::as_f64)
+}
+
+impl Summary {
+    /// Parses `summary.json`.
+    pub fn parse(bytes: &[u8]) -> Result<Self> {
+        let raw: Value = serde_json::from_slice(bytes)?;
+        if !raw.is_object() {
+            bail!("the summary is not a JSON object");
+        }
+        let need_f64 = |p: &str| f64_at(&raw, p).with_context(|| format!("missing number `{p}`"));
+        let legs = raw
+            .pointer("/config/robot/legs")
+            .and_then(Value::as_u64)
+            .filter(|&n| (2..=1000).contains(&n))
+            .context("missing or invalid `/config/robot/legs`")? as usize;
+        let robot = RobotParams {
+            core_radius_m: need_f64("/config/robot/core_radius_m")?,
+            legs,
+            leg_length_m: need_f64("/config/robot/leg_length_m")?,
+            friction_coefficient: f64_at(&raw, "/config/robot/friction_coefficient"),
+        };
+        let outcome = Outcome {
+            status: str_at(&raw, "/outcome/status")
+                .context("missing `/outcome/status`")?
+                .to_string(),
+            reason: str_at(&raw, "/outcome/reason").unwrap_or("").to_string(),
+            cycles_completed: raw
+                .pointer("/outcome/cycles_completed")
+                .and_then(Value::as_u64),
+        };
+        let checks = match raw.get("checks").and_then(Value::as_array) {
+            Some(a) => a
+                .iter()
+                .map(|c| CheckRow {
+                    name: str_at(c, "/name").unwrap_or("?").to_string(),
+                    ok: c.get("ok").and_then(Value::as_bool).unwrap_or(false),
+                    margin: f64_at(c, "/margin").unwrap_or(f64::NAN),
+                    unit: str_at(c, "/unit").unwrap_or("").to_string(),
+                    detail: str_at(c, "/detail").unwrap_or("").to_string(),
+                    worst_time_s: f64_at(c, "/worst_time_s"),
+                })
+                .collect(),
+            None => Vec::new(),
+        };
+        let cycles = match raw.get("cycles").and_then(Value::as_array) {
+            Some(a) => a.iter().filter_map(|c| c.as_object().cloned()).collect(),
+            None => Vec::new(),
+        };
+        Ok(Self {
+            tool_name: str_at(&raw, "/tool/name")
+                .unwrap_or("diametral")
+                .to_string(),
+            tool_version: str_at(&raw, "/tool/version").unwrap_or("?").to_string(),
+            feasible: raw
+                .get("feasible")
+                .and_then(Value::as_bool)
+                .unwrap_or(false),
+            robot,
+            outcome,
+            checks,
+            cycles,
+            raw,
+        })
+    }
+
+    /// A number of the `geometry` object.
+    pub fn geometry(&self, key: &str) -> Option<f64> {
+        self.raw.get("geometry")?.get(key)?.as_f64()
+    }
+
+    /// The force model named under `forces.model`, if any.
+    pub fn force_model(&self) -> Option<&str> {
+        str_at(&self.raw, "/forces/model")
+    }
+}
+
+/// A CSV file as a header and rows of text fields.
+struct Table {
+    headers: Vec<String>,
+    rows: Vec<csv::StringRecord>,
+}
+
+impl Table {
+    fn parse(bytes: &[u8]) -> Result<Self> {
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .trim(csv::Trim::All)
+            .from_reader(bytes);
+        let headers = reader
+            .headers()?
+            .iter()
+            .map(str::to_string)
+            .collect::<Vec<_>>();
+        let rows = reader.records().collect::<Result<Vec<_>, _>>()?;
+        Ok(Self { headers, rows })
+    }
+
+    fn index(&self, name: &str) -> Option<usize> {
+        self.headers.iter().position(|h| h == name)
+    }
+
+    fn require(&self, name: &str) -> Result<usize> {
+        self.index(name)
+            .with_context(|| format!("missing column `{name}`"))
+    }
+
+    fn floats_at(&self, col: usize) -> Result<Vec<f64>> {
+        self.rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                parse_float(r.get(col).unwrap_or(""))
+                    .with_context(|| format!("row {}, column `{}`", i + 2, self.headers[col]))
+            })
+            .collect()
+    }
+
+    fn floats(&self, name: &str) -> Result<Vec<f64>> {
+        self.floats_at(self.require(name)?)
+    }
+
+    fn ints(&self, name: &str) -> Result<Vec<u32>> {
+        let col = self.require(name)?;
+        self.rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let s = r.get(col).unwrap_or("");
+                s.parse::<u32>().with_context(|| {
+                    format!("row {}, column `{name}`: `{s}` is not an integer", i + 2)
+                })
+            })
+            .collect()
+    }
+}
+
+/// Parses a CSV number; empty means "no value" (NaN). Accepts `inf`, `-inf` and `NaN`.
+fn parse_float(s: &str) -> Result<f64> {
+    if s.is_empty() {
+        return Ok(f64::NAN);
+    }
+    s.parse::<f64>()
+        .with_context(|| format!("`{s}` is not a number"))
+}
+
+/// `trajectory.csv`: one entry per sample in every vector.
+#[derive(Debug, Clone, Default)]
+pub struct Trajectory {
+    /// Time [s].
+    pub t: Vec<f64>,
+    /// Phase, 1 or 2.
+    pub phase: Vec<u32>,
+    /// Cycle index, from 0.
+    pub cycle: Vec<u32>,
+    /// Event name, empty if none.
+    pub event: Vec<String>,
+    /// Forward position of C [m].
+    pub z: Vec<f64>,
+    /// Height of C [m].
+    pub y: Vec<f64>,
+    /// Direction of end 1 from C [deg].
+    pub core_angle_deg: Vec<f64>,
+    /// theta [deg].
+    pub theta_deg: Vec<f64>,
+    /// beta [deg].
+    pub beta_deg: Vec<f64>,
+    /// Rear contact protrusion r1 [m].
+    pub r1: Vec<f64>,
+    /// Front contact protrusion r2 [m].
+    pub r2: Vec<f64>,
+    /// Kinetic energy [J].
+    pub kinetic: Vec<f64>,
+    /// Potential energy [J].
+    pub potential: Vec<f64>,
+}
+
+/// A stretch of samples in one mode of one cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment {
+    /// Start [s].
+    pub t0: f64,
+    /// End [s].
+    pub t1: f64,
+    /// Phase, 1 or 2.
+    pub phase: u32,
+    /// Cycle index.
+    pub cycle: u32,
+}
+
+/// An event instant (listed once even though the file repeats it at a mode change).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Event {
+    /// Time [s].
+    pub t: f64,
+    /// Event name: start, braking, touchdown, stall_apex, fall_back or end.
+    pub kind: String,
+    /// Cycle of the first row at this instant.
+    pub cycle: u32,
+    /// First row of the instant.
+    pub first_row: usize,
+    /// Last row of the instant (the first row of the new mode at a mode change).
+    pub last_row: usize,
+}
+
+impl Trajectory {
+    /// Parses `trajectory.csv`.
+    pub fn parse(bytes: &[u8]) -> Result<Self> {
+        let t = Table::parse(bytes)?;
+        let event_col = t.require("event")?;
+        let traj = Self {
+            t: t.floats("t_s")?,
+            phase: t.ints("phase")?,
+            cycle: t.ints("cycle")?,
+            event: t
+                .rows
+                .iter()
+                .map(|r| r.get(event_col).unwrap_or("").to_string())
+                .collect(),
+            z: t.floats("center_z_m")?,
+            y: t.floats("center_y_m")?,
+            core_angle_deg: t.floats("core_angle_deg")?,
+            theta_deg: t.floats("theta_deg")?,
+            beta_deg: t.floats("beta_deg")?,
+            r1: t.floats("r1_m")?,
+            r2: t.floats("r2_m")?,
+            kinetic: t.floats("kinetic_j")?,
+            potential: t.floats("potential_j")?,
+        };
+        if let Some(i) = traj.t.iter().position(|x| !x.is_finite()) {
+            bail!("row {}: `t_s` is not a finite number", i + 2);
+        }
+        if let Some(i) = traj.t.windows(2).position(|w| w[1] < w[0]) {
+            bail!("row {}: `t_s` decreases", i + 3);
+        }
+        Ok(traj)
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// Whether there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// Time span [s] (0, 0 when empty).
+    pub fn span(&self) -> (f64, f64) {
+        match (self.t.first(), self.t.last()) {
+            (Some(&a), Some(&b)) => (a, b),
+            _ => (0.0, 0.0),
+        }
+    }
+
+    /// Total energy, kinetic plus potential [J].
+    pub fn total_energy(&self) -> Vec<f64> {
+        self.kinetic
+            .iter()
+            .zip(&self.potential)
+            .map(|(k, p)| k + p)
+            .collect()
+    }
+
+    /// The stretches of constant (phase, cycle), in time order.
+    pub fn segments(&self) -> Vec<Segment> {
+        let mut out: Vec<Segment> = Vec::new();
+        for i in 0..self.len() {
+            match out.last_mut() {
+                Some(s) if s.phase == self.phase[i] && s.cycle == self.cycle[i] => {
+                    s.t1 = self.t[i];
+                }
+                _ => out.push(Segment {
+                    t0: self.t[i],
+                    t1: self.t[i],
+                    phase: self.phase[i],
+                    cycle: self.cycle[i],
+                }),
+            }
+        }
+        out
+    }
+
+    /// Every event instant once, in time order.
+    pub fn events(&self) -> Vec<Event> {
+        let mut out: Vec<Event> = Vec::new();
+        for i in 0..self.len() {
+            let kind = &self.event[i];
+            if kind.is_empty() {
+                continue;
+            }
+            match out.last_mut() {
+                Some(e) if e.t == self.t[i] && &e.kind == kind && e.last_row + 1 == i => {
+                    e.last_row = i;
+                }
+                _ => out.push(Event {
+                    t: self.t[i],
+                    kind: kind.clone(),
+                    cycle: self.cycle[i],
+                    first_row: i,
+                    last_row: i,
+                }),
+            }
+        }
+        out
+    }
+}
+
+/// `legs.csv`: the protrusion of every leg's reference end at every sample.
+#[derive(Debug, Clone, Default)]
+pub struct Legs {
+    /// `protrusion[k][i]`: protrusion of end k+1 (the reference end of leg k+1) at sample i
+    /// [m].
+    pub protrusion: Vec<Vec<f64>>,
+}
+
+impl Legs {
+    /// Parses `legs.csv` for a robot with `legs` legs.
+    pub fn parse(bytes: &[u8], legs: usize) -> Result<Self> {
+        let t = Table::parse(bytes)?;
+        let protrusion = (1..=legs)
+            .map(|k| t.floats(&format!("leg{k}_m")))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Self { protrusion })
+    }
+
+    /// Number of samples.
+    pub fn rows(&self) -> usize {
+        self.protrusion.first().map_or(0, Vec::len)
+    }
+
+    /// Protrusion of end `e` (0-based, 0..2N) at sample `i` [m]: end k+N protrudes
+    /// (L - 2r) minus end k's protrusion.
+    pub fn end_protrusion(&self, robot: &RobotParams, e: usize, i: usize) -> f64 {
+        let n = robot.legs;
+        if e < n {
+            self.protrusion[e][i]
+        } else {
+            robot.leg_travel_m() - self.protrusion[e - n][i]
+        }
+    }
+}
+
+/// One ground contact's forces in `forces.csv`.
+#[derive(Debug, Clone, Default)]
+pub struct ContactForces {
+    /// Contact number (1 = rear, 2 = front), as in the column names.
+    pub index: usize,
+    /// Tangential ground force, along +z [N] (NaN: no such contact).
+    pub tangential: Vec<f64>,
+    /// Normal ground force, along +y [N].
+    pub normal: Vec<f64>,
+    /// Friction coefficient required to hold the contact.
+    pub mu_required: Vec<f64>,
+}
+
+/// `forces.csv`.
+#[derive(Debug, Clone, Default)]
+pub struct Forces {
+    /// Time [s].
+    pub t: Vec<f64>,
+    /// `(k, F)`: actuator force of leg k [N], for every `leg{k}_force_N` column.
+    pub legs: Vec<(usize, Vec<f64>)>,
+    /// Every contact with `contact{j}_*` columns.
+    pub contacts: Vec<ContactForces>,
+}
+
+fn numbered(header: &str, prefix: &str, suffix: &str) -> Option<usize> {
+    header
+        .strip_prefix(prefix)?
+        .strip_suffix(suffix)?
+        .parse()
+        .ok()
+}
+
+impl Forces {
+    /// Parses `forces.csv`: `t_s`, then any `leg{k}_force_N` and
+    /// `contact{j}_{tangential_N,normal_N,mu_required}` columns (others are ignored).
+    pub fn parse(bytes: &[u8]) -> Result<Self> {
+        let table = Table::parse(bytes)?;
+        let mut legs = Vec::new();
+        let mut contact_ids = Vec::new();
+        for (col, h) in table.headers.iter().enumerate() {
+            if let Some(k) = numbered(h, "leg", "_force_N") {
+                legs.push((k, table.floats_at(col)?));
+            }
+            for suffix in ["_tangential_N", "_normal_N", "_mu_required"] {
+                if let Some(j) = numbered(h, "contact", suffix)
+                    && !contact_ids.contains(&j)
+                {
+                    contact_ids.push(j);
+                }
+            }
+        }
+        legs.sort_by_key(|(k, _)| *k);
+        contact_ids.sort_unstable();
+        let nan = vec![f64::NAN; table.rows.len()];
+        let column = |name: String| -> Result<Vec<f64>> {
+            match table.index(&name) {
+                Some(col) => table.floats_at(col),
+                None => Ok(nan.clone()),
+            }
+        };
+        let contacts = contact_ids
+            .into_iter()
+            .map(|j| {
+                Ok(ContactForces {
+                    index: j,
+                    tangential: column(format!("contact{j}_tangential_N"))?,
+                    normal: column(format!("contact{j}_normal_N"))?,
+                    mu_required: column(format!("contact{j}_mu_required"))?,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Self {
+            t: table.floats("t_s")?,
+            legs,
+            contacts,
+        })
+    }
+}
+
+/// Contact ends (0-based) of a sample in `phase` of `cycle` for a robot with `ends` = 2N
+/// ends: rear and front in Phase I, the pivot alone in Phase II.
+pub fn contact_ends(phase: u32, cycle: u32, ends: usize) -> Vec<usize> {
+    let c = cycle as usize;
+    if phase == 2 {
+        vec![(c + 1) % ends]
+    } else {
+        vec![c % ends, (c + 1) % ends]
+    }
+}

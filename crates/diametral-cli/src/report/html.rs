@@ -1,0 +1,500 @@
+//! The self-contained HTML page: parameters, derived geometry, verdict with every check,
+//! the per-cycle table, the plots and the animation, with CSS, scripts and SVG inline and no
+//! reference to anything outside the file. The same run data always gives the same bytes.
+
+use std::fmt::Write as _;
+
+use anyhow::Result;
+use serde_json::{Map, Value};
+
+use super::data::RunData;
+use super::style::{self, esc, num, signed, unit_of};
+use super::{animation, gait, plots};
+
+const CSS: &str = include_str!("report.css");
+const PAGE_JS: &str = include_str!("page.js");
+
+/// Collects script errors and `console.error` calls into `#js-errors` and the root
+/// element's `data-errors` attribute (read by the browser test).
+const ERROR_HOOK: &str = "(function () {\n\
+  'use strict';\n\
+  var errors = [];\n\
+  window.diametralErrors = errors;\n\
+  function record(m) {\n\
+    errors.push(String(m));\n\
+    document.documentElement.setAttribute('data-errors', String(errors.length));\n\
+    var el = document.getElementById('js-errors');\n\
+    if (el) { el.textContent = errors.join('\\n'); }\n\
+  }\n\
+  window.addEventListener('error', function (e) { record('error: ' + e.message); });\n\
+  window.addEventListener('unhandledrejection', function (e) { record('unhandled rejection: ' + e.reason); });\n\
+  var original = console.error;\n\
+  console.error = function () {\n\
+    record('console.error: ' + Array.prototype.join.call(arguments, ' '));\n\
+    return original.apply(console, arguments);\n\
+  };\n\
+}());\n";
+
+/// Descriptions of the `geometry` fields, in display order.
+const GEOMETRY: &[(&str, &str)] = &[
+    (
+        "R_m",
+        "Radius R of the circle C describes in Phase I (Eq. 2)",
+    ),
+    (
+        "step_length_m",
+        "Step length a = 2R sin(180/N): forward travel per cycle",
+    ),
+    (
+        "transition_height_m",
+        "Height h of C at every transition (Eq. 9)",
+    ),
+    (
+        "beta0_deg",
+        "\u{3b2}0 = 180 \u{2212} 180/N \u{2212} \u{3b8}0",
+    ),
+    (
+        "max_extension_m",
+        "Largest protrusion a contact end needs, 2R sin \u{3b8}0 \u{2212} r",
+    ),
+    (
+        "min_extension_m",
+        "Least protrusion a contact end needs, r1,0",
+    ),
+    ("phi_deg", "Angle between neighbouring leg ends, 180/N"),
+    ("theta0_deg", "\u{3b8}0"),
+    ("pivot_radius_m", "Phase II pivot distance r + r1,0"),
+    (
+        "phase1_rotation_deg",
+        "Core rotation in Phase I, \u{3b8}0 \u{2212} \u{3b2}0",
+    ),
+    (
+        "phase2_rotation_deg",
+        "Core rotation in Phase II, 180 \u{2212} 2\u{3b8}0",
+    ),
+    (
+        "velocity_factor",
+        "Speed factor of the paper's impact model (Eq. 4)",
+    ),
+    (
+        "phase1_apex_height_m",
+        "Highest point of C in Phase I (Eq. 7)",
+    ),
+    (
+        "phase2_apex_height_m",
+        "Highest point of C in Phase II (Eq. 7)",
+    ),
+    ("theta0_range_deg", "Feasible \u{3b8}0 interval (lo, hi]"),
+    ("phase1_duration_s", "Duration of each Phase I"),
+];
+
+/// The documented fields of a `cycles` record, in display order.
+const CYCLE_FIELDS: &[&str] = &[
+    "index",
+    "rear_end",
+    "front_end",
+    "phase1_start_s",
+    "phase1_end_s",
+    "speed_before_braking_mps",
+    "speed_after_braking_mps",
+    "braking_loss_j",
+    "phase2_end_s",
+    "phase2_apex_deg",
+    "phase2_apex_s",
+    "speed_before_touchdown_mps",
+    "speed_after_touchdown_mps",
+    "touchdown_loss_j",
+    "profile_start_speed_mps",
+    "touchdown_speed_jump_mps",
+    "speed_jump_impulse_ns",
+    "speed_jump_angular_impulse_nms",
+    "speed_jump_energy_j",
+    "start_z_m",
+    "end_z_m",
+];
+
+/// A JSON value as table text.
+fn value_text(v: &Value) -> String {
+    match v {
+        Value::Null => "\u{2013}".to_string(),
+        Value::Bool(b) => b.to_string(),
+        Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), num),
+        Value::String(s) => s.clone(),
+        Value::Array(a) => {
+            let items: Vec<String> = a.iter().map(value_text).collect();
+            format!("[{}]", items.join(", "))
+        }
+        Value::Object(_) => serde_json::to_string(v).unwrap_or_default(),
+    }
+}
+
+fn is_num(v: &Value) -> bool {
+    matches!(v, Value::Number(_) | Value::Null)
+}
+
+/// Flattens nested objects into `(dotted key, value)` rows.
+fn flatten<'a>(prefix: &str, map: &'a Map<String, Value>, out: &mut Vec<(String, &'a Value)>) {
+    for (k, v) in map {
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match v {
+            Value::Object(m) => flatten(&key, m, out),
+            _ => out.push((key, v)),
+        }
+    }
+}
+
+fn kv_table(s: &mut String, id: &str, rows: &[(String, &Value, &str)]) {
+    let _ = writeln!(
+        s,
+        "<table id=\"{id}\"><thead><tr><th>name</th><th>value</th><th>unit</th></tr></thead><tbody>"
+    );
+    for (key, v, desc) in rows {
+        let title = if desc.is_empty() {
+            String::new()
+        } else {
+            format!("<br><span class=\"sub\">{}</span>", esc(desc))
+        };
+        let cls = if is_num(v) { " class=\"num\"" } else { "" };
+        let _ = writeln!(
+            s,
+            "<tr><td><code>{}</code>{title}</td><td{cls}>{}</td><td>{}</td></tr>",
+            esc(key),
+            esc(&value_text(v)),
+            esc(unit_of(key))
+        );
+    }
+    s.push_str("</tbody></table>\n");
+}
+
+fn parameters(s: &mut String, run: &RunData) {
+    let raw = &run.summary.raw;
+    s.push_str("<h2 id=\"parameters\">Parameters</h2>\n<div class=\"cols\">\n");
+    let Some(config) = raw.get("config").and_then(Value::as_object) else {
+        s.push_str("<p class=\"note\">The summary has no config.</p></div>\n");
+        return;
+    };
+    for (section, v) in config {
+        let mut rows = Vec::new();
+        match v {
+            Value::Object(m) => flatten("", m, &mut rows),
+            other => rows.push((section.clone(), other)),
+        }
+        let rows: Vec<(String, &Value, &str)> = rows.into_iter().map(|(k, v)| (k, v, "")).collect();
+        let _ = writeln!(s, "<div><h3><code>{}</code></h3>", esc(section));
+        kv_table(s, &format!("config-{}", esc(section)), &rows);
+        s.push_str("</div>\n");
+    }
+    s.push_str("</div>\n");
+    if raw
+        .pointer("/config/robot/core_inertia_kgm2")
+        .is_some_and(Value::is_null)
+    {
+        s.push_str(
+            "<p class=\"note\">core_inertia_kgm2 \u{2013}: the default 1/2 M_d r\u{b2} (a uniform disc), \
+             listed under the derived mass properties.</p>\n",
+        );
+    }
+}
+
+fn geometry(s: &mut String, run: &RunData) {
+    let raw = &run.summary.raw;
+    s.push_str("<h2 id=\"geometry\">Derived geometry</h2>\n");
+    let Some(geo) = raw.get("geometry").and_then(Value::as_object) else {
+        s.push_str("<p class=\"note\">The summary has no geometry.</p>\n");
+        return;
+    };
+    let mut rows: Vec<(String, &Value, &str)> = Vec::new();
+    for (key, desc) in GEOMETRY {
+        if let Some(v) = geo.get(*key) {
+            rows.push((key.to_string(), v, desc));
+        }
+    }
+    for (key, v) in geo {
+        if !GEOMETRY.iter().any(|(k, _)| k == key) {
+            rows.push((key.clone(), v, ""));
+        }
+    }
+    s.push_str("<div class=\"cols\"><div>\n");
+    kv_table(s, "geometry-table", &rows);
+    s.push_str("</div>\n");
+    if let Some(model) = raw.get("model").and_then(Value::as_object) {
+        let mut flat = Vec::new();
+        flatten("", model, &mut flat);
+        let rows: Vec<(String, &Value, &str)> = flat.into_iter().map(|(k, v)| (k, v, "")).collect();
+        s.push_str("<div><h3>Derived mass properties and limits</h3>\n");
+        kv_table(s, "model-table", &rows);
+        s.push_str("</div>\n");
+    }
+    s.push_str("</div>\n");
+}
+
+fn verdict(s: &mut String, run: &RunData) {
+    let sm = &run.summary;
+    let failed = sm.checks.iter().filter(|c| !c.ok).count();
+    let cls = if sm.feasible { "ok" } else { "bad" };
+    let word = if sm.feasible {
+        "FEASIBLE"
+    } else {
+        "INFEASIBLE"
+    };
+    let cycles = sm
+        .outcome
+        .cycles_completed
+        .map_or(String::new(), |c| format!(", {c} cycle(s) completed"));
+    let _ = writeln!(
+        s,
+        "<div id=\"verdict\" class=\"verdict {cls}\" data-feasible=\"{}\" data-status=\"{}\">\
+         <span class=\"big\">{word}</span> \u{2014} outcome <b>{}</b>{cycles}; {} of {} checks failed.\
+         <br>{}</div>",
+        sm.feasible,
+        esc(&sm.outcome.status),
+        esc(&sm.outcome.status.replace('_', " ")),
+        failed,
+        sm.checks.len(),
+        esc(&sm.outcome.reason)
+    );
+}
+
+fn checks(s: &mut String, run: &RunData) {
+    s.push_str(
+        "<h2 id=\"checks\">Checks</h2>\n<div class=\"scroll\"><table id=\"checks-table\"><thead><tr>\
+         <th>check</th><th>result</th><th>margin</th><th>unit</th><th>detail</th><th>worst at [s]</th>\
+         </tr></thead><tbody>\n",
+    );
+    for c in &run.summary.checks {
+        let _ = writeln!(
+            s,
+            "<tr class=\"{}\"><td><code>{}</code></td><td class=\"{}\">{}</td><td class=\"num\">{}</td>\
+             <td>{}</td><td>{}</td><td class=\"num\">{}</td></tr>",
+            if c.ok { "pass" } else { "fail" },
+            esc(&c.name),
+            if c.ok { "pass" } else { "fail" },
+            if c.ok {
+                "\u{2713} pass"
+            } else {
+                "\u{2717} FAIL"
+            },
+            esc(&signed(c.margin)),
+            esc(&c.unit),
+            esc(&c.detail),
+            c.worst_time_s.map_or("\u{2013}".to_string(), num)
+        );
+    }
+    s.push_str(
+        "</tbody></table></div>\n<p class=\"note\">Margin: positive passes by that much, negative \
+         fails by that much, in the check's unit.</p>\n",
+    );
+}
+
+fn cycles(s: &mut String, run: &RunData) {
+    let recs = &run.summary.cycles;
+    s.push_str("<h2 id=\"cycles\">Cycles</h2>\n");
+    if recs.is_empty() {
+        s.push_str("<p class=\"note\">No cycle started.</p>\n");
+        return;
+    }
+    let mut fields: Vec<&str> = CYCLE_FIELDS
+        .iter()
+        .copied()
+        .filter(|f| recs.iter().any(|r| r.contains_key(*f)))
+        .collect();
+    for r in recs {
+        for k in r.keys() {
+            if !fields.contains(&k.as_str()) {
+                fields.push(k);
+            }
+        }
+    }
+    // One column per cycle, one row per field: the table stays readable for any field count.
+    s.push_str(
+        "<div class=\"scroll\"><table id=\"cycles-table\"><thead><tr><th>field</th><th>unit</th>",
+    );
+    for r in recs {
+        let idx = r.get("index").map_or("?".to_string(), value_text);
+        let _ = write!(s, "<th>cycle {}</th>", esc(&idx));
+    }
+    s.push_str("</tr></thead><tbody>\n");
+    for f in fields {
+        let _ = write!(
+            s,
+            "<tr><td><code>{}</code></td><td>{}</td>",
+            esc(f),
+            esc(unit_of(f))
+        );
+        for r in recs {
+            let v = r.get(f).unwrap_or(&Value::Null);
+            let _ = write!(s, "<td class=\"num\">{}</td>", esc(&value_text(v)));
+        }
+        s.push_str("</tr>\n");
+    }
+    s.push_str("</tbody></table></div>\n<p class=\"note\">\u{2013}: no value (the event did not happen).</p>\n");
+}
+
+fn figure(s: &mut String, id: &str, svg: &str, caption: &str) {
+    let _ = writeln!(s, "<figure class=\"plot\" id=\"{id}\">");
+    s.push_str(svg.trim());
+    let _ = writeln!(s, "\n<figcaption>{caption}</figcaption>\n</figure>");
+}
+
+fn plots_section(s: &mut String, run: &RunData) -> Result<()> {
+    s.push_str("<h2 id=\"plots\">Plots</h2>\n");
+    if !run.has_motion() {
+        let _ = writeln!(
+            s,
+            "<p class=\"note\" id=\"plots-none\">The run did not start ({}), so there is no motion to plot.</p>",
+            esc(&run.summary.outcome.reason)
+        );
+        return Ok(());
+    }
+    let (events, cut) = gait::drawn_events(run);
+    let names: Vec<String> = events
+        .iter()
+        .enumerate()
+        .map(|(k, e)| {
+            let name = if k == 0 {
+                "C".to_string()
+            } else {
+                format!("C{k}")
+            };
+            format!("{name} {} (t = {} s)", e.kind.replace('_', " "), num(e.t))
+        })
+        .collect();
+    figure(
+        s,
+        "plot-gait",
+        &gait::gait_svg(run)?,
+        &format!(
+            "Gait diagram (cf. the paper's Fig. 4): path of the centre C (black) and the robot at every \
+             transition, equal scales. {}{}",
+            esc(&names.join("; ")),
+            if cut {
+                "; later cycles not drawn."
+            } else {
+                "."
+            }
+        ),
+    );
+    figure(
+        s,
+        "plot-motion",
+        &plots::motion_svg(run)?,
+        "Motion trajectories (cf. Figs. 7 and 9). Blue bands: Phase I (two contacts); orange bands: \
+         Phase II (one contact). Vertical lines: B = braking (dashed), T = touchdown, red = stall and \
+         fall back; the number is the cycle.",
+    );
+    match plots::forces_svg(run)? {
+        Some(svg) => figure(
+            s,
+            "plot-forces",
+            &svg,
+            "Forces and required friction (cf. Fig. 8): actuator force of every leg, tangential (dashed) \
+             and normal ground force of every contact, and the friction coefficient each contact needs \
+             (gaps: no such contact, or beyond the axis where the normal force vanishes).",
+        ),
+        None => s.push_str(
+            "<p class=\"note\" id=\"forces-none\">Forces were not computed for this run (no \
+             <code>forces.csv</code>).</p>\n",
+        ),
+    }
+    figure(
+        s,
+        "plot-energy",
+        &plots::energy_svg(run)?,
+        "Energy of the core (kinetic, potential M g y, total) and the energy flows of every cycle: the \
+         actuators' net work over Phase I (change of total energy), the energy the speed jump at the next \
+         Phase I start adds, the kinetic energy lost at braking and at touchdown, and the net change.",
+    );
+    Ok(())
+}
+
+fn heading(run: &RunData) -> String {
+    let raw = &run.summary.raw;
+    match (
+        raw.pointer("/source/kind").and_then(Value::as_str),
+        raw.pointer("/source/name").and_then(Value::as_str),
+        raw.pointer("/source/path").and_then(Value::as_str),
+    ) {
+        (Some("preset"), Some(name), _) => format!("preset {name}"),
+        (_, _, Some(path)) => path.to_string(),
+        _ => "run".to_string(),
+    }
+}
+
+/// Renders the whole report page.
+pub fn render_html(run: &RunData) -> Result<String> {
+    let sm = &run.summary;
+    let raw = &sm.raw;
+    let label = heading(run);
+    let mut s = String::with_capacity(256 * 1024);
+    s.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
+    s.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
+    let _ = writeln!(s, "<title>diametral report: {}</title>", esc(&label));
+    let _ = writeln!(
+        s,
+        "<style>\n:root {{ --ink: {}; --muted: {}; --line: {}; --good: {}; --alert: {}; --p1: {}; --p2: {}; \
+         --font: {}; }}\n{CSS}</style>",
+        style::INK.hex(),
+        style::MUTED.hex(),
+        style::GRID.hex(),
+        style::GOOD.hex(),
+        style::ALERT.hex(),
+        style::PHASE1_BAND.hex(),
+        style::PHASE2_BAND.hex(),
+        style::FONT
+    );
+    let _ = writeln!(s, "<script>\n{ERROR_HOOK}</script>\n</head>\n<body>");
+    let _ = writeln!(s, "<h1>Gait report: {}</h1>", esc(&label));
+    let f = |p: &str| raw.pointer(p).map_or("?".to_string(), value_text);
+    let _ = writeln!(
+        s,
+        "<p class=\"sub\">{} {} \u{b7} N = {} legs, r = {} m, L = {} m, M_d = {} kg, \u{3b8}0 = {} deg, r1,0 = {} m, \
+         profile {}, {} impacts, {} cycles at {} Hz</p>",
+        esc(&sm.tool_name),
+        esc(&sm.tool_version),
+        sm.robot.legs,
+        num(sm.robot.core_radius_m),
+        num(sm.robot.leg_length_m),
+        esc(&f("/config/robot/core_mass_kg")),
+        esc(&f("/config/gait/theta0_deg")),
+        esc(&f("/config/gait/r10_m")),
+        esc(&f("/config/gait/profile/kind").replace('_', " ")),
+        esc(&f("/config/gait/impact_model").replace('_', " ")),
+        esc(&f("/config/simulation/cycles")),
+        esc(&f("/config/simulation/sample_rate_hz")),
+    );
+    s.push_str("<pre id=\"js-errors\"></pre>\n");
+    verdict(&mut s, run);
+    s.push_str(
+        "<nav><a href=\"#parameters\">parameters</a><a href=\"#geometry\">geometry</a>\
+         <a href=\"#checks\">checks</a><a href=\"#cycles\">cycles</a><a href=\"#plots\">plots</a>\
+         <a href=\"#animation\">animation</a></nav>\n",
+    );
+    parameters(&mut s, run);
+    geometry(&mut s, run);
+    checks(&mut s, run);
+    cycles(&mut s, run);
+    plots_section(&mut s, run)?;
+    s.push_str("<h2 id=\"animation\">Animation</h2>\n");
+    s.push_str(&animation::section(run));
+    let files = if run.forces.is_some() {
+        "summary.json, trajectory.csv, legs.csv and forces.csv"
+    } else {
+        "summary.json, trajectory.csv and legs.csv"
+    };
+    let _ = writeln!(
+        s,
+        "<footer>Made by {} {} from {files}; <code>diametral report DIR</code> rebuilds it from those \
+         files.</footer>",
+        esc(&sm.tool_name),
+        esc(&sm.tool_version)
+    );
+    if run.has_motion() {
+        let _ = writeln!(s, "<script>\n{}</script>", animation::SCRIPT);
+    }
+    let _ = writeln!(s, "<script>\n{PAGE_JS}</script>\n</body>\n</html>");
+    Ok(s)
+}

@@ -1,0 +1,30 @@
+// diametral report: final self-check. Marks every plot that rendered with content
+// (data-plot-ok="1") and the page as loaded (body data-ok="1"); errors recorded by the
+// error hook in <head> are listed in #js-errors.
+(function () {
+  'use strict';
+  var figs = document.querySelectorAll('figure.plot');
+  var good = 0;
+  for (var i = 0; i < figs.length; i++) {
+    var svg = figs[i].querySelector('svg');
+    var ok = false;
+    if (svg) {
+      var shapes = svg.querySelectorAll('path, polyline, line, circle, rect').length;
+      var box = svg.getBBox();
+      ok = shapes > 3 && box.width > 10 && box.height > 10;
+    }
+    figs[i].setAttribute('data-plot-ok', ok ? '1' : '0');
+    if (ok) { good++; }
+  }
+  // Layout facts for the browser test: page height and where the animation stage is.
+  var stage = document.getElementById('anim-svg');
+  if (stage) {
+    var r = stage.getBoundingClientRect();
+    stage.setAttribute('data-rect', [r.left + window.scrollX, r.top + window.scrollY, r.width, r.height]
+      .map(function (v) { return Math.round(v); }).join(','));
+  }
+  document.body.setAttribute('data-page-height', String(Math.ceil(document.documentElement.scrollHeight)));
+  document.body.setAttribute('data-plots', String(figs.length));
+  document.body.setAttribute('data-plots-ok', String(good));
+  document.body.setAttribute('data-ok', '1');
+}());

@@ -1,0 +1,755 @@
+//! Time plots as SVG (plotters' SVG backend), in the shared style: the motion trajectories
+//! (the paper's Figs. 7 and 9), the forces and required friction (Fig. 8) and the energy.
+//!
+//! Every time panel shades Phase I and Phase II in the background and marks every switch
+//! (braking, touchdown, stall apex, fall back) with a vertical line; the header strip names
+//! the switches above their lines and keys the shading.
+
+use anyhow::{Result, bail};
+use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::data::{Event, RunData, Segment};
+use super::style::{self, Colour};
+
+/// Largest number of points drawn per series (longer runs are thinned, keeping every event
+/// row).
+const MAX_POINTS: usize = 2500;
+
+/// One data series of a panel.
+struct Series {
+    label: String,
+    colour: Colour,
+    dashed: bool,
+    points: Vec<(f64, f64)>,
+}
+
+/// How a legend entry is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Glyph {
+    Line,
+    Dashed,
+    Bar,
+}
+
+impl Glyph {
+    fn line(dashed: bool) -> Self {
+        if dashed { Glyph::Dashed } else { Glyph::Line }
+    }
+}
+
+/// A horizontal reference line.
+struct HLine {
+    label: String,
+    y: f64,
+}
+
+/// One panel of a time plot.
+struct Panel {
+    y_desc: String,
+    series: Vec<Series>,
+    hlines: Vec<HLine>,
+    /// Fixed y range; `None` fits the data.
+    y_range: Option<(f64, f64)>,
+}
+
+/// Time-plot context: the mode stretches and switches of the run.
+struct Timeline {
+    span: (f64, f64),
+    segments: Vec<Segment>,
+    events: Vec<Event>,
+}
+
+impl Timeline {
+    fn of(run: &RunData) -> Self {
+        let traj = &run.trajectory;
+        let mut span = traj.span();
+        if span.1 <= span.0 {
+            span.1 = span.0 + 1.0;
+        }
+        Self {
+            span,
+            segments: traj.segments(),
+            events: traj.events(),
+        }
+    }
+
+    fn marked_events(&self) -> impl Iterator<Item = (&Event, style::EventMark)> {
+        self.events
+            .iter()
+            .filter_map(|e| style::event_mark(&e.kind).map(|m| (e, m)))
+    }
+}
+
+/// The shared font at `size` px (plotters' SVG backend writes 1/1.24 of the size it is
+/// given, so the size is scaled up to come out as `size`).
+fn font(size: u32) -> FontDesc<'static> {
+    FontDesc::new(
+        FontFamily::Name(style::FONT),
+        f64::from(size) * 1.24,
+        FontStyle::Normal,
+    )
+}
+
+fn text_style(size: u32, colour: Colour) -> TextStyle<'static> {
+    TextStyle {
+        font: font(size),
+        color: colour.rgb().to_backend_color(),
+        pos: Pos::new(HPos::Left, VPos::Top),
+    }
+}
+
+/// Rows of the trajectory to plot: all of them, or every k-th plus every event row.
+fn plot_rows(run: &RunData) -> Vec<usize> {
+    let n = run.trajectory.len();
+    let step = n.div_ceil(MAX_POINTS).max(1);
+    (0..n)
+        .filter(|&i| i % step == 0 || i + 1 == n || !run.trajectory.event[i].is_empty())
+        .collect()
+}
+
+fn series_of(run: &RunData, rows: &[usize], label: &str, i: usize, ys: &[f64]) -> Series {
+    Series {
+        label: label.to_string(),
+        colour: style::series(i),
+        dashed: false,
+        points: rows.iter().map(|&r| (run.trajectory.t[r], ys[r])).collect(),
+    }
+}
+
+/// Range of the finite values of a panel, padded; a flat range is widened.
+fn fit_range(panel: &Panel) -> (f64, f64) {
+    if let Some(r) = panel.y_range {
+        return r;
+    }
+    let values = panel
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .chain(panel.hlines.iter().map(|h| h.y))
+        .filter(|v| v.is_finite());
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    if hi - lo < 1e-9 * (1.0 + lo.abs()) {
+        let w = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        return (lo - w, hi + w);
+    }
+    let pad = 0.08 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+/// Splits points into runs of finite values inside `[lo, hi]` (outside values are gaps).
+fn finite_runs(points: &[(f64, f64)], lo: f64, hi: f64) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut cur = Vec::new();
+    for &(x, y) in points {
+        if y.is_finite() && y >= lo && y <= hi {
+            cur.push((x, y));
+        } else if !cur.is_empty() {
+            out.push(std::mem::take(&mut cur));
+        }
+    }
+    if !cur.is_empty() {
+        out.push(cur);
+    }
+    out
+}
+
+type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws the phase bands and switch lines of `tl` over the y range of `chart`.
+fn draw_timeline(chart: &mut Chart<'_, '_>, tl: &Timeline, (y0, y1): (f64, f64)) -> Result<()> {
+    chart.draw_series(tl.segments.iter().filter(|s| s.t1 > s.t0).map(|s| {
+        let band = if s.phase == 2 {
+            style::PHASE2_BAND
+        } else {
+            style::PHASE1_BAND
+        };
+        Rectangle::new([(s.t0, y0), (s.t1, y1)], band.rgb().filled())
+    }))?;
+    Ok(())
+}
+
+fn draw_switches(chart: &mut Chart<'_, '_>, tl: &Timeline, (y0, y1): (f64, f64)) -> Result<()> {
+    for (e, mark) in tl.marked_events() {
+        let st = ShapeStyle::from(&mark.colour.rgb()).stroke_width(1);
+        let line = vec![(e.t, y0), (e.t, y1)];
+        if mark.dashed {
+            chart.draw_series(std::iter::once(DashedPathElement::new(line, 5, 4, st)))?;
+        } else {
+            chart.draw_series(std::iter::once(PathElement::new(line, st)))?;
+        }
+    }
+    Ok(())
+}
+
+/// Draws one series (gaps where values are missing or out of range).
+fn draw_series(chart: &mut Chart<'_, '_>, s: &Series, (y0, y1): (f64, f64)) -> Result<()> {
+    let st = ShapeStyle::from(&s.colour.rgb()).stroke_width(style::SERIES_WIDTH);
+    for run in finite_runs(&s.points, y0, y1) {
+        if s.dashed {
+            chart.draw_series(DashedLineSeries::new(run, 7, 5, st))?;
+        } else {
+            chart.draw_series(LineSeries::new(run, st))?;
+        }
+    }
+    Ok(())
+}
+
+/// The legend of a panel, in the column right of it (`x` = left edge of that column).
+fn draw_legend(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    x: i32,
+    entries: &[(String, Colour, Glyph)],
+) -> Result<()> {
+    for (k, (label, colour, glyph)) in entries.iter().enumerate() {
+        let y = 22 + 18 * k as i32;
+        let st = ShapeStyle::from(&colour.rgb()).stroke_width(style::SERIES_WIDTH);
+        let line = vec![(x, y), (x + 22, y)];
+        match glyph {
+            Glyph::Line => area.draw(&PathElement::new(line, st))?,
+            Glyph::Dashed => area.draw(&DashedPathElement::new(line, 5, 3, st))?,
+            Glyph::Bar => area.draw(&Rectangle::new(
+                [(x + 4, y - 6), (x + 18, y + 6)],
+                colour.rgb().filled(),
+            ))?,
+        }
+        area.draw(&Text::new(
+            label.clone(),
+            (x + 28, y),
+            text_style(style::SMALL_SIZE, style::INK).pos(Pos::new(HPos::Left, VPos::Center)),
+        ))?;
+    }
+    Ok(())
+}
+
+/// Draws the header strip: title, shading key and the labels of the switches at the pixel
+/// columns `xs` of the top panel.
+fn draw_header(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    title: &str,
+    tl: Option<(&Timeline, &[i32])>,
+) -> Result<()> {
+    area.draw(&Text::new(
+        title.to_string(),
+        (10, 8),
+        text_style(style::TITLE_SIZE, style::INK).pos(Pos::new(HPos::Left, VPos::Top)),
+    ))?;
+    let Some((tl, xs)) = tl else {
+        return Ok(());
+    };
+    // Key: shading of the two phases and the switch line styles, left to right after the
+    // title (text widths estimated from the character count).
+    let mut key: Vec<(String, Colour, u8)> = vec![
+        ("Phase I (2 contacts)".into(), style::PHASE1_BAND, 0),
+        ("Phase II (1 contact)".into(), style::PHASE2_BAND, 0),
+    ];
+    let mut kinds: Vec<&str> = Vec::new();
+    for (e, _) in tl.marked_events() {
+        if !kinds.contains(&e.kind.as_str()) {
+            kinds.push(&e.kind);
+        }
+    }
+    for k in &kinds {
+        if let Some(m) = style::event_mark(k) {
+            key.push((m.name.to_string(), m.colour, if m.dashed { 2 } else { 1 }));
+        }
+    }
+    let ts = text_style(style::SMALL_SIZE, style::INK).pos(Pos::new(HPos::Left, VPos::Center));
+    let char_w = 0.58 * f64::from(style::SMALL_SIZE);
+    let mut x =
+        10 + (title.chars().count() as f64 * 0.6 * f64::from(style::TITLE_SIZE)) as i32 + 24;
+    for (label, colour, kind) in &key {
+        let width = (label.chars().count() as f64 * char_w) as i32;
+        if x + 22 + width > style::PLOT_WIDTH as i32 - 4 {
+            break;
+        }
+        match kind {
+            0 => area.draw(&Rectangle::new(
+                [(x, 9), (x + 16, 21)],
+                ShapeStyle::from(&colour.rgb()).filled(),
+            ))?,
+            1 => area.draw(&PathElement::new(
+                vec![(x + 8, 6), (x + 8, 24)],
+                ShapeStyle::from(&colour.rgb()).stroke_width(1),
+            ))?,
+            _ => area.draw(&DashedPathElement::new(
+                vec![(x + 8, 6), (x + 8, 24)],
+                4,
+                3,
+                ShapeStyle::from(&colour.rgb()).stroke_width(1),
+            ))?,
+        }
+        area.draw(&Text::new(label.clone(), (x + 21, 15), ts.clone()))?;
+        x += 21 + width + 16;
+    }
+    // Labels of the switches, above their lines (B0 = braking of cycle 0, ...).
+    let mut last_x = i32::MIN;
+    for ((e, m), &px) in tl.marked_events().zip(xs) {
+        if px.saturating_sub(last_x) < 22 {
+            continue;
+        }
+        let label = match e.kind.as_str() {
+            "braking" | "touchdown" => format!("{}{}", m.label, e.cycle),
+            _ => m.label.to_string(),
+        };
+        let colour = if m.colour == style::ALERT {
+            style::ALERT
+        } else {
+            style::MUTED
+        };
+        area.draw(&Text::new(
+            label,
+            (px, style::HEADER_HEIGHT as i32 - 2),
+            text_style(style::SMALL_SIZE, colour).pos(Pos::new(HPos::Center, VPos::Bottom)),
+        ))?;
+        last_x = px;
+    }
+    Ok(())
+}
+
+/// Renders stacked time panels sharing the time axis.
+fn time_plot(title: &str, tl: &Timeline, panels: &[Panel], x_desc: &str) -> Result<String> {
+    if panels.is_empty() {
+        bail!("a plot needs at least one panel");
+    }
+    let height = style::HEADER_HEIGHT + style::PANEL_HEIGHT * panels.len() as u32 + 20;
+    let mut buf = String::new();
+    {
+        let root =
+            SVGBackend::with_string(&mut buf, (style::PLOT_WIDTH, height)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let (header, body) = root.split_vertically(style::HEADER_HEIGHT);
+        let (body, _) = body.split_vertically(style::PANEL_HEIGHT * panels.len() as u32);
+        let areas = body.split_evenly((panels.len(), 1));
+        let mut switch_px = Vec::new();
+        let last = panels.len() - 1;
+        for (k, (area, panel)) in areas.iter().zip(panels).enumerate() {
+            let (plot_area, legend_area) =
+                area.split_horizontally(style::PLOT_WIDTH - style::LEGEND_WIDTH);
+            let yr = fit_range(panel);
+            let mut chart = ChartBuilder::on(&plot_area)
+                .margin_top(6)
+                .margin_right(8)
+                .x_label_area_size(if k == last { 40 } else { 22 })
+                .y_label_area_size(style::Y_LABEL_WIDTH)
+                .build_cartesian_2d(tl.span.0..tl.span.1, yr.0..yr.1)?;
+            draw_timeline(&mut chart, tl, yr)?;
+            let mut mesh = chart.configure_mesh();
+            mesh.light_line_style(TRANSPARENT)
+                .bold_line_style(style::GRID.rgb().mix(0.8))
+                .axis_style(style::INK.rgb())
+                .label_style(text_style(style::SMALL_SIZE, style::INK))
+                .axis_desc_style(text_style(style::FONT_SIZE, style::INK))
+                .y_desc(panel.y_desc.clone())
+                .x_labels(10)
+                .y_labels(6)
+                .x_label_formatter(&|x| style::num(*x))
+                .y_label_formatter(&|y| style::num(*y));
+            if k == last {
+                mesh.x_desc(x_desc);
+            }
+            mesh.draw()?;
+            draw_switches(&mut chart, tl, yr)?;
+            let mut legend = Vec::new();
+            for h in &panel.hlines {
+                let st = ShapeStyle::from(&style::MUTED.rgb()).stroke_width(1);
+                chart.draw_series(std::iter::once(DashedPathElement::new(
+                    vec![(tl.span.0, h.y), (tl.span.1, h.y)],
+                    6,
+                    4,
+                    st,
+                )))?;
+                legend.push((h.label.clone(), style::MUTED, Glyph::Dashed));
+            }
+            for s in &panel.series {
+                draw_series(&mut chart, s, yr)?;
+                legend.push((s.label.clone(), s.colour, Glyph::line(s.dashed)));
+            }
+            legend.rotate_right(panel.hlines.len());
+            if k == 0 {
+                switch_px = tl
+                    .marked_events()
+                    .map(|(e, _)| chart.backend_coord(&(e.t, yr.1)).0)
+                    .collect();
+            }
+            draw_legend(&legend_area, 6, &legend)?;
+        }
+        draw_header(&header, title, Some((tl, &switch_px)))?;
+        root.present()?;
+    }
+    Ok(buf)
+}
+
+/// The motion trajectories against time (the paper's Figs. 7 and 9): theta and beta [deg],
+/// r1 and r2 [m], the height of the centre [m] (with h) and its forward position [m].
+pub fn motion_svg(run: &RunData) -> Result<String> {
+    if !run.has_motion() {
+        bail!("the run has no samples to plot");
+    }
+    let tr = &run.trajectory;
+    let rows = plot_rows(run);
+    let tl = Timeline::of(run);
+    let mut height = Panel {
+        y_desc: "centre height y_C [m]".into(),
+        series: vec![series_of(run, &rows, "y_C", 0, &tr.y)],
+        hlines: Vec::new(),
+        y_range: None,
+    };
+    if let Some(h) = run.summary.geometry("transition_height_m") {
+        height.hlines.push(HLine {
+            label: format!("h = {} m", style::num(h)),
+            y: h,
+        });
+    }
+    let panels = [
+        Panel {
+            y_desc: "angle [deg]".into(),
+            series: vec![
+                series_of(run, &rows, "\u{3b8} (rear leg)", 0, &tr.theta_deg),
+                series_of(run, &rows, "\u{3b2} (front leg)", 1, &tr.beta_deg),
+            ],
+            hlines: Vec::new(),
+            y_range: None,
+        },
+        Panel {
+            y_desc: "extension [m]".into(),
+            series: vec![
+                series_of(run, &rows, "r1 (rear end)", 0, &tr.r1),
+                series_of(run, &rows, "r2 (front end)", 1, &tr.r2),
+            ],
+            hlines: Vec::new(),
+            y_range: None,
+        },
+        height,
+        Panel {
+            y_desc: "forward position z_C [m]".into(),
+            series: vec![series_of(run, &rows, "z_C", 2, &tr.z)],
+            hlines: Vec::new(),
+            y_range: None,
+        },
+    ];
+    time_plot("Motion trajectories", &tl, &panels, "time t [s]")
+}
+
+/// The forces and required friction (the paper's Fig. 8): actuator force of every leg [N],
+/// tangential and normal ground force of every contact [N], and the friction coefficient each
+/// contact requires (with the available one). `None` if the run has no `forces.csv`.
+pub fn forces_svg(run: &RunData) -> Result<Option<String>> {
+    let Some(f) = &run.forces else {
+        return Ok(None);
+    };
+    if f.t.is_empty() || !run.has_motion() {
+        return Ok(None);
+    }
+    let n = f.t.len();
+    let step = n.div_ceil(MAX_POINTS).max(1);
+    let rows: Vec<usize> = (0..n).filter(|&i| i % step == 0 || i + 1 == n).collect();
+    let pts = |ys: &[f64]| rows.iter().map(|&i| (f.t[i], ys[i])).collect::<Vec<_>>();
+    let tl = Timeline::of(run);
+    let legs = Panel {
+        y_desc: "actuator force [N]".into(),
+        series: f
+            .legs
+            .iter()
+            .enumerate()
+            .map(|(i, (k, ys))| Series {
+                label: format!("leg {k}"),
+                colour: style::series(i),
+                dashed: false,
+                points: pts(ys),
+            })
+            .collect(),
+        hlines: Vec::new(),
+        y_range: None,
+    };
+    let mut contact_series = Vec::new();
+    for (i, c) in f.contacts.iter().enumerate() {
+        let name = match c.index {
+            1 => "rear".to_string(),
+            2 => "front".to_string(),
+            j => format!("contact {j}"),
+        };
+        contact_series.push(Series {
+            label: format!("{name}: normal"),
+            colour: style::series(i),
+            dashed: false,
+            points: pts(&c.normal),
+        });
+        contact_series.push(Series {
+            label: format!("{name}: tangential"),
+            colour: style::series(i),
+            dashed: true,
+            points: pts(&c.tangential),
+        });
+    }
+    let contacts = Panel {
+        y_desc: "ground force [N]".into(),
+        series: contact_series,
+        hlines: Vec::new(),
+        y_range: None,
+    };
+    let mu_avail = run.summary.robot.friction_coefficient;
+    let mut mu_max: f64 = mu_avail.map_or(1.0, |m| m * 1.15);
+    for c in &f.contacts {
+        for &m in &c.mu_required {
+            if m.is_finite() {
+                mu_max = mu_max.max(m * 1.08);
+            }
+        }
+    }
+    // Required friction grows without bound as a normal force vanishes: cap the axis.
+    let cap = mu_avail.map_or(3.0, |m| (3.0 * m).max(1.0));
+    let mu_top = mu_max.min(cap);
+    let mu = Panel {
+        y_desc: "friction required \u{3bc}".into(),
+        series: f
+            .contacts
+            .iter()
+            .enumerate()
+            .map(|(i, c)| Series {
+                label: match c.index {
+                    1 => "rear \u{3bc}".to_string(),
+                    2 => "front \u{3bc}".to_string(),
+                    j => format!("contact {j} \u{3bc}"),
+                },
+                colour: style::series(i),
+                dashed: false,
+                points: pts(&c.mu_required),
+            })
+            .collect(),
+        hlines: mu_avail
+            .map(|m| HLine {
+                label: format!("available \u{3bc} = {}", style::num(m)),
+                y: m,
+            })
+            .into_iter()
+            .collect(),
+        y_range: Some((0.0, mu_top)),
+    };
+    let title = match run.summary.force_model() {
+        Some(m) => format!("Forces and required friction (model: {m})"),
+        None => "Forces and required friction".to_string(),
+    };
+    time_plot(&title, &tl, &[legs, contacts, mu], "time t [s]").map(Some)
+}
+
+/// Energy flows of one cycle [J].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CycleEnergy {
+    /// Cycle index.
+    pub index: u32,
+    /// Change of kinetic plus potential energy over Phase I: the actuators' net work.
+    pub phase1_work_j: f64,
+    /// Kinetic energy lost at braking (from the summary).
+    pub braking_loss_j: f64,
+    /// Kinetic energy lost at touchdown (from the summary; 0 when it did not happen).
+    pub touchdown_loss_j: f64,
+    /// Kinetic energy the speed jump at the start of the next Phase I adds (0 if none).
+    pub speed_jump_j: f64,
+}
+
+impl CycleEnergy {
+    /// Net change of the robot's energy over the cycle.
+    pub fn net_j(&self) -> f64 {
+        self.phase1_work_j + self.speed_jump_j - self.braking_loss_j - self.touchdown_loss_j
+    }
+}
+
+/// The energy flows of every cycle with Phase I samples.
+pub fn cycle_energies(run: &RunData) -> Vec<CycleEnergy> {
+    let tr = &run.trajectory;
+    let total = tr.total_energy();
+    let mut out = Vec::new();
+    for rec in &run.summary.cycles {
+        let Some(index) = rec.get("index").and_then(|v| v.as_u64()) else {
+            continue;
+        };
+        let index = index as u32;
+        let rows: Vec<usize> = (0..tr.len())
+            .filter(|&i| tr.cycle[i] == index && tr.phase[i] == 1)
+            .collect();
+        let (Some(&first), Some(&last)) = (rows.first(), rows.last()) else {
+            continue;
+        };
+        let get = |k: &str| rec.get(k).and_then(|v| v.as_f64()).unwrap_or(0.0);
+        out.push(CycleEnergy {
+            index,
+            phase1_work_j: total[last] - total[first],
+            braking_loss_j: get("braking_loss_j"),
+            touchdown_loss_j: get("touchdown_loss_j"),
+            speed_jump_j: get("speed_jump_energy_j"),
+        });
+    }
+    out
+}
+
+/// Energy: kinetic, potential and total against time, and the energy flows of every cycle
+/// (Phase I work, speed-jump energy, braking and touchdown losses, net change) as bars.
+pub fn energy_svg(run: &RunData) -> Result<String> {
+    if !run.has_motion() {
+        bail!("the run has no samples to plot");
+    }
+    let tr = &run.trajectory;
+    let rows = plot_rows(run);
+    let tl = Timeline::of(run);
+    let total = tr.total_energy();
+    let panel = Panel {
+        y_desc: "energy [J]".into(),
+        series: vec![
+            series_of(run, &rows, "kinetic", 0, &tr.kinetic),
+            series_of(run, &rows, "potential M g y_C", 1, &tr.potential),
+            series_of(run, &rows, "total", 6, &total),
+        ],
+        hlines: Vec::new(),
+        y_range: None,
+    };
+    let mut top = time_plot("Energy", &tl, &[panel], "time t [s]")?;
+    let bars = cycle_bars(&cycle_energies(run))?;
+    // Stack the two SVGs into one document.
+    let (w, h1) = (style::PLOT_WIDTH, svg_height(&top));
+    let h2 = svg_height(&bars);
+    let inner_top = svg_inner(&top);
+    let inner_bars = svg_inner(&bars);
+    top = format!(
+        "<svg width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" xmlns=\"http://www.w3.org/2000/svg\">\n\
+         {inner_top}<g transform=\"translate(0,{h1})\">\n{inner_bars}</g>\n</svg>\n",
+        h = h1 + h2
+    );
+    Ok(top)
+}
+
+fn svg_height(svg: &str) -> u32 {
+    svg.split_once("height=\"")
+        .and_then(|(_, rest)| rest.split_once('"'))
+        .and_then(|(h, _)| h.parse().ok())
+        .unwrap_or(0)
+}
+
+fn svg_inner(svg: &str) -> &str {
+    let start = svg.find('>').map_or(0, |i| i + 1);
+    let end = svg.rfind("</svg>").unwrap_or(svg.len());
+    &svg[start..end]
+}
+
+/// One energy flow of a cycle, signed (+ into the robot).
+type EnergyOf = fn(&CycleEnergy) -> f64;
+
+/// Grouped bars of the per-cycle energy flows.
+fn cycle_bars(cycles: &[CycleEnergy]) -> Result<String> {
+    let height = 300;
+    let mut buf = String::new();
+    {
+        let root =
+            SVGBackend::with_string(&mut buf, (style::PLOT_WIDTH, height)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let (header, body) = root.split_vertically(34);
+        draw_header(&header, "Energy per cycle", None)?;
+        let (plot_area, legend_area) =
+            body.split_horizontally(style::PLOT_WIDTH - style::LEGEND_WIDTH);
+        let kinds: [(&str, Colour, EnergyOf); 5] = [
+            ("Phase I work", style::series(2), |c| c.phase1_work_j),
+            ("speed-jump energy", style::series(3), |c| c.speed_jump_j),
+            ("braking loss", style::series(1), |c| -c.braking_loss_j),
+            ("touchdown loss", style::series(4), |c| -c.touchdown_loss_j),
+            ("net change", style::series(6), CycleEnergy::net_j),
+        ];
+        let (mut lo, mut hi) = (0.0f64, 0.0f64);
+        for c in cycles {
+            for (_, _, f) in &kinds {
+                let v = f(c);
+                if v.is_finite() {
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                }
+            }
+        }
+        if hi - lo < 1e-12 {
+            hi = lo + 1.0;
+        }
+        let pad = 0.1 * (hi - lo);
+        let k = cycles.len().max(1) as f64;
+        let mut chart = ChartBuilder::on(&plot_area)
+            .margin_top(6)
+            .margin_right(8)
+            .x_label_area_size(40)
+            .y_label_area_size(style::Y_LABEL_WIDTH)
+            .build_cartesian_2d(-0.5..k - 0.5, (lo - pad)..(hi + pad))?;
+        let first = cycles.first().map_or(0, |c| c.index);
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .light_line_style(TRANSPARENT)
+            .bold_line_style(style::GRID.rgb().mix(0.8))
+            .axis_style(style::INK.rgb())
+            .label_style(text_style(style::SMALL_SIZE, style::INK))
+            .axis_desc_style(text_style(style::FONT_SIZE, style::INK))
+            .y_desc("energy per cycle [J]")
+            .x_desc("cycle (signed: + into the robot, \u{2212} lost)")
+            .x_labels((2 * cycles.len() + 1).min(21))
+            .x_label_formatter(&|x| {
+                if (x - x.round()).abs() < 1e-6 && *x >= -1e-6 {
+                    format!("{}", first + x.round() as u32)
+                } else {
+                    String::new()
+                }
+            })
+            .y_label_formatter(&|y| style::num(*y))
+            .draw()?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(-0.5, 0.0), (k - 0.5, 0.0)],
+            ShapeStyle::from(&style::INK.rgb()).stroke_width(1),
+        )))?;
+        let width = 0.8 / (kinds.len() - 1) as f64;
+        for (j, (_, colour, f)) in kinds.iter().take(kinds.len() - 1).enumerate() {
+            chart.draw_series(cycles.iter().enumerate().filter_map(|(i, c)| {
+                let v = f(c);
+                v.is_finite().then(|| {
+                    let x0 = i as f64 - 0.4 + j as f64 * width;
+                    Rectangle::new(
+                        [(x0 + 0.1 * width, 0.0), (x0 + 0.9 * width, v)],
+                        colour.rgb().filled(),
+                    )
+                })
+            }))?;
+        }
+        // The net change is a black level across its cycle's bars (it is near zero for a
+        // periodic gait, where a bar would vanish).
+        chart.draw_series(
+            cycles
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.net_j().is_finite())
+                .map(|(i, c)| {
+                    PathElement::new(
+                        vec![(i as f64 - 0.42, c.net_j()), (i as f64 + 0.42, c.net_j())],
+                        ShapeStyle::from(&style::INK.rgb()).stroke_width(3),
+                    )
+                }),
+        )?;
+        let legend: Vec<_> = kinds
+            .iter()
+            .enumerate()
+            .map(|(j, (l, c, _))| {
+                let glyph = if j + 1 == kinds.len() {
+                    Glyph::Line
+                } else {
+                    Glyph::Bar
+                };
+                (l.to_string(), *c, glyph)
+            })
+            .collect();
+        draw_legend(&legend_area, 6, &legend)?;
+        root.present()?;
+    }
+    Ok(buf)
+}
