@@ -14,6 +14,7 @@ pub mod error;
 pub mod gait;
 pub mod geometry;
 pub mod model;
+pub mod periodic;
 pub mod phase_one;
 pub mod phase_two;
 pub mod profile;
