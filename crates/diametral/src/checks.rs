@@ -5,7 +5,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::model::Model;
-use crate::simulation::{Mode, Simulation, core_state, leg_protrusion};
+use crate::phase_two::PhaseTwoEnd;
+use crate::simulation::{Mode, Sample, Simulation, core_state, leg_protrusion, phase_two_sample};
 
 /// Name of the Phase II energy check (Eq. 5), the one static check that does not stop a run
 /// from starting.
@@ -124,6 +125,31 @@ pub fn static_checks(model: &Model) -> Vec<Check> {
     out
 }
 
+/// State at fraction `f` of a mode: uniform in time in Phase I, uniform in beta in Phase II
+/// (the closed-form time of an angle needs no inversion), over the rise and the fall back
+/// after a stall.
+fn grid_state(sim: &Simulation, mode: Mode, c: u32, duration: f64, f: f64) -> Sample {
+    match mode {
+        Mode::PhaseOne => core_state(sim, mode, c, duration * f),
+        Mode::PhaseTwo => {
+            let p2 = &sim.spans[c as usize].phase_two;
+            let (top, falling, u) = match p2.end {
+                PhaseTwoEnd::Touchdown { .. } => (p2.beta_end, false, f),
+                PhaseTwoEnd::Stall { apex_beta, .. } => {
+                    if f < 0.5 {
+                        (apex_beta, false, 2.0 * f)
+                    } else {
+                        (apex_beta, true, 2.0 - 2.0 * f)
+                    }
+                }
+            };
+            let beta = p2.beta_start + (top - p2.beta_start) * u;
+            let (tau, s) = p2.state_at_beta(beta, falling);
+            phase_two_sample(sim, c, tau, &s)
+        }
+    }
+}
+
 /// Checks that need the simulated run and the leg schedule: ground clearance of every free
 /// leg end, evaluated at `check_points_per_mode` interior instants of every mode.
 pub fn dynamic_checks(sim: &Simulation) -> Vec<Check> {
@@ -157,8 +183,8 @@ pub fn dynamic_checks(sim: &Simulation) -> Vec<Check> {
                 continue;
             }
             for i in 0..pts {
-                let tau = (t1 - t0) * (i as f64 + 0.5) / pts as f64;
-                let s = core_state(sim, mode, c, tau);
+                let f = (i as f64 + 0.5) / pts as f64;
+                let s = grid_state(sim, mode, c, t1 - t0, f);
                 for (leg, p) in prot.iter_mut().enumerate() {
                     *p = leg_protrusion(sim, leg, &s).0;
                 }

@@ -155,6 +155,36 @@ impl PhaseTwo {
         ellip_f(sin2.sqrt().asin(), m) / self.k.sqrt()
     }
 
+    /// Closed-form state at angle `beta` (inside the mode's range), with its time since the
+    /// start of Phase II; `falling` selects the return branch after a stall.
+    pub fn state_at_beta(&self, beta: f64, falling: bool) -> (f64, PhaseTwoState) {
+        let t = match self.end {
+            PhaseTwoEnd::Touchdown { .. } => {
+                let a = self.energy - 1.0;
+                let xs = 0.5 * (self.beta_start - std::f64::consts::FRAC_PI_2);
+                let x = 0.5 * (beta - std::f64::consts::FRAC_PI_2);
+                (2.0 / self.k).sqrt() * (g_over(x, a) - g_over(xs, a))
+            }
+            PhaseTwoEnd::Stall { apex_time_s, .. } => {
+                let to_apex = self.time_to_apex(beta);
+                if falling {
+                    apex_time_s + to_apex
+                } else {
+                    apex_time_s - to_apex
+                }
+            }
+        };
+        let rate = self.rate_at(beta);
+        (
+            t,
+            PhaseTwoState {
+                beta,
+                beta_rate: if falling { -rate } else { rate },
+                beta_accel: -self.k * beta.cos(),
+            },
+        )
+    }
+
     /// Whether the phase reaches touchdown.
     pub fn completes(&self) -> bool {
         matches!(self.end, PhaseTwoEnd::Touchdown { .. })

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::checks::{self, Check};
 use crate::error::{ParamError, non_negative};
 use crate::model::Model;
-use crate::phase_two::{PhaseTwo, PhaseTwoEnd};
+use crate::phase_two::{PhaseTwo, PhaseTwoEnd, PhaseTwoState};
 use crate::schedule::{LegSchedule, Segment, quintic_blend};
 use crate::transition::{Impact, braking, touchdown};
 use crate::vec2::Vec2;
@@ -508,36 +508,43 @@ pub fn core_state(sim: &Simulation, mode: Mode, c: u32, tau: f64) -> Sample {
                 potential_j: weight * center.y,
             }
         }
-        Mode::PhaseTwo => {
-            let p2 = &span.phase_two;
-            let s = p2.state(tau);
-            let rho = g.pivot_radius_m;
-            let (sb, cb) = s.beta.sin_cos();
-            let q = Vec2::new((cf + 1.0) * g.step_length_m, 0.0);
-            let center = q + Vec2::new(-cb, sb) * rho;
-            let velocity = Vec2::new(sb, cb) * (rho * s.beta_rate);
-            let acceleration = Vec2::new(sb, cb) * (rho * s.beta_accel)
-                + Vec2::new(cb, -sb) * (rho * s.beta_rate * s.beta_rate);
-            Sample {
-                t_s: span.t1e + tau,
-                mode,
-                cycle: c,
-                event: None,
-                center,
-                velocity,
-                acceleration,
-                core_angle_rad: 2.0 * pi - s.beta - (cf + 1.0) * phi,
-                core_spin: -s.beta_rate,
-                theta: pi - phi - s.beta,
-                theta_rate: -s.beta_rate,
-                beta: s.beta,
-                beta_rate: s.beta_rate,
-                r1: g.max_extension_m,
-                r2: g.min_extension_m,
-                kinetic_j: p2.kinetic_energy(s.beta_rate),
-                potential_j: weight * center.y,
-            }
-        }
+        Mode::PhaseTwo => phase_two_sample(sim, c, tau, &span.phase_two.state(tau)),
+    }
+}
+
+/// Core state in Phase II of cycle `c` at local time `tau`, given the pendulum state `s`.
+pub fn phase_two_sample(sim: &Simulation, c: u32, tau: f64, s: &PhaseTwoState) -> Sample {
+    let model = &sim.model;
+    let g = &model.geometry;
+    let phi = g.phi_rad;
+    let span = &sim.spans[c as usize];
+    let cf = f64::from(c);
+    let pi = std::f64::consts::PI;
+    let rho = g.pivot_radius_m;
+    let (sb, cb) = s.beta.sin_cos();
+    let q = Vec2::new((cf + 1.0) * g.step_length_m, 0.0);
+    let center = q + Vec2::new(-cb, sb) * rho;
+    let velocity = Vec2::new(sb, cb) * (rho * s.beta_rate);
+    let acceleration = Vec2::new(sb, cb) * (rho * s.beta_accel)
+        + Vec2::new(cb, -sb) * (rho * s.beta_rate * s.beta_rate);
+    Sample {
+        t_s: span.t1e + tau,
+        mode: Mode::PhaseTwo,
+        cycle: c,
+        event: None,
+        center,
+        velocity,
+        acceleration,
+        core_angle_rad: 2.0 * pi - s.beta - (cf + 1.0) * phi,
+        core_spin: -s.beta_rate,
+        theta: pi - phi - s.beta,
+        theta_rate: -s.beta_rate,
+        beta: s.beta,
+        beta_rate: s.beta_rate,
+        r1: g.max_extension_m,
+        r2: g.min_extension_m,
+        kinetic_j: span.phase_two.kinetic_energy(s.beta_rate),
+        potential_j: model.mass.mass_kg * model.robot.gravity_mps2 * center.y,
     }
 }
 

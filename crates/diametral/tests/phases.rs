@@ -237,3 +237,23 @@ fn required_rate_is_the_stall_boundary() {
     assert!(m.phase_two(need * (1.0 + 1e-9)).completes());
     assert!(!m.phase_two(need * (1.0 - 1e-9)).completes());
 }
+
+#[test]
+fn state_at_beta_inverts_state_at_time() {
+    let m = Model::new(&paper_robot(), &gait(70.0, 0.25)).unwrap();
+    let need = m.required_beta_rate();
+    for (w, falling) in [(1.3 * need, false), (0.8 * need, false), (0.8 * need, true)] {
+        let p2 = m.phase_two(w);
+        let top = match p2.end {
+            PhaseTwoEnd::Touchdown { .. } => p2.beta_end,
+            PhaseTwoEnd::Stall { apex_beta, .. } => apex_beta,
+        };
+        for i in 1..50 {
+            let beta = p2.beta_start + (top - p2.beta_start) * f64::from(i) / 50.0;
+            let (t, s) = p2.state_at_beta(beta, falling);
+            let back = p2.state(t);
+            assert!((back.beta - beta).abs() < 1e-10, "beta {beta}: {}", back.beta);
+            assert!((back.beta_rate - s.beta_rate).abs() < 1e-8);
+        }
+    }
+}
