@@ -13,6 +13,7 @@ pub mod elliptic;
 pub mod error;
 pub mod gait;
 pub mod geometry;
+pub mod limits;
 pub mod model;
 pub mod periodic;
 pub mod phase_one;

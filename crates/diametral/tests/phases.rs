@@ -252,7 +252,11 @@ fn state_at_beta_inverts_state_at_time() {
             let beta = p2.beta_start + (top - p2.beta_start) * f64::from(i) / 50.0;
             let (t, s) = p2.state_at_beta(beta, falling);
             let back = p2.state(t);
-            assert!((back.beta - beta).abs() < 1e-10, "beta {beta}: {}", back.beta);
+            assert!(
+                (back.beta - beta).abs() < 1e-10,
+                "beta {beta}: {}",
+                back.beta
+            );
             assert!((back.beta_rate - s.beta_rate).abs() < 1e-8);
         }
     }
