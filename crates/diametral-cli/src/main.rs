@@ -1,3 +1,5 @@
-fn main() {
-    println!("Hello, world!");
+//! The `diametral` executable; everything lives in the `diametral_cli` library.
+
+fn main() -> std::process::ExitCode {
+    std::process::ExitCode::from(diametral_cli::main_exit_code())
 }

@@ -1,0 +1,60 @@
+//! `diametral-cli`: the `diametral` command-line tool, a thin front end of the `diametral`
+//! library. It parses a config (TOML file or built-in preset), calls the library, and writes
+//! the results atomically:
+//!
+//! * `diametral simulate [CONFIG|--preset NAME] [--cycles K] [--out DIR]`
+//! * `diametral check CONFIG|--preset NAME`
+//! * `diametral presets`
+//! * `diametral show-config CONFIG|--preset NAME`
+//!
+//! Exit codes: 0 success, 1 failure while writing outputs, 2 invalid input.
+//! The config format is documented in `docs/config.md`, the outputs in `docs/output.md`.
+#![warn(missing_docs)]
+
+pub mod cli;
+pub mod commands;
+pub mod config;
+pub mod error;
+pub mod output;
+pub mod presets;
+pub mod report;
+pub mod schema;
+pub mod show;
+pub mod summary;
+pub mod tables;
+
+use std::io::Write;
+
+use clap::Parser;
+
+use crate::error::{EXIT_FAILURE, EXIT_OK, InputError, exit_code};
+
+/// Parses the process arguments, runs the command, prints its output or one error line,
+/// and returns the exit code.
+pub fn main_exit_code() -> u8 {
+    let cli = cli::Cli::parse();
+    match commands::run(&cli.command) {
+        Ok(text) => {
+            let mut stdout = std::io::stdout().lock();
+            match stdout
+                .write_all(text.as_bytes())
+                .and_then(|()| stdout.flush())
+            {
+                Ok(()) => EXIT_OK,
+                // A closed pipe (e.g. `| head`) is not an error of ours.
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => EXIT_OK,
+                Err(e) => {
+                    eprintln!("error: cannot write to stdout: {e}");
+                    EXIT_FAILURE
+                }
+            }
+        }
+        Err(err) => {
+            match err.downcast_ref::<InputError>() {
+                Some(input) => eprintln!("error: {input}"),
+                None => eprintln!("error: {err:#}"),
+            }
+            exit_code(&err)
+        }
+    }
+}

@@ -1,0 +1,299 @@
+//! Human-readable text for stdout: the short run summary of `simulate`, the geometry and
+//! static checks of `check`, and the preset list. (Machine-readable results are the files.)
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use diametral::simulation::Status;
+use diametral::{Check, ImpactModel, Model, Simulation};
+
+use crate::config::{Config, Source};
+use crate::presets::PRESETS;
+
+/// `x` with 6 significant digits, trailing zeros trimmed (`50`, `-0.00235696`, `1.2e-9`).
+pub fn num(x: f64) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    if x == 0.0 {
+        return "0".to_string();
+    }
+    let mag = x.abs().log10().floor();
+    if !(-4.0..9.0).contains(&mag) {
+        return format!("{x:.5e}");
+    }
+    let decimals = (5.0 - mag).clamp(0.0, 12.0) as usize;
+    let s = format!("{x:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    if s == "-0" { "0".to_string() } else { s }
+}
+
+/// `num` with an explicit sign (for margins).
+pub fn signed(x: f64) -> String {
+    let s = num(x);
+    if x >= 0.0 && !s.starts_with('-') {
+        format!("+{s}")
+    } else {
+        s
+    }
+}
+
+fn impact_name(m: ImpactModel) -> &'static str {
+    match m {
+        ImpactModel::Paper => "paper",
+        ImpactModel::RigidBody => "rigid_body",
+    }
+}
+
+fn status_name(s: Status) -> &'static str {
+    match s {
+        Status::Completed => "completed",
+        Status::Stalled => "stalled",
+        Status::NotStarted => "not_started",
+    }
+}
+
+/// One line describing the robot and gait of `config`.
+fn describe(config: &Config, model: &Model) -> String {
+    let r = &config.robot;
+    format!(
+        "N = {} legs, r = {} m, L = {} m, M_d = {} kg, I_c = {} kg m^2, theta0 = {} deg, r10 = {} m, {} impacts",
+        r.legs,
+        num(r.core_radius_m),
+        num(r.leg_length_m),
+        num(r.core_mass_kg),
+        num(model.mass.inertia_kgm2),
+        num(config.gait.theta0_deg),
+        num(config.gait.r10_m),
+        impact_name(config.gait.impact_model),
+    )
+}
+
+fn check_line(out: &mut String, c: &Check) {
+    let _ = writeln!(
+        out,
+        "  {:<4}  {:<22} {:>12} {:<6} {}",
+        if c.ok { "ok" } else { "FAIL" },
+        c.name,
+        signed(c.margin),
+        c.unit,
+        c.detail
+    );
+}
+
+/// The short summary `simulate` prints after writing its files.
+pub fn simulation(
+    sim: &Simulation,
+    config: &Config,
+    source: &Source,
+    dir: &Path,
+    files: &[String],
+) -> String {
+    let mut out = String::new();
+    let model = &sim.model;
+    let g = &model.geometry;
+    let _ = writeln!(out, "diametral {}: {source}", env!("CARGO_PKG_VERSION"));
+    let _ = writeln!(out, "  {}", describe(config, model));
+    let _ = writeln!(
+        out,
+        "verdict: {}",
+        if sim.feasible() {
+            "feasible"
+        } else {
+            "infeasible"
+        }
+    );
+    let o = &sim.outcome;
+    let _ = writeln!(
+        out,
+        "outcome: {} ({} of {} cycles completed): {}",
+        status_name(o.status),
+        o.cycles_completed,
+        sim.params.cycles,
+        o.reason
+    );
+    let failed: Vec<_> = sim.checks.iter().filter(|c| !c.ok).collect();
+    if failed.is_empty() {
+        let _ = writeln!(out, "checks: all {} passed", sim.checks.len());
+    } else {
+        let _ = writeln!(
+            out,
+            "failed checks ({} of {}):",
+            failed.len(),
+            sim.checks.len()
+        );
+        for c in failed {
+            let _ = writeln!(
+                out,
+                "  {}: margin {} {}: {}",
+                c.name,
+                signed(c.margin),
+                c.unit,
+                c.detail
+            );
+        }
+    }
+    let _ = writeln!(out, "key numbers:");
+    let mut kv = |k: &str, v: String| {
+        let _ = writeln!(out, "  {k:<34} {v}");
+    };
+    kv(
+        "R (Phase I circle radius)",
+        format!("{} m", num(g.circle_radius_m)),
+    );
+    kv("step length a", format!("{} m", num(g.step_length_m)));
+    kv(
+        "transition height h",
+        format!("{} m", num(g.transition_height_m)),
+    );
+    kv("beta0", format!("{} deg", num(g.beta0_deg())));
+    kv("max extension", format!("{} m", num(g.max_extension_m)));
+    kv(
+        "Phase I duration",
+        format!("{} s", num(model.phase_one.duration_s())),
+    );
+    match sim.cycles.first() {
+        Some(c) => {
+            kv(
+                "speed before braking",
+                format!("{} m/s", num(c.speed_before_braking_mps)),
+            );
+            kv(
+                "speed after braking",
+                format!("{} m/s", num(c.speed_after_braking_mps)),
+            );
+            kv(
+                "touchdown speed jump",
+                match c.touchdown_speed_jump_mps {
+                    Some(j) => format!("{} m/s", signed(j)),
+                    None => "n/a (no touchdown: Phase II stalled)".to_string(),
+                },
+            );
+        }
+        None => {
+            for k in [
+                "speed before braking",
+                "speed after braking",
+                "touchdown speed jump",
+            ] {
+                kv(k, "n/a (the run did not start)".to_string());
+            }
+        }
+    }
+    let _ = writeln!(
+        out,
+        "wrote {} ({} samples): {}",
+        dir.display(),
+        sim.samples.len(),
+        files.join(", ")
+    );
+    out
+}
+
+/// The report of `check`: geometry and static checks, no simulation.
+pub fn check(model: &Model, config: &Config, source: &Source, checks: &[Check]) -> String {
+    let mut out = String::new();
+    let g = &model.geometry;
+    let _ = writeln!(
+        out,
+        "diametral {}: {source} is valid",
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(out, "  {}", describe(config, model));
+    let _ = writeln!(out, "geometry:");
+    let (lo, hi) = g.theta0_range_deg;
+    let rows = [
+        ("R (Phase I circle radius)", num(g.circle_radius_m), "m"),
+        ("step length a", num(g.step_length_m), "m"),
+        ("transition height h", num(g.transition_height_m), "m"),
+        ("beta0", num(g.beta0_deg()), "deg"),
+        ("phi = 180/N", num(g.phi_rad.to_degrees()), "deg"),
+        ("theta0 range", format!("({}, {}]", num(lo), num(hi)), "deg"),
+        ("max extension", num(g.max_extension_m), "m"),
+        ("min extension (r10)", num(g.min_extension_m), "m"),
+        ("leg travel L - 2r", num(model.leg_travel_m()), "m"),
+        ("pivot radius r + r10", num(g.pivot_radius_m), "m"),
+        (
+            "Phase I rotation",
+            num(g.phase1_rotation_rad.to_degrees()),
+            "deg",
+        ),
+        (
+            "Phase II rotation",
+            num(g.phase2_rotation_rad.to_degrees()),
+            "deg",
+        ),
+        ("Phase I apex height", num(g.phase1_apex_height_m), "m"),
+        ("Phase II apex height", num(g.phase2_apex_height_m), "m"),
+        ("velocity factor", num(g.velocity_factor), ""),
+        ("Phase I duration", num(model.phase_one.duration_s()), "s"),
+        (
+            "required beta-dot after braking",
+            num(model.required_beta_rate()),
+            "rad/s",
+        ),
+    ];
+    for (k, v, u) in rows {
+        let _ = writeln!(out, "  {k:<34} {v} {u}");
+    }
+    let _ = writeln!(out, "static checks (no simulation run):");
+    for c in checks {
+        check_line(&mut out, c);
+    }
+    let failed: Vec<_> = checks
+        .iter()
+        .filter(|c| !c.ok)
+        .map(|c| c.name.as_str())
+        .collect();
+    if failed.is_empty() {
+        let _ = writeln!(out, "result: all {} static checks pass", checks.len());
+    } else {
+        let _ = writeln!(
+            out,
+            "result: {} of {} static checks fail: {}",
+            failed.len(),
+            checks.len(),
+            failed.join(", ")
+        );
+    }
+    out
+}
+
+/// The list `presets` prints, one line per preset.
+pub fn presets() -> String {
+    let width = PRESETS.iter().map(|p| p.name.len()).max().unwrap_or(0);
+    PRESETS
+        .iter()
+        .map(|p| format!("{:<width$}  {}\n", p.name, p.description))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_short_and_signed() {
+        assert_eq!(num(50.00000000000002), "50");
+        assert_eq!(num(-0.0023569627), "-0.00235696");
+        assert_eq!(num(0.2819077862357725), "0.281908");
+        assert_eq!(num(1.0e-9), "1.00000e-9");
+        assert_eq!(num(-1e-12 * 0.0), "0");
+        assert_eq!(signed(10.0), "+10");
+        assert_eq!(signed(-0.5), "-0.5");
+        assert_eq!(num(f64::NAN), "NaN");
+    }
+
+    #[test]
+    fn one_line_per_preset() {
+        let text = presets();
+        assert_eq!(text.lines().count(), PRESETS.len());
+        for p in PRESETS {
+            assert!(text.lines().any(|l| l.starts_with(p.name)), "{}", p.name);
+        }
+    }
+}
