@@ -6,7 +6,14 @@ use clap::{Args, Parser, Subcommand};
 
 /// Simulate circular robots with N equispaced diametral legs.
 #[derive(Debug, Parser)]
-#[command(name = "diametral", version, about, long_about = None)]
+#[command(
+    name = "diametral",
+    version,
+    about,
+    long_about = None,
+    after_help = "Exit codes: 0 success, 1 failure while writing outputs, 2 invalid input.\n\
+                  Config format: docs/config.md. Outputs: docs/output.md."
+)]
 pub struct Cli {
     /// The command to run.
     #[command(subcommand)]

@@ -200,7 +200,7 @@ pub fn check(model: &Model, config: &Config, source: &Source, checks: &[Check]) 
     let g = &model.geometry;
     let _ = writeln!(
         out,
-        "diametral {}: {source} is valid",
+        "diametral {}: {source}: valid",
         env!("CARGO_PKG_VERSION")
     );
     let _ = writeln!(out, "  {}", describe(config, model));
@@ -238,7 +238,8 @@ pub fn check(model: &Model, config: &Config, source: &Source, checks: &[Check]) 
         ),
     ];
     for (k, v, u) in rows {
-        let _ = writeln!(out, "  {k:<34} {v} {u}");
+        let line = format!("  {k:<34} {v} {u}");
+        let _ = writeln!(out, "{}", line.trim_end());
     }
     let _ = writeln!(out, "static checks (no simulation run):");
     for c in checks {
