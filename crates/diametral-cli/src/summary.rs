@@ -65,38 +65,38 @@ impl From<&Source> for SourceRecord {
 /// Closed-form geometry of the gait, in output units (angles in degrees).
 #[derive(Debug, Clone, Serialize)]
 pub struct GeometryRecord {
-    /// Radius R of the circle C describes in Phase I [m] (Eq. 2).
+    /// Radius R of the circle C describes in Phase I \[m\] (Eq. 2).
     #[serde(rename = "R_m")]
     pub r_m: f64,
-    /// Step length a = 2R sin(180/N): forward travel per cycle [m].
+    /// Step length a = 2R sin(180/N): forward travel per cycle \[m\].
     pub step_length_m: f64,
-    /// Height h of C at every transition [m] (Eq. 9).
+    /// Height h of C at every transition \[m\] (Eq. 9).
     pub transition_height_m: f64,
-    /// beta0 = 180 - 180/N - theta0 [deg].
+    /// beta0 = 180 - 180/N - theta0 \[deg\].
     pub beta0_deg: f64,
-    /// Largest protrusion any contact end needs, 2R sin(theta0) - r [m].
+    /// Largest protrusion any contact end needs, 2R sin(theta0) - r \[m\].
     pub max_extension_m: f64,
-    /// Least protrusion any contact end needs, r_{1,0} [m].
+    /// Least protrusion any contact end needs, r_{1,0} \[m\].
     pub min_extension_m: f64,
-    /// Angle between neighbouring leg ends, 180/N [deg].
+    /// Angle between neighbouring leg ends, 180/N \[deg\].
     pub phi_deg: f64,
-    /// theta0 [deg].
+    /// theta0 \[deg\].
     pub theta0_deg: f64,
-    /// Phase II pivot distance r + r_{1,0} [m].
+    /// Phase II pivot distance r + r_{1,0} \[m\].
     pub pivot_radius_m: f64,
-    /// Core rotation during Phase I, theta0 - beta0 [deg].
+    /// Core rotation during Phase I, theta0 - beta0 \[deg\].
     pub phase1_rotation_deg: f64,
-    /// Core rotation during Phase II, 180 - 2 theta0 [deg].
+    /// Core rotation during Phase II, 180 - 2 theta0 \[deg\].
     pub phase2_rotation_deg: f64,
     /// Speed factor of the paper's impact model, sin(theta0 + 180/N).
     pub velocity_factor: f64,
-    /// Highest point of C in Phase I [m] (Eq. 7).
+    /// Highest point of C in Phase I \[m\] (Eq. 7).
     pub phase1_apex_height_m: f64,
-    /// Highest point of C in Phase II [m] (Eq. 7).
+    /// Highest point of C in Phase II \[m\] (Eq. 7).
     pub phase2_apex_height_m: f64,
-    /// Feasible theta0 interval (lo, hi] [deg].
+    /// Feasible theta0 interval (lo, hi] \[deg\].
     pub theta0_range_deg: [f64; 2],
-    /// Duration of each Phase I [s].
+    /// Duration of each Phase I \[s\].
     pub phase1_duration_s: f64,
 }
 
@@ -128,15 +128,15 @@ impl GeometryRecord {
 /// Derived mass properties and limits of the model.
 #[derive(Debug, Clone, Serialize)]
 pub struct ModelRecord {
-    /// Core inertia I_c actually used (1/2 M_d r^2 when the config leaves it out) [kg m^2].
+    /// Core inertia I_c actually used (1/2 M_d r^2 when the config leaves it out) \[kg m^2\].
     pub core_inertia_kgm2: f64,
-    /// Phase II inertia about the pivot, I_c + M_d (r + r_{1,0})^2 [kg m^2].
+    /// Phase II inertia about the pivot, I_c + M_d (r + r_{1,0})^2 \[kg m^2\].
     pub pivot_inertia_kgm2: f64,
-    /// Least beta-dot after braking for Phase II to pass its apex [rad/s].
+    /// Least beta-dot after braking for Phase II to pass its apex \[rad/s\].
     pub required_beta_rate_radps: f64,
-    /// Sum of the protrusions of a leg's two ends, L - 2r [m].
+    /// Sum of the protrusions of a leg's two ends, L - 2r \[m\].
     pub leg_travel_m: f64,
-    /// Largest protrusion any end may have, L - 2r - least protrusion [m].
+    /// Largest protrusion any end may have, L - 2r - least protrusion \[m\].
     pub max_protrusion_m: f64,
 }
 
@@ -176,7 +176,7 @@ pub struct Summary<'a> {
     pub cycles: &'a [diametral::simulation::CycleRecord],
     /// Number of rows of `trajectory.csv` and `legs.csv`.
     pub samples: usize,
-    /// End time of the run [s].
+    /// End time of the run \[s\].
     pub end_time_s: f64,
     /// The files of this output set, in writing order.
     pub files: Vec<String>,
