@@ -10,14 +10,14 @@ use crate::output::OutputSet;
 use crate::presets::DEFAULT_PRESET;
 use crate::summary::{self, Summary};
 use crate::tables::{self, LEGS_FILE, TRAJECTORY_FILE};
-use crate::{report, show};
+use crate::{console, show};
 
 /// Runs `command` and returns what it prints on stdout.
 pub fn run(command: &Command) -> Result<String> {
     match command {
         Command::Simulate(args) => simulate(args),
         Command::Check(args) => check(&args.source),
-        Command::Presets => Ok(report::presets()),
+        Command::Presets => Ok(console::presets()),
         Command::ShowConfig(args) => show_config(&args.source),
     }
 }
@@ -53,7 +53,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<String> {
     debug_assert_eq!(set.names(), files);
     set.commit()
         .with_context(|| format!("cannot write the outputs to `{}`", args.out.display()))?;
-    Ok(report::simulation(
+    Ok(console::simulation(
         &sim,
         &loaded.config,
         &loaded.source,
@@ -67,7 +67,7 @@ pub fn check(source: &ConfigSource) -> Result<String> {
     let loaded = load(source, None)?;
     let valid = loaded.validate()?;
     let checks = diametral::checks::static_checks(&valid.model);
-    Ok(report::check(
+    Ok(console::check(
         &valid.model,
         &loaded.config,
         &loaded.source,

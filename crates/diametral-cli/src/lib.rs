@@ -14,10 +14,10 @@
 pub mod cli;
 pub mod commands;
 pub mod config;
+pub mod console;
 pub mod error;
 pub mod output;
 pub mod presets;
-pub mod report;
 pub mod schema;
 pub mod show;
 pub mod summary;
