@@ -18,11 +18,11 @@ pub const SCRIPT: &str = include_str!("animation.js");
 /// Largest number of samples embedded (longer runs are thinned, keeping every event row).
 const MAX_FRAMES: usize = 20_000;
 
-/// Width of the stage [px].
+/// Width of the stage \[px\].
 const STAGE_WIDTH: f64 = 920.0;
-/// Largest stage height [px].
+/// Largest stage height \[px\].
 const STAGE_MAX_HEIGHT: f64 = 460.0;
-/// Margin around the world [px].
+/// Margin around the world \[px\].
 const MARGIN: f64 = 16.0;
 
 /// Playback speeds offered, as (value, label); the default is true time (1x).

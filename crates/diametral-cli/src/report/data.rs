@@ -86,11 +86,11 @@ impl RunData {
 /// The robot parameters the drawings need.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobotParams {
-    /// Core radius r [m].
+    /// Core radius r \[m\].
     pub core_radius_m: f64,
     /// Number of legs N.
     pub legs: usize,
-    /// Leg length L [m].
+    /// Leg length L \[m\].
     pub leg_length_m: f64,
     /// Available friction coefficient, if given.
     pub friction_coefficient: Option<f64>,
@@ -102,7 +102,7 @@ impl RobotParams {
         2 * self.legs
     }
 
-    /// Sum of the protrusions of a leg's two ends, L - 2r [m].
+    /// Sum of the protrusions of a leg's two ends, L - 2r \[m\].
     pub fn leg_travel_m(&self) -> f64 {
         self.leg_length_m - 2.0 * self.core_radius_m
     }
@@ -132,7 +132,7 @@ pub struct CheckRow {
     pub unit: String,
     /// One line of detail.
     pub detail: String,
-    /// Worst instant [s], if the check varies in time.
+    /// Worst instant \[s\], if the check varies in time.
     pub worst_time_s: Option<f64>,
 }
 
@@ -312,7 +312,7 @@ fn parse_float(s: &str) -> Result<f64> {
 /// `trajectory.csv`: one entry per sample in every vector.
 #[derive(Debug, Clone, Default)]
 pub struct Trajectory {
-    /// Time [s].
+    /// Time \[s\].
     pub t: Vec<f64>,
     /// Phase, 1 or 2.
     pub phase: Vec<u32>,
@@ -320,32 +320,32 @@ pub struct Trajectory {
     pub cycle: Vec<u32>,
     /// Event name, empty if none.
     pub event: Vec<String>,
-    /// Forward position of C [m].
+    /// Forward position of C \[m\].
     pub z: Vec<f64>,
-    /// Height of C [m].
+    /// Height of C \[m\].
     pub y: Vec<f64>,
-    /// Direction of end 1 from C [deg].
+    /// Direction of end 1 from C \[deg\].
     pub core_angle_deg: Vec<f64>,
-    /// theta [deg].
+    /// theta \[deg\].
     pub theta_deg: Vec<f64>,
-    /// beta [deg].
+    /// beta \[deg\].
     pub beta_deg: Vec<f64>,
-    /// Rear contact protrusion r1 [m].
+    /// Rear contact protrusion r1 \[m\].
     pub r1: Vec<f64>,
-    /// Front contact protrusion r2 [m].
+    /// Front contact protrusion r2 \[m\].
     pub r2: Vec<f64>,
-    /// Kinetic energy [J].
+    /// Kinetic energy \[J\].
     pub kinetic: Vec<f64>,
-    /// Potential energy [J].
+    /// Potential energy \[J\].
     pub potential: Vec<f64>,
 }
 
 /// A stretch of samples in one mode of one cycle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {
-    /// Start [s].
+    /// Start \[s\].
     pub t0: f64,
-    /// End [s].
+    /// End \[s\].
     pub t1: f64,
     /// Phase, 1 or 2.
     pub phase: u32,
@@ -356,7 +356,7 @@ pub struct Segment {
 /// An event instant (listed once even though the file repeats it at a mode change).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Event {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
     /// Event name: start, braking, touchdown, stall_apex, fall_back or end.
     pub kind: String,
@@ -411,7 +411,7 @@ impl Trajectory {
         self.t.is_empty()
     }
 
-    /// Time span [s] (0, 0 when empty).
+    /// Time span \[s\] (0, 0 when empty).
     pub fn span(&self) -> (f64, f64) {
         match (self.t.first(), self.t.last()) {
             (Some(&a), Some(&b)) => (a, b),
@@ -419,7 +419,7 @@ impl Trajectory {
         }
     }
 
-    /// Total energy, kinetic plus potential [J].
+    /// Total energy, kinetic plus potential \[J\].
     pub fn total_energy(&self) -> Vec<f64> {
         self.kinetic
             .iter()
@@ -475,8 +475,8 @@ impl Trajectory {
 /// `legs.csv`: the protrusion of every leg's reference end at every sample.
 #[derive(Debug, Clone, Default)]
 pub struct Legs {
-    /// `protrusion[k][i]`: protrusion of end k+1 (the reference end of leg k+1) at sample i
-    /// [m].
+    /// `protrusion\[k\]\[i\]`: protrusion of end k+1 (the reference end of leg k+1) at sample i
+    /// \[m\].
     pub protrusion: Vec<Vec<f64>>,
 }
 
@@ -495,7 +495,7 @@ impl Legs {
         self.protrusion.first().map_or(0, Vec::len)
     }
 
-    /// Protrusion of end `e` (0-based, 0..2N) at sample `i` [m]: end k+N protrudes
+    /// Protrusion of end `e` (0-based, 0..2N) at sample `i` \[m\]: end k+N protrudes
     /// (L - 2r) minus end k's protrusion.
     pub fn end_protrusion(&self, robot: &RobotParams, e: usize, i: usize) -> f64 {
         let n = robot.legs;
@@ -512,9 +512,9 @@ impl Legs {
 pub struct ContactForces {
     /// Contact number (1 = rear, 2 = front), as in the column names.
     pub index: usize,
-    /// Tangential ground force, along +z [N] (NaN: no such contact).
+    /// Tangential ground force, along +z \[N\] (NaN: no such contact).
     pub tangential: Vec<f64>,
-    /// Normal ground force, along +y [N].
+    /// Normal ground force, along +y \[N\].
     pub normal: Vec<f64>,
     /// Friction coefficient required to hold the contact.
     pub mu_required: Vec<f64>,
@@ -523,9 +523,9 @@ pub struct ContactForces {
 /// `forces.csv`.
 #[derive(Debug, Clone, Default)]
 pub struct Forces {
-    /// Time [s].
+    /// Time \[s\].
     pub t: Vec<f64>,
-    /// `(k, F)`: actuator force of leg k [N], for every `leg{k}_force_N` column.
+    /// `(k, F)`: actuator force of leg k \[N\], for every `leg{k}_force_N` column.
     pub legs: Vec<(usize, Vec<f64>)>,
     /// Every contact with `contact{j}_*` columns.
     pub contacts: Vec<ContactForces>,

@@ -18,11 +18,11 @@ pub const MAX_CYCLES: u32 = 6;
 /// A robot pose at one instant, in metres.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Pose {
-    /// Centre C (z, y) [m].
+    /// Centre C (z, y) \[m\].
     pub center: (f64, f64),
-    /// Tip of every end (0-based end order) [m].
+    /// Tip of every end (0-based end order) \[m\].
     pub tips: Vec<(f64, f64)>,
-    /// Where every end leaves the core surface [m].
+    /// Where every end leaves the core surface \[m\].
     pub roots: Vec<(f64, f64)>,
     /// Ends (0-based) on the ground.
     pub contacts: Vec<usize>,

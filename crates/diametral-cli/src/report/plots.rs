@@ -147,7 +147,7 @@ fn fit_range(panel: &Panel) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Splits points into runs of finite values inside `[lo, hi]` (outside values are gaps).
+/// Splits points into runs of finite values inside `\[lo, hi\]` (outside values are gaps).
 fn finite_runs(points: &[(f64, f64)], lo: f64, hi: f64) -> Vec<Vec<(f64, f64)>> {
     let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
     let mut cur = Vec::new();
@@ -390,8 +390,8 @@ fn time_plot(title: &str, tl: &Timeline, panels: &[Panel], x_desc: &str) -> Resu
     Ok(buf)
 }
 
-/// The motion trajectories against time (the paper's Figs. 7 and 9): theta and beta [deg],
-/// r1 and r2 [m], the height of the centre [m] (with h) and its forward position [m].
+/// The motion trajectories against time (the paper's Figs. 7 and 9): theta and beta \[deg\],
+/// r1 and r2 \[m\], the height of the centre \[m\] (with h) and its forward position \[m\].
 pub fn motion_svg(run: &RunData) -> Result<String> {
     if !run.has_motion() {
         bail!("the run has no samples to plot");
@@ -441,8 +441,8 @@ pub fn motion_svg(run: &RunData) -> Result<String> {
     time_plot("Motion trajectories", &tl, &panels, "time t [s]")
 }
 
-/// The forces and required friction (the paper's Fig. 8): actuator force of every leg [N],
-/// tangential and normal ground force of every contact [N], and the friction coefficient each
+/// The forces and required friction (the paper's Fig. 8): actuator force of every leg \[N\],
+/// tangential and normal ground force of every contact \[N\], and the friction coefficient each
 /// contact requires (with the available one). `None` if the run has no `forces.csv`.
 pub fn forces_svg(run: &RunData) -> Result<Option<String>> {
     let Some(f) = &run.forces else {
@@ -543,7 +543,7 @@ pub fn forces_svg(run: &RunData) -> Result<Option<String>> {
     time_plot(&title, &tl, &[legs, contacts, mu], "time t [s]").map(Some)
 }
 
-/// Energy flows of one cycle [J].
+/// Energy flows of one cycle \[J\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CycleEnergy {
     /// Cycle index.

@@ -5,24 +5,24 @@ use plotters::style::RGBColor;
 
 /// Font family of every text (SVG `font-family` and CSS).
 pub const FONT: &str = "DejaVu Sans, Liberation Sans, Helvetica, Arial, sans-serif";
-/// Body text size [px].
+/// Body text size \[px\].
 pub const FONT_SIZE: u32 = 13;
-/// Title size [px].
+/// Title size \[px\].
 pub const TITLE_SIZE: u32 = 15;
-/// Small text size (legends, event labels) [px].
+/// Small text size (legends, event labels) \[px\].
 pub const SMALL_SIZE: u32 = 11;
 
-/// Width of every plot [px].
+/// Width of every plot \[px\].
 pub const PLOT_WIDTH: u32 = 920;
-/// Height of one panel of a time plot [px].
+/// Height of one panel of a time plot \[px\].
 pub const PANEL_HEIGHT: u32 = 190;
-/// Height of the header strip of a plot (title, key, event labels) [px].
+/// Height of the header strip of a plot (title, key, event labels) \[px\].
 pub const HEADER_HEIGHT: u32 = 56;
-/// Width of the legend column right of each panel [px].
+/// Width of the legend column right of each panel \[px\].
 pub const LEGEND_WIDTH: u32 = 170;
-/// Width of the y-label area left of each panel [px].
+/// Width of the y-label area left of each panel \[px\].
 pub const Y_LABEL_WIDTH: u32 = 70;
-/// Line width of data series [px].
+/// Line width of data series \[px\].
 pub const SERIES_WIDTH: u32 = 2;
 
 /// An sRGB colour.
@@ -189,7 +189,7 @@ pub fn esc(s: &str) -> String {
     out
 }
 
-/// "Nice" tick positions covering `[lo, hi]` with about `target` intervals.
+/// "Nice" tick positions covering `\[lo, hi\]` with about `target` intervals.
 pub fn ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
     if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
         return vec![lo];

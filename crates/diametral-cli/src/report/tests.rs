@@ -1,1 +1,464 @@
+//! Unit tests of the report on the committed fixtures (`tests/fixtures/`): a completing run
+//! with forces, the paper's simulation 1 (stalls in its first Phase II) and simulation 2 (not
+//! started, empty CSV files, no forces).
 
+use std::path::PathBuf;
+
+use super::data::{Forces, RunData, Trajectory};
+use super::{gait_svg, plots, render_html, style};
+
+pub(super) fn fixture_dir(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(name)
+}
+
+pub(super) fn fixture(name: &str) -> RunData {
+    RunData::from_dir(&fixture_dir(name)).unwrap()
+}
+
+fn read(name: &str, file: &str) -> Vec<u8> {
+    std::fs::read(fixture_dir(name).join(file)).unwrap()
+}
+
+/// Event instants counted straight from `trajectory.csv`: distinct (time, event) pairs.
+fn event_instants(name: &str) -> Vec<(String, String)> {
+    let bytes = read(name, "trajectory.csv");
+    let mut reader = csv::Reader::from_reader(bytes.as_slice());
+    let headers = reader.headers().unwrap().clone();
+    let t = headers.iter().position(|h| h == "t_s").unwrap();
+    let ev = headers.iter().position(|h| h == "event").unwrap();
+    let mut out: Vec<(String, String)> = Vec::new();
+    for rec in reader.records() {
+        let rec = rec.unwrap();
+        let pair = (rec[t].to_string(), rec[ev].to_string());
+        if !pair.1.is_empty() && !out.contains(&pair) {
+            out.push(pair);
+        }
+    }
+    out
+}
+
+fn count(haystack: &str, needle: &str) -> usize {
+    haystack.matches(needle).count()
+}
+
+#[test]
+fn render_is_deterministic_and_the_same_from_bytes_and_from_dir() {
+    for name in ["completed", "stalled", "not_started"] {
+        let a = render_html(&fixture(name)).unwrap();
+        let b = render_html(&fixture(name)).unwrap();
+        assert_eq!(a, b, "{name}: two renders differ");
+        let forces = fixture_dir(name).join("forces.csv");
+        let forces = forces.exists().then(|| std::fs::read(forces).unwrap());
+        let from_bytes = RunData::from_bytes(
+            &read(name, "summary.json"),
+            &read(name, "trajectory.csv"),
+            &read(name, "legs.csv"),
+            forces.as_deref(),
+        )
+        .unwrap();
+        assert_eq!(
+            render_html(&from_bytes).unwrap(),
+            a,
+            "{name}: bytes and directory differ"
+        );
+        assert_eq!(super::build_from_dir(&fixture_dir(name)).unwrap(), a);
+    }
+}
+
+#[test]
+fn report_contains_every_section_plot_and_control() {
+    let run = fixture("completed");
+    let html = render_html(&run).unwrap();
+    for id in [
+        "id=\"verdict\"",
+        "id=\"config-robot\"",
+        "id=\"config-gait\"",
+        "id=\"config-simulation\"",
+        "id=\"geometry-table\"",
+        "id=\"checks-table\"",
+        "id=\"cycles-table\"",
+        "id=\"plot-gait\"",
+        "id=\"plot-motion\"",
+        "id=\"plot-forces\"",
+        "id=\"plot-energy\"",
+        "id=\"anim-svg\"",
+        "id=\"robot\"",
+        "id=\"play\"",
+        "id=\"scrub\"",
+        "id=\"speed\"",
+        "id=\"anim-data\"",
+        "window.diametralAnim",
+    ] {
+        assert!(html.contains(id), "missing {id}");
+    }
+    assert_eq!(count(&html, "<figure class=\"plot\""), 4);
+    // Every figure holds an inline SVG.
+    for part in html.split("<figure class=\"plot\"").skip(1) {
+        let fig = &part[..part.find("</figure>").unwrap()];
+        assert!(fig.contains("<svg") && fig.contains("</svg>"));
+    }
+    // Tool and version, every check with its margin, every cycle field.
+    assert!(html.contains("diametral 0.1.0"));
+    assert!(html.contains("FEASIBLE"));
+    for c in &run.summary.checks {
+        assert!(
+            html.contains(&format!("<code>{}</code>", c.name)),
+            "{}",
+            c.name
+        );
+        assert!(html.contains(&style::signed(c.margin)), "{}", c.name);
+    }
+    for rec in &run.summary.cycles {
+        for key in rec.keys() {
+            assert!(html.contains(&format!("<code>{key}</code>")), "{key}");
+        }
+    }
+    assert_eq!(count(&html, "<th>cycle "), run.summary.cycles.len());
+    // Speeds 0.1x to 2x, true time by default.
+    for v in ["0.1", "0.25", "0.5", "1", "2"] {
+        assert!(html.contains(&format!("<option value=\"{v}\"")), "{v}");
+    }
+    assert!(html.contains("<option value=\"1\" selected>"));
+}
+
+#[test]
+fn report_references_nothing_outside_the_file() {
+    for name in ["completed", "stalled", "not_started"] {
+        let html = render_html(&fixture(name)).unwrap();
+        for scheme in ["http://", "https://"] {
+            for (i, _) in html.match_indices(scheme) {
+                let rest = &html[i..];
+                assert!(
+                    rest.starts_with("http://www.w3.org/2000/svg\""),
+                    "{name}: external reference {}",
+                    &rest[..rest.len().min(60)]
+                );
+            }
+        }
+        for bad in [
+            "<link",
+            " src=",
+            "@import",
+            "url(http",
+            "//cdn",
+            "xlink:href",
+        ] {
+            assert!(!html.contains(bad), "{name}: contains {bad}");
+        }
+    }
+}
+
+#[test]
+fn not_started_run_renders_verdict_checks_and_geometry_without_motion() {
+    let run = fixture("not_started");
+    assert!(!run.has_motion());
+    let html = render_html(&run).unwrap();
+    assert!(html.contains("INFEASIBLE"));
+    assert!(html.contains("data-status=\"not_started\""));
+    assert!(html.contains("leg_travel"));
+    assert!(html.contains("id=\"geometry-table\""));
+    assert!(html.contains("id=\"checks-table\""));
+    assert!(html.contains("no motion to plot"));
+    assert!(html.contains("no motion to animate"));
+    assert!(!html.contains("<figure class=\"plot\""));
+    assert!(!html.contains("id=\"anim-data\""));
+    assert!(gait_svg(&run).is_err());
+    assert!(plots::motion_svg(&run).is_err());
+}
+
+#[test]
+fn missing_forces_say_so() {
+    let name = "completed";
+    let run = RunData::from_bytes(
+        &read(name, "summary.json"),
+        &read(name, "trajectory.csv"),
+        &read(name, "legs.csv"),
+        None,
+    )
+    .unwrap();
+    let html = render_html(&run).unwrap();
+    assert!(html.contains("Forces were not computed"));
+    assert!(!html.contains("id=\"plot-forces\""));
+    assert_eq!(count(&html, "<figure class=\"plot\""), 3);
+}
+
+#[test]
+fn gait_diagram_draws_one_robot_per_transition() {
+    for name in ["completed", "stalled"] {
+        let run = fixture(name);
+        let svg = gait_svg(&run).unwrap();
+        let instants = event_instants(name);
+        assert!(instants.len() >= 4, "{name}: {instants:?}");
+        assert_eq!(count(&svg, "<g class=\"robot\""), instants.len(), "{name}");
+        assert_eq!(count(&svg, "class=\"core\""), instants.len(), "{name}");
+        // All 2N ends of every robot.
+        let ends = 2 * run.summary.robot.legs;
+        assert_eq!(count(&svg, "<line class=\"leg"), ends * instants.len());
+        // At a transition both the old and the new contacts touch the ground: two points at
+        // each (and at the start); at a stall apex the robot stands on its pivot alone.
+        let contacts: usize = instants
+            .iter()
+            .map(|(_, e)| if e == "stall_apex" { 1 } else { 2 })
+            .sum();
+        assert_eq!(count(&svg, "class=\"contact\""), contacts, "{name}");
+        let kinds: Vec<&str> = svg
+            .match_indices("data-event=\"")
+            .map(|(i, m)| {
+                let rest = &svg[i + m.len()..];
+                &rest[..rest.find('"').unwrap()]
+            })
+            .collect();
+        let expected: Vec<&str> = instants.iter().map(|(_, e)| e.as_str()).collect();
+        assert_eq!(kinds, expected);
+        // Contact points lie on the ground: the ground line's pixel row.
+        let gy = svg
+            .split("class=\"ground\"")
+            .nth(1)
+            .and_then(|s| s.split("y1=\"").nth(1))
+            .and_then(|s| s.split('"').next())
+            .unwrap()
+            .to_string();
+        for part in svg.split("class=\"contact\"").skip(1) {
+            let cy = part
+                .split("cy=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap();
+            let d: f64 = cy.parse::<f64>().unwrap() - gy.parse::<f64>().unwrap();
+            assert!(d.abs() < 0.6, "{name}: contact {cy} off the ground {gy}");
+        }
+    }
+    let completed = event_instants("completed");
+    let kinds: Vec<&str> = completed.iter().map(|(_, e)| e.as_str()).collect();
+    assert_eq!(
+        kinds,
+        [
+            "start",
+            "braking",
+            "touchdown",
+            "braking",
+            "touchdown",
+            "braking",
+            "end"
+        ]
+    );
+}
+
+#[test]
+fn events_and_segments_follow_the_file() {
+    let run = fixture("stalled");
+    let ev: Vec<String> = run
+        .trajectory
+        .events()
+        .iter()
+        .map(|e| e.kind.clone())
+        .collect();
+    assert_eq!(ev, ["start", "braking", "stall_apex", "fall_back"]);
+    let seg = run.trajectory.segments();
+    assert_eq!(seg.len(), 2);
+    assert_eq!((seg[0].phase, seg[1].phase), (1, 2));
+    assert_eq!(seg[0].t1, seg[1].t0);
+    let run = fixture("completed");
+    let seg = run.trajectory.segments();
+    assert_eq!(seg.len(), 6);
+    for w in seg.windows(2) {
+        assert_eq!(w[0].t1, w[1].t0, "phases must tile the time axis");
+    }
+}
+
+#[test]
+fn csv_files_are_read_by_column_name() {
+    // Reverse the column order of trajectory.csv and add an unknown column.
+    let bytes = read("completed", "trajectory.csv");
+    let mut reader = csv::Reader::from_reader(bytes.as_slice());
+    let headers: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut h2: Vec<&str> = headers.iter().rev().map(String::as_str).collect();
+    h2.push("extra_column");
+    w.write_record(&h2).unwrap();
+    for rec in reader.records() {
+        let rec = rec.unwrap();
+        let mut r: Vec<&str> = rec.iter().rev().collect();
+        r.push("42");
+        w.write_record(&r).unwrap();
+    }
+    let shuffled = w.into_inner().unwrap();
+    let a = Trajectory::parse(&bytes).unwrap();
+    let b = Trajectory::parse(&shuffled).unwrap();
+    assert_eq!(a.t, b.t);
+    assert_eq!(a.event, b.event);
+    assert_eq!(a.z, b.z);
+    assert_eq!(a.core_angle_deg, b.core_angle_deg);
+    // A missing column is an error naming it.
+    let err = Trajectory::parse(b"t_s,phase,cycle,event\n0,1,0,start\n").unwrap_err();
+    assert!(format!("{err:#}").contains("center_z_m"), "{err:#}");
+}
+
+#[test]
+fn summary_tolerates_extra_and_missing_optional_fields() {
+    let mut v: serde_json::Value =
+        serde_json::from_slice(&read("completed", "summary.json")).unwrap();
+    let obj = v.as_object_mut().unwrap();
+    obj.insert("something_new".into(), serde_json::json!({"x": [1, 2]}));
+    obj.remove("model");
+    obj.remove("source");
+    obj["cycles"][0]
+        .as_object_mut()
+        .unwrap()
+        .insert("new_field_j".into(), serde_json::json!(1.5));
+    obj["checks"][0]["margin"] = serde_json::Value::Null;
+    let summary = serde_json::to_vec(&v).unwrap();
+    let run = RunData::from_bytes(
+        &summary,
+        &read("completed", "trajectory.csv"),
+        &read("completed", "legs.csv"),
+        None,
+    )
+    .unwrap();
+    let html = render_html(&run).unwrap();
+    assert!(html.contains("<code>new_field_j</code>"));
+    assert!(html.contains("Gait report: run"));
+    // Rows of legs.csv must match trajectory.csv.
+    let err = RunData::from_bytes(
+        &summary,
+        &read("completed", "trajectory.csv"),
+        &read("not_started", "legs.csv"),
+        None,
+    )
+    .unwrap_err();
+    assert!(format!("{err:#}").contains("rows"), "{err:#}");
+}
+
+#[test]
+fn forces_are_parsed_by_prefix_with_gaps_and_infinities() {
+    let csv = b"t_s,phase,cycle,leg1_force_N,leg2_force_N,contact1_tangential_N,contact1_normal_N,\
+contact1_mu_required,contact2_tangential_N,contact2_normal_N,contact2_mu_required,contact2_mu_signed,note\n\
+0,1,0,1.5,2,3,4,0.75,,,,,x\n0.1,2,0,1,-2,-3,0,inf,1,2,0.5,0.5,y\n";
+    let f = Forces::parse(csv).unwrap();
+    assert_eq!(f.t, [0.0, 0.1]);
+    assert_eq!(f.legs.len(), 2);
+    assert_eq!(f.legs[1].1, [2.0, -2.0]);
+    assert_eq!(f.contacts.len(), 2);
+    assert!(f.contacts[0].mu_required[1].is_infinite());
+    assert!(f.contacts[1].normal[0].is_nan());
+    assert_eq!(f.contacts[1].mu_required[1], 0.5);
+}
+
+#[test]
+fn plots_have_units_shaded_phases_and_every_switch_marked() {
+    let run = fixture("completed");
+    let motion = plots::motion_svg(&run).unwrap();
+    for label in [
+        "angle [deg]",
+        "extension [m]",
+        "centre height y_C [m]",
+        "forward position z_C [m]",
+        "time t [s]",
+    ] {
+        assert!(motion.contains(label), "{label}");
+    }
+    // Switch labels: B0, T0, B1, T1, B2 (the last touchdown is the run's end).
+    for label in ["B0", "T0", "B1", "T1", "B2"] {
+        assert!(
+            motion.contains(&format!(">\n{label}\n<")) || motion.contains(&format!(">{label}<")),
+            "{label}"
+        );
+    }
+    // Phase bands in both colours.
+    for band in [style::PHASE1_BAND, style::PHASE2_BAND] {
+        let fill = format!("fill=\"{}\"", band.hex().to_uppercase());
+        assert!(motion.contains(&fill), "{fill}");
+    }
+    let forces = plots::forces_svg(&run).unwrap().unwrap();
+    for label in [
+        "actuator force [N]",
+        "ground force [N]",
+        "friction required",
+        "available",
+    ] {
+        assert!(forces.contains(label), "{label}");
+    }
+    let energy = plots::energy_svg(&run).unwrap();
+    for label in [
+        "energy [J]",
+        "Energy per cycle",
+        "braking loss",
+        "touchdown loss",
+        "Phase I work",
+    ] {
+        assert!(energy.contains(label), "{label}");
+    }
+    let stalled = fixture("stalled");
+    let motion = plots::motion_svg(&stalled).unwrap();
+    assert!(motion.contains("stall") && motion.contains("fall back"));
+}
+
+#[test]
+fn energy_flows_balance_over_each_completed_cycle() {
+    // The total energy at the start of cycle c + 1 is that of cycle c plus the cycle's net
+    // change: the per-cycle bars add up.
+    let run = fixture("completed");
+    let total = run.trajectory.total_energy();
+    let flows = plots::cycle_energies(&run);
+    assert_eq!(flows.len(), 3);
+    let starts: Vec<usize> = (0..run.trajectory.len())
+        .filter(|&i| i == 0 || run.trajectory.cycle[i] != run.trajectory.cycle[i - 1])
+        .collect();
+    for c in 0..2 {
+        let de = total[starts[c + 1]] - total[starts[c]];
+        assert!(
+            (de - flows[c].net_j()).abs() < 1e-6,
+            "cycle {c}: {de} vs {}",
+            flows[c].net_j()
+        );
+        assert!(flows[c].phase1_work_j > 0.0);
+    }
+}
+
+#[test]
+fn animation_data_is_valid_json_with_every_sample() {
+    let run = fixture("stalled");
+    let html = render_html(&run).unwrap();
+    let start = html.find("id=\"anim-data\">").unwrap() + "id=\"anim-data\">".len();
+    let end = start + html[start..].find("</script>").unwrap();
+    let v: serde_json::Value = serde_json::from_str(&html[start..end]).unwrap();
+    let n = run.trajectory.len();
+    for key in ["t", "z", "y", "angle", "theta", "beta", "phase", "cycle"] {
+        assert_eq!(v[key].as_array().unwrap().len(), n, "{key}");
+    }
+    assert_eq!(v["ends"].as_array().unwrap().len(), run.summary.robot.legs);
+    let kinds: Vec<&str> = v["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["kind"].as_str().unwrap())
+        .collect();
+    assert_eq!(kinds, ["start", "braking", "stall_apex", "fall_back"]);
+    let apex = &v["events"][2]["beta"];
+    assert!((apex.as_f64().unwrap() - 88.406).abs() < 0.01, "{apex}");
+    assert_eq!(v["status"], "stalled");
+}
+
+#[test]
+fn numbers_are_formatted_in_one_style() {
+    assert_eq!(style::num(0.285317), "0.285317");
+    assert_eq!(style::num(50.0), "50");
+    assert_eq!(style::num(-0.00235696), "-0.00235696");
+    assert_eq!(style::num(1.2e-9), "1.20000e-9");
+    assert_eq!(style::num(f64::NAN), "\u{2013}");
+    assert_eq!(style::signed(0.5), "+0.5");
+    assert_eq!(style::signed(-0.5), "-0.5");
+    let ticks: Vec<String> = style::ticks(0.0, 1.0, 5)
+        .into_iter()
+        .map(style::num)
+        .collect();
+    assert_eq!(ticks, ["0", "0.2", "0.4", "0.6", "0.8", "1"]);
+    assert_eq!(style::unit_of("speed_jump_angular_impulse_nms"), "N m s");
+    assert_eq!(style::unit_of("phase1_end_s"), "s");
+    assert_eq!(style::unit_of("core_inertia_kgm2"), "kg m\u{b2}");
+    assert_eq!(style::esc("<a & \"b\">"), "&lt;a &amp; &quot;b&quot;&gt;");
+}
