@@ -123,7 +123,8 @@ pub fn section(run: &RunData) -> String {
     let _ = writeln!(
         s,
         "<div class=\"controls\">\n<button id=\"play\" type=\"button\">Play</button>\n\
-         <input id=\"scrub\" type=\"range\" min=\"{}\" max=\"{}\" step=\"any\" value=\"{}\" aria-label=\"time\">\n\
+         <input id=\"scrub\" type=\"range\" min=\"{}\" max=\"{}\" step=\"any\" value=\"{}\" aria-label=\"time\" \
+         list=\"anim-events\">\n\
          <span id=\"time\" class=\"mono\">t = {} s</span>\n<label>speed <select id=\"speed\">",
         t0,
         t1,
@@ -135,6 +136,17 @@ pub fn section(run: &RunData) -> String {
         let _ = writeln!(s, "<option value=\"{value}\"{sel}>{label}</option>");
     }
     s.push_str("</select></label>\n</div>\n");
+    // Every switch as a tick on the time slider.
+    s.push_str("<datalist id=\"anim-events\">");
+    for e in tr.events() {
+        let _ = write!(
+            s,
+            "<option value=\"{}\" label=\"{}\"></option>",
+            e.t,
+            esc(&e.kind.replace('_', " "))
+        );
+    }
+    s.push_str("</datalist>\n");
     let _ = writeln!(
         s,
         "<p id=\"status\" class=\"status\">t = {} s</p>",

@@ -223,22 +223,36 @@ pub fn gait_svg(run: &RunData) -> Result<String> {
         robot_group(&mut s, &v, run, p, e, k);
     }
 
-    // The centre path over the drawn cycles, Phase I and II in their colours.
-    let mut d = String::new();
-    for i in 0..=last_row {
-        let _ = write!(
-            d,
-            "{}{} {}",
-            if i == 0 { "M" } else { "L" },
-            v.x(tr.z[i]),
-            v.y(tr.y[i])
+    // The centre path over the drawn cycles: solid in Phase I, dashed in Phase II.
+    for seg in tr.segments() {
+        let rows: Vec<usize> = (0..=last_row)
+            .filter(|&i| tr.phase[i] == seg.phase && tr.cycle[i] == seg.cycle)
+            .collect();
+        if rows.len() < 2 {
+            continue;
+        }
+        let mut d = String::new();
+        for (k, &i) in rows.iter().enumerate() {
+            let _ = write!(
+                d,
+                "{}{} {}",
+                if k == 0 { "M" } else { "L" },
+                v.x(tr.z[i]),
+                v.y(tr.y[i])
+            );
+        }
+        let dash = if seg.phase == 2 {
+            " stroke-dasharray=\"7 4\""
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            s,
+            "<path class=\"center-path phase{}\" d=\"{d}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2.5\"{dash}/>",
+            seg.phase,
+            style::INK.hex()
         );
     }
-    let _ = writeln!(
-        s,
-        "<path class=\"center-path\" d=\"{d}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2.5\"/>",
-        style::INK.hex()
-    );
     // Centre points, labelled C, C1, C2, ... (poses at one place share a label).
     let mut labels: Vec<((f64, f64), String)> = Vec::new();
     for (k, (p, _)) in poses.iter().enumerate() {
@@ -356,6 +370,25 @@ fn legend(s: &mut String, poses: &[(Pose, &Event)]) {
             esc(label)
         );
         x += 28.0 + 0.58 * f64::from(style::SMALL_SIZE) * label.chars().count() as f64;
+    }
+    let ink = style::INK.hex();
+    let small = style::SMALL_SIZE;
+    for (label, dash) in [
+        ("C in Phase I", ""),
+        ("C in Phase II", " stroke-dasharray=\"7 4\""),
+    ] {
+        let _ = writeln!(
+            s,
+            "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{ink}\" stroke-width=\"2.5\"{dash}/>\
+             <text x=\"{}\" y=\"{}\" font-size=\"{small}\" fill=\"{ink}\">{label}</text>",
+            coord(x, 1),
+            coord(y - 4.0, 1),
+            coord(x + 24.0, 1),
+            coord(y - 4.0, 1),
+            coord(x + 30.0, 1),
+            coord(y, 1),
+        );
+        x += 44.0 + 0.58 * f64::from(small) * label.chars().count() as f64;
     }
     let _ = writeln!(
         s,

@@ -113,6 +113,10 @@ const CYCLE_FIELDS: &[&str] = &[
     "end_z_m",
 ];
 
+/// Up to this many cycles the cycle table has one column per cycle; beyond, one row per
+/// cycle.
+const TRANSPOSE_CYCLES: usize = 8;
+
 /// A JSON value as table text.
 fn value_text(v: &Value) -> String {
     match v {
@@ -309,27 +313,49 @@ fn cycles(s: &mut String, run: &RunData) {
             }
         }
     }
-    // One column per cycle, one row per field: the table stays readable for any field count.
-    s.push_str(
-        "<div class=\"scroll\"><table id=\"cycles-table\"><thead><tr><th>field</th><th>unit</th>",
-    );
-    for r in recs {
-        let idx = r.get("index").map_or("?".to_string(), value_text);
-        let _ = write!(s, "<th>cycle {}</th>", esc(&idx));
-    }
-    s.push_str("</tr></thead><tbody>\n");
-    for f in fields {
-        let _ = write!(
-            s,
-            "<tr><td><code>{}</code></td><td>{}</td>",
-            esc(f),
-            esc(unit_of(f))
-        );
+    s.push_str("<div class=\"scroll\"><table id=\"cycles-table\">");
+    if recs.len() <= TRANSPOSE_CYCLES {
+        // One column per cycle, one row per field: a few cycles read best side by side.
+        s.push_str("<thead><tr><th>field</th><th>unit</th>");
         for r in recs {
-            let v = r.get(f).unwrap_or(&Value::Null);
-            let _ = write!(s, "<td class=\"num\">{}</td>", esc(&value_text(v)));
+            let idx = r.get("index").map_or("?".to_string(), value_text);
+            let _ = write!(s, "<th>cycle {}</th>", esc(&idx));
         }
-        s.push_str("</tr>\n");
+        s.push_str("</tr></thead><tbody>\n");
+        for f in fields {
+            let _ = write!(
+                s,
+                "<tr><td><code>{}</code></td><td>{}</td>",
+                esc(f),
+                esc(unit_of(f))
+            );
+            for r in recs {
+                let v = r.get(f).unwrap_or(&Value::Null);
+                let _ = write!(s, "<td class=\"num\">{}</td>", esc(&value_text(v)));
+            }
+            s.push_str("</tr>\n");
+        }
+    } else {
+        // Many cycles: one row per cycle, like the JSON records.
+        s.push_str("<thead><tr>");
+        for f in &fields {
+            let unit = unit_of(f);
+            let unit = if unit.is_empty() {
+                String::new()
+            } else {
+                format!(" [{unit}]")
+            };
+            let _ = write!(s, "<th><code>{}</code>{}</th>", esc(f), esc(&unit));
+        }
+        s.push_str("</tr></thead><tbody>\n");
+        for r in recs {
+            s.push_str("<tr class=\"cycle-row\">");
+            for f in &fields {
+                let v = r.get(*f).unwrap_or(&Value::Null);
+                let _ = write!(s, "<td class=\"num\">{}</td>", esc(&value_text(v)));
+            }
+            s.push_str("</tr>\n");
+        }
     }
     s.push_str("</tbody></table></div>\n<p class=\"note\">\u{2013}: no value (the event did not happen).</p>\n");
 }

@@ -9,6 +9,7 @@
 //!
 //! * [`RunData`]: the parsed outputs ([`RunData::from_dir`], [`RunData::from_bytes`]).
 //! * [`render_html`]: the page; [`build_from_dir`] reads a directory and renders it.
+//! * [`figure_files`]: every figure as a standalone SVG file (for papers and slides).
 //! * [`gait_svg`]: the gait diagram alone (the README's picture), and
 //!   [`plots::motion_svg`], [`plots::forces_svg`], [`plots::energy_svg`] for the time plots.
 //! * [`style`]: the one style (fonts, colours, sizes, number formats) all of them share.
@@ -36,6 +37,24 @@ pub use html::render_html;
 
 /// Name of the report file written next to the other outputs.
 pub const REPORT_FILE: &str = "report.html";
+
+/// The report's figures as standalone SVG files, `(file name, contents)`: `gait.svg`,
+/// `motion.svg`, `forces.svg` (only when the run has forces) and `energy.svg`, the same
+/// drawings the page shows. Empty when the run has no motion (not started).
+pub fn figure_files(run: &RunData) -> Result<Vec<(&'static str, String)>> {
+    if !run.has_motion() {
+        return Ok(Vec::new());
+    }
+    let mut out = vec![
+        ("gait.svg", gait_svg(run)?),
+        ("motion.svg", plots::motion_svg(run)?),
+    ];
+    if let Some(svg) = plots::forces_svg(run)? {
+        out.push(("forces.svg", svg));
+    }
+    out.push(("energy.svg", plots::energy_svg(run)?));
+    Ok(out)
+}
 
 /// Reads the run outputs in `dir` and renders the report page (what `diametral report DIR`
 /// writes to `DIR/report.html`).

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use super::data::{Forces, RunData, Trajectory};
-use super::{gait_svg, plots, render_html, style};
+use super::{figure_files, gait_svg, plots, render_html, style};
 
 pub(super) fn fixture_dir(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -461,4 +461,52 @@ fn numbers_are_formatted_in_one_style() {
     assert_eq!(style::unit_of("phase1_end_s"), "s");
     assert_eq!(style::unit_of("core_inertia_kgm2"), "kg m\u{b2}");
     assert_eq!(style::esc("<a & \"b\">"), "&lt;a &amp; &quot;b&quot;&gt;");
+}
+
+#[test]
+fn figure_files_are_the_page_figures() {
+    let run = fixture("completed");
+    let html = render_html(&run).unwrap();
+    let files = figure_files(&run).unwrap();
+    let names: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
+    assert_eq!(
+        names,
+        ["gait.svg", "motion.svg", "forces.svg", "energy.svg"]
+    );
+    for (name, svg) in &files {
+        assert!(
+            svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{name}"
+        );
+        assert!(
+            html.contains(svg.trim()),
+            "{name} differs from the page's figure"
+        );
+    }
+    assert!(figure_files(&fixture("not_started")).unwrap().is_empty());
+}
+
+#[test]
+fn many_cycles_get_one_table_row_each() {
+    let mut v: serde_json::Value =
+        serde_json::from_slice(&read("completed", "summary.json")).unwrap();
+    let first = v["cycles"][0].clone();
+    let many: Vec<serde_json::Value> = (0..12)
+        .map(|i| {
+            let mut c = first.clone();
+            c["index"] = serde_json::json!(i);
+            c
+        })
+        .collect();
+    v["cycles"] = serde_json::Value::Array(many);
+    let run = RunData::from_bytes(
+        &serde_json::to_vec(&v).unwrap(),
+        &read("completed", "trajectory.csv"),
+        &read("completed", "legs.csv"),
+        None,
+    )
+    .unwrap();
+    let html = render_html(&run).unwrap();
+    assert_eq!(count(&html, "<tr class=\"cycle-row\">"), 12);
+    assert!(html.contains("<th><code>braking_loss_j</code> [J]</th>"));
 }
