@@ -19,6 +19,9 @@ use super::style::{self, Colour};
 /// row).
 const MAX_POINTS: usize = 2500;
 
+/// Most switch lines drawn per panel (see [`draw_switches`]).
+const MAX_SWITCH_LINES: usize = 120;
+
 /// One data series of a panel.
 struct Series {
     label: String,
@@ -179,8 +182,15 @@ fn draw_timeline(chart: &mut Chart<'_, '_>, tl: &Timeline, (y0, y1): (f64, f64))
     Ok(())
 }
 
+/// Draws a vertical line at every switch. In long runs, with more than
+/// [`MAX_SWITCH_LINES`] switches, the lines would merge into a grey wash: only stalls are
+/// drawn then, and the phase bands alone show the switches.
 fn draw_switches(chart: &mut Chart<'_, '_>, tl: &Timeline, (y0, y1): (f64, f64)) -> Result<()> {
+    let crowded = tl.marked_events().count() > MAX_SWITCH_LINES;
     for (e, mark) in tl.marked_events() {
+        if crowded && mark.colour != style::ALERT {
+            continue;
+        }
         let st = ShapeStyle::from(&mark.colour.rgb()).stroke_width(1);
         let line = vec![(e.t, y0), (e.t, y1)];
         if mark.dashed {
