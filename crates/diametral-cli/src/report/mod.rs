@@ -38,21 +38,32 @@ pub use html::render_html;
 /// Name of the report file written next to the other outputs.
 pub const REPORT_FILE: &str = "report.html";
 
-/// The report's figures as standalone SVG files, `(file name, contents)`: `gait.svg`,
-/// `motion.svg`, `forces.svg` (only when the run has forces) and `energy.svg`, the same
-/// drawings the page shows. Empty when the run has no motion (not started).
+/// Names of the standalone figure files of a run, in order: `gait.svg`, `motion.svg`,
+/// `forces.svg` (only with forces) and `energy.svg`; none for a run without motion. Known
+/// before the run's files are written, for the `files` list of `summary.json`.
+pub fn figure_names(has_motion: bool, has_forces: bool) -> Vec<&'static str> {
+    match (has_motion, has_forces) {
+        (false, _) => Vec::new(),
+        (true, false) => vec!["gait.svg", "motion.svg", "energy.svg"],
+        (true, true) => vec!["gait.svg", "motion.svg", "forces.svg", "energy.svg"],
+    }
+}
+
+/// The report's figures as standalone SVG files, `(file name, contents)`, named as
+/// [`figure_names`] says: the same drawings the page shows.
 pub fn figure_files(run: &RunData) -> Result<Vec<(&'static str, String)>> {
-    if !run.has_motion() {
-        return Ok(Vec::new());
+    let forces = plots::forces_svg(run)?;
+    let names = figure_names(run.has_motion(), forces.is_some());
+    let mut out = Vec::with_capacity(names.len());
+    for name in names {
+        let svg = match name {
+            "gait.svg" => gait_svg(run)?,
+            "motion.svg" => plots::motion_svg(run)?,
+            "energy.svg" => plots::energy_svg(run)?,
+            _ => forces.clone().unwrap_or_default(),
+        };
+        out.push((name, svg));
     }
-    let mut out = vec![
-        ("gait.svg", gait_svg(run)?),
-        ("motion.svg", plots::motion_svg(run)?),
-    ];
-    if let Some(svg) = plots::forces_svg(run)? {
-        out.push(("forces.svg", svg));
-    }
-    out.push(("energy.svg", plots::energy_svg(run)?));
     Ok(out)
 }
 

@@ -484,6 +484,17 @@ fn figure_files_are_the_page_figures() {
         );
     }
     assert!(figure_files(&fixture("not_started")).unwrap().is_empty());
+    assert_eq!(super::figure_names(true, true), names);
+    let no_forces = RunData {
+        forces: None,
+        ..run
+    };
+    let names: Vec<&str> = figure_files(&no_forces)
+        .unwrap()
+        .iter()
+        .map(|(n, _)| *n)
+        .collect();
+    assert_eq!(names, super::figure_names(true, false));
 }
 
 #[test]
