@@ -9,7 +9,9 @@
 
 pub mod checks;
 pub mod elliptic;
+pub mod energy;
 pub mod error;
+pub mod forces;
 pub mod gait;
 pub mod geometry;
 pub mod model;
@@ -23,7 +25,11 @@ pub mod transition;
 pub mod vec2;
 
 pub use checks::Check;
+pub use energy::{CycleEnergy, EnergyState, EnergyTable};
 pub use error::ParamError;
+pub use forces::{
+    ForceAnalysis, ForceConfig, ForceModel, ForceSeries, analyze_forces, force_series,
+};
 pub use gait::{Gait, theta0_range_deg};
 pub use geometry::Geometry;
 pub use model::Model;
