@@ -14,8 +14,10 @@
 //! equation (the rigid models), W = Delta E exactly; the table computes W by Gauss-Legendre
 //! quadrature of F_m p-dot (Phase I is closed form and smooth between the profile's
 //! breakpoints, so the quadrature is exact to rounding) and Delta E from the kinematics,
-//! independently. The `particle` model drops the core's rotational equation, so its work
-//! misses the change of the core's spin energy: its `balance_residual_j` shows that.
+//! independently. The `particle` model drops the core's rotational equation (violating it by
+//! delta = I_c psi-ddot - sum T_k), so its work is short by the integral of delta psi-dot:
+//! for massless legs, the change of the core's spin energy 1/2 I_c psi-dot^2. Its
+//! `balance_residual_j` shows that.
 //!
 //! Per cycle the balance is
 //!
@@ -161,7 +163,8 @@ pub struct CycleEnergy {
     /// Cost of transport, input / (total weight x distance); `None` without travel.
     pub cost_of_transport: Option<f64>,
     /// (W_I + W_II + W_res + E_jump) - (Delta E + losses) [J]: zero to rounding for the
-    /// rigid models; for `particle` it is minus the change of spin energy its forces omit.
+    /// rigid models; for `particle` it is minus the integral of (I_c psi-ddot - sum T) psi-dot,
+    /// i.e. minus the change of the core's spin energy for massless legs.
     pub balance_residual_j: f64,
     /// Estimated absolute error of the work integrals [J] (adaptive Gauss-Legendre,
     /// relative tolerance 1e-12).

@@ -397,29 +397,35 @@ impl ForceSolver {
         let mut m_b = self.ic * al;
         let contact_leg = |j: usize| kin.contacts[j].map(|c| c.leg);
         let (c0, c1) = (contact_leg(0), contact_leg(1));
-        for (k, (s, lm)) in self.scratch.iter_mut().zip(&kin.legs).enumerate() {
-            s.u = Vec2::polar(kin.angle_rad + k as f64 * self.phi);
-            s.b = Vec2::default();
-            s.t = 0.0;
-            if self.skip_massless {
-                continue;
+        if self.skip_massless {
+            // Massless legs: free legs carry nothing, and only the contact legs' axes are
+            // needed (the leg-mass terms below would all be exact zeros).
+            for c in kin.contacts.iter().flatten() {
+                self.scratch[c.leg].u = Vec2::polar(kin.angle_rad + c.leg as f64 * self.phi);
             }
-            // Leg centre x = C + d u: x-ddot = C-ddot + (p-ddot - d w^2) u + (2 p-dot w + d al) perp(u).
-            let d = lm.protrusion_m + self.offset;
-            let acc = kin.acceleration
-                + s.u * (lm.accel_mps2 - d * w * w)
-                + s.u.perp() * (2.0 * lm.rate_mps * w + d * al);
-            let m = (acc - g) * self.mr;
-            if Some(k) == c0 || Some(k) == c1 {
-                let j = if Some(k) == c0 { 0 } else { 1 };
-                self.m_contact[j] = m;
-                continue;
+        } else {
+            for (k, (s, lm)) in self.scratch.iter_mut().zip(&kin.legs).enumerate() {
+                s.u = Vec2::polar(kin.angle_rad + k as f64 * self.phi);
+                s.b = Vec2::default();
+                s.t = 0.0;
+                // Leg centre x = C + d u:
+                // x-ddot = C-ddot + (p-ddot - d w^2) u + (2 p-dot w + d al) perp(u).
+                let d = lm.protrusion_m + self.offset;
+                let acc = kin.acceleration
+                    + s.u * (lm.accel_mps2 - d * w * w)
+                    + s.u.perp() * (2.0 * lm.rate_mps * w + d * al);
+                let m = (acc - g) * self.mr;
+                if Some(k) == c0 || Some(k) == c1 {
+                    let j = if Some(k) == c0 { 0 } else { 1 };
+                    self.m_contact[j] = m;
+                    continue;
+                }
+                // Free leg (no ground force): B = -M_r (x-ddot - g), T = (x - C) x B - J_r al.
+                s.b = -m;
+                s.t = (s.u * d).cross(s.b) - self.jr * al;
+                f_b = f_b - s.b;
+                m_b -= s.t;
             }
-            // Free leg (no ground force): B = -M_r (x-ddot - g), T = (x - C) x B - J_r al.
-            s.b = -m;
-            s.t = (s.u * d).cross(s.b) - self.jr * al;
-            f_b = f_b - s.b;
-            m_b -= s.t;
         }
         for j in 0..2 {
             match kin.contacts[j] {
@@ -460,12 +466,12 @@ impl ForceSolver {
         }
         let (b, residual) = match kin.contacts {
             [Some(p), Some(q)] => (self.two_contacts(model, &p, &q), 0.0),
-            [None, Some(q)] | [Some(q), None] => {
-                let mut b = [Vec2::default(); 2];
-                b[1] = self.f_b;
-                (b, self.m_b - q.lever.cross(self.f_b))
-            }
-            [None, None] => ([Vec2::default(); 2], 0.0),
+            [None, Some(q)] => (
+                [Vec2::default(), self.f_b],
+                self.m_b - q.lever.cross(self.f_b),
+            ),
+            // Not produced by the simulation (contact 1 exists only with contact 2).
+            _ => ([Vec2::default(); 2], self.m_b),
         };
         let mut contacts = [None, None];
         for j in 0..2 {
