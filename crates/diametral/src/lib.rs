@@ -10,7 +10,9 @@
 pub mod checks;
 pub mod design;
 pub mod elliptic;
+pub mod energy;
 pub mod error;
+pub mod forces;
 pub mod gait;
 pub mod geometry;
 pub mod limits;
@@ -26,7 +28,11 @@ pub mod transition;
 pub mod vec2;
 
 pub use checks::Check;
+pub use energy::{CycleEnergy, EnergyState, EnergyTable};
 pub use error::ParamError;
+pub use forces::{
+    ForceAnalysis, ForceConfig, ForceModel, ForceSeries, analyze_forces, force_series,
+};
 pub use gait::{Gait, theta0_range_deg};
 pub use geometry::Geometry;
 pub use model::Model;
