@@ -92,4 +92,12 @@ impl LegSchedule {
         let i = segs.partition_point(|s| s.span().0 <= t);
         &segs[i.saturating_sub(1)]
     }
+
+    /// The segment of leg `leg` active just before `t` (the earlier one at a shared
+    /// boundary): what an instant that ends a mode sees.
+    pub fn segment_before(&self, leg: usize, t: f64) -> &Segment {
+        let segs = &self.legs[leg];
+        let i = segs.partition_point(|s| s.span().0 < t);
+        &segs[i.saturating_sub(1)]
+    }
 }

@@ -649,7 +649,19 @@ pub fn leg_protrusion(sim: &Simulation, leg: usize, state: &Sample) -> (f64, f64
     let model = &sim.model;
     let travel = model.leg_travel_m();
     let t = state.t_s;
-    match *sim.schedule.segment(leg, t) {
+    // The last row of a mode belongs to the mode that ends there: a leg that lifts off or
+    // lands at that instant is still in its old segment.
+    let ends_mode = matches!(
+        (state.mode, state.event),
+        (Mode::PhaseOne, Some(EventKind::Braking))
+            | (Mode::PhaseTwo, Some(EventKind::Touchdown | EventKind::End | EventKind::FallBack))
+    );
+    let segment = if ends_mode {
+        sim.schedule.segment_before(leg, t)
+    } else {
+        sim.schedule.segment(leg, t)
+    };
+    match *segment {
         Segment::Hold { p, .. } => (p, 0.0),
         Segment::Move { t0, t1, p0, p1 } => {
             let dt = t1 - t0;

@@ -256,3 +256,22 @@ fn speed_jump_reported_every_cycle_and_matches_momentum() {
         assert!((c.speed_jump_impulse_ns.unwrap() - 5.0 * jump.abs()).abs() < 1e-12);
     }
 }
+
+#[test]
+fn actuator_rates_at_events_belong_to_the_mode_that_ends() {
+    // At the braking row that ends Phase I the rear leg is still extending at the profile
+    // rate; at the row that starts Phase II it is braked (free and at rest).
+    let sim = run(&paper_robot(), &gait(72.0, 0.3), 2, 100.0);
+    let n = 3;
+    for (i, s) in sim.samples.iter().enumerate() {
+        if s.event == Some(EventKind::Braking) {
+            let rear_leg = (s.cycle as usize) % n;
+            let sign = if (s.cycle as usize) % (2 * n) < n { 1.0 } else { -1.0 };
+            let rate = sim.leg_rate_mps[i * n + rear_leg];
+            match s.mode {
+                Mode::PhaseOne => assert!((rate - sign * 0.3).abs() < 1e-12, "rate {rate}"),
+                Mode::PhaseTwo => assert_eq!(rate, 0.0),
+            }
+        }
+    }
+}
