@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+use diametral::forces::ForceModel;
 
 /// Simulate circular robots with N equispaced diametral legs.
 #[derive(Debug, Parser)]
@@ -23,7 +24,8 @@ pub struct Cli {
 /// The commands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run the hybrid simulation and write summary.json, trajectory.csv and legs.csv.
+    /// Run the hybrid simulation and write summary.json, trajectory.csv, legs.csv and
+    /// forces.csv.
     ///
     /// With neither CONFIG nor --preset, runs the `paper-sim1` preset.
     Simulate(SimulateArgs),
@@ -60,6 +62,14 @@ pub struct SimulateArgs {
     /// Output directory (created if missing).
     #[arg(long, value_name = "DIR", default_value = "out")]
     pub out: PathBuf,
+    /// Force model deciding the force checks, overriding `forces.model`:
+    /// particle, min-norm or min-friction.
+    #[arg(long, value_name = "MODEL", value_parser = parse_force_model)]
+    pub forces: Option<ForceModel>,
+}
+
+fn parse_force_model(s: &str) -> Result<ForceModel, String> {
+    s.parse::<ForceModel>().map_err(|e| e.to_string())
 }
 
 /// Arguments of the commands that need a config (exactly one of CONFIG and --preset).

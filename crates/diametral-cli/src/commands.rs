@@ -9,8 +9,10 @@ use crate::error::InputError;
 use crate::output::OutputSet;
 use crate::presets::DEFAULT_PRESET;
 use crate::summary::{self, Summary};
-use crate::tables::{self, LEGS_FILE, TRAJECTORY_FILE};
+use crate::tables::{self, FORCES_FILE, LEGS_FILE, TRAJECTORY_FILE};
 use crate::{console, show};
+use diametral::Status;
+use diametral::forces::analyze_forces;
 
 /// Runs `command` and returns what it prints on stdout.
 pub fn run(command: &Command) -> Result<String> {
@@ -36,25 +38,47 @@ pub fn simulate(args: &SimulateArgs) -> Result<String> {
     if let Some(k) = args.cycles {
         loaded.override_cycles(k);
     }
+    if let Some(m) = args.forces {
+        loaded.override_force_model(m);
+    }
     let valid = loaded.validate()?;
-    let sim = diametral::simulate(&valid.model, &valid.params)
+    let mut sim = diametral::simulate(&valid.model, &valid.params)
         .map_err(|e| InputError::new(format!("{}: {e}", loaded.source)))?;
+    // Forces of every started run; their checks join the verdict.
+    let forces = if sim.outcome.status == Status::NotStarted {
+        None
+    } else {
+        let f = analyze_forces(&sim, &valid.forces)
+            .map_err(|e| InputError::new(format!("{}: {e}", loaded.source)))?;
+        sim.checks.extend(f.checks.iter().cloned());
+        Some(f)
+    };
 
     // Nothing touches the file system before this point.
-    let files: Vec<String> = [summary::FILE_NAME, TRAJECTORY_FILE, LEGS_FILE]
+    let files: Vec<String> = [summary::FILE_NAME, TRAJECTORY_FILE, LEGS_FILE, FORCES_FILE]
         .iter()
         .map(|s| s.to_string())
         .collect();
     let mut set = OutputSet::create(&args.out)?;
-    let summary = Summary::new(&sim, &loaded.config, &loaded.source, files.clone());
+    let summary = Summary::new(
+        &sim,
+        forces.as_ref(),
+        &loaded.config,
+        &loaded.source,
+        files.clone(),
+    );
     set.stage(summary::FILE_NAME, |w| summary.write(w))?;
     set.stage(TRAJECTORY_FILE, |w| tables::write_trajectory(&sim, w))?;
     set.stage(LEGS_FILE, |w| tables::write_legs(&sim, w))?;
+    set.stage(FORCES_FILE, |w| {
+        tables::write_forces(forces.as_ref(), sim.model.robot.legs, w)
+    })?;
     debug_assert_eq!(set.names(), files);
     set.commit()
         .with_context(|| format!("cannot write the outputs to `{}`", args.out.display()))?;
     Ok(console::simulation(
         &sim,
+        forces.as_ref(),
         &loaded.config,
         &loaded.source,
         &args.out,

@@ -15,6 +15,7 @@ use std::fmt;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
+use diametral::forces::ForceConfig;
 use diametral::{Gait, Model, ParamError, Robot, SimulationParams};
 use serde::{Deserialize, Serialize};
 use toml::de::{DeTable, DeValue};
@@ -33,6 +34,9 @@ pub struct Config {
     pub gait: Gait,
     /// Run parameters (`[simulation]`).
     pub simulation: SimulationParams,
+    /// Force analysis (`[forces]`, optional).
+    #[serde(default)]
+    pub forces: ForceConfig,
 }
 
 /// Where a config came from.
@@ -73,6 +77,8 @@ pub struct Validated {
     pub model: Model,
     /// Run parameters.
     pub params: SimulationParams,
+    /// Force analysis settings.
+    pub forces: ForceConfig,
 }
 
 impl LoadedConfig {
@@ -84,6 +90,12 @@ impl LoadedConfig {
             text: None,
             overrides: Vec::new(),
         }
+    }
+
+    /// Overrides `forces.model`, as `--forces` does.
+    pub fn override_force_model(&mut self, model: diametral::forces::ForceModel) {
+        self.config.forces.model = model;
+        self.overrides.push(("forces.model", "--forces"));
     }
 
     /// Overrides `simulation.cycles`, as `--cycles` does.
@@ -98,9 +110,11 @@ impl LoadedConfig {
         let c = &self.config;
         let model = Model::new(&c.robot, &c.gait).map_err(|e| self.param_error(&e))?;
         c.simulation.validate().map_err(|e| self.param_error(&e))?;
+        c.forces.validate().map_err(|e| self.param_error(&e))?;
         Ok(Validated {
             model,
             params: c.simulation.clone(),
+            forces: c.forces.clone(),
         })
     }
 

@@ -4,6 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use diametral::forces::ForceAnalysis;
 use diametral::simulation::Status;
 use diametral::{Check, ImpactModel, Model, Simulation};
 
@@ -88,6 +89,7 @@ fn check_line(out: &mut String, c: &Check) {
 /// The short summary `simulate` prints after writing its files.
 pub fn simulation(
     sim: &Simulation,
+    forces: Option<&ForceAnalysis>,
     config: &Config,
     source: &Source,
     dir: &Path,
@@ -182,6 +184,24 @@ pub fn simulation(
             ] {
                 kv(k, "n/a (the run did not start)".to_string());
             }
+        }
+    }
+    if let Some(f) = forces {
+        let _ = writeln!(
+            out,
+            "forces ({} model decides the force checks):",
+            f.config.model
+        );
+        for m in &f.models {
+            let _ = writeln!(
+                out,
+                "  {:<13} max |F_m| {} N, least normal force {} N, max friction ratio {}{}",
+                m.model.name(),
+                num(m.max_actuator_force_n.value),
+                num(m.min_normal_force_n.value),
+                num(m.max_mu_required.value),
+                if m.chosen { "  (chosen)" } else { "" }
+            );
         }
     }
     let _ = writeln!(

@@ -5,6 +5,7 @@
 //! I_c = M_d r^2 but prints I_c = 0.0562 kg m^2, which is 1/2 M_d r^2 (a uniform disc); the
 //! presets use the printed number.
 
+use diametral::forces::{ForceConfig, ForceModel};
 use diametral::{Gait, ImpactModel, Profile, Robot, SimulationParams};
 
 use crate::config::Config;
@@ -42,7 +43,7 @@ pub const PRESETS: &[Preset] = &[
     Preset {
         name: "paper-sim1",
         description: "The paper's simulation 1: N = 3, theta0 = 70 deg, r10 = 0.15 m, constant rate 0.25 m/s, \
-                      paper impacts, I_c = 0.0562 kg m^2 as printed (= 1/2 M_d r^2; the text says M_d r^2)",
+                      paper impacts, particle forces, I_c = 0.0562 kg m^2 as printed (= 1/2 M_d r^2; the text says M_d r^2)",
         build: paper_sim1,
     },
     Preset {
@@ -98,6 +99,11 @@ fn paper_sim1() -> Config {
             sample_rate_hz: 1000.0,
             check_points_per_mode: 64,
         },
+        // The paper computes its Fig. 8 forces with the core as a particle.
+        forces: ForceConfig {
+            model: ForceModel::Particle,
+            ..ForceConfig::default()
+        },
     }
 }
 
@@ -112,6 +118,7 @@ fn paper_sim2() -> Config {
 fn rigid_sim1() -> Config {
     let mut c = paper_sim1();
     c.gait.impact_model = ImpactModel::RigidBody;
+    c.forces.model = ForceModel::MinNorm;
     c
 }
 

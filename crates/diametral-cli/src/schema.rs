@@ -69,6 +69,9 @@ pub struct SectionSpec {
 /// Profile kinds, as the library's `Profile` tags them.
 pub const PROFILE_KINDS: &[&str] = &["constant_rate", "constant_acceleration", "smooth"];
 
+/// Force models, as the library's `ForceModel` names them.
+pub const FORCE_MODELS: &[&str] = &["particle", "min_norm", "min_friction"];
+
 /// Impact models, as the library's `ImpactModel` names them.
 pub const IMPACT_MODELS: &[&str] = &["paper", "rigid_body"];
 
@@ -93,6 +96,11 @@ pub const SECTIONS: &[SectionSpec] = &[
         path: "simulation",
         required: false,
         meaning: "Run parameters (the whole table is optional).",
+    },
+    SectionSpec {
+        path: "forces",
+        required: false,
+        meaning: "Force analysis: the model that resolves the Phase I contact forces and decides the force checks, and optional actuator limits.",
     },
 ];
 
@@ -312,6 +320,37 @@ pub const KEYS: &[KeySpec] = &[
         default: "64",
         range: "integer in 8..=100000",
     },
+    // [forces]
+    KeySpec {
+        path: "forces.model",
+        kind: ValueKind::Choice(FORCE_MODELS),
+        required: false,
+        profile_kinds: &[],
+        meaning: "Force model deciding the force checks: `particle` (the paper's: core as a particle, legs carry only axial force), `min_norm` (rigid core with I_c, minimum-norm bearing forces: the pseudo-inverse), `min_friction` (rigid core, least largest friction ratio); the summary also reports what the other two need",
+        unit: "-",
+        default: "\"min_norm\"",
+        range: "\"particle\", \"min_norm\" or \"min_friction\"",
+    },
+    KeySpec {
+        path: "forces.max_actuator_force_n",
+        kind: ValueKind::Float,
+        required: false,
+        profile_kinds: &[],
+        meaning: "Largest |F_m| any leg actuator may exert; sets the `actuator_force_limit` check",
+        unit: "N",
+        default: "absent: no limit (the check is skipped)",
+        range: "> 0, finite",
+    },
+    KeySpec {
+        path: "forces.max_actuator_speed_mps",
+        kind: ValueKind::Float,
+        required: false,
+        profile_kinds: &[],
+        meaning: "Largest |extension rate| any leg actuator may move at; sets the `actuator_speed_limit` check",
+        unit: "m/s",
+        default: "absent: no limit (the check is skipped)",
+        range: "> 0, finite",
+    },
 ];
 
 /// The spec of the key at `path`, if it is a key (not a table).
@@ -366,7 +405,7 @@ mod tests {
     #[test]
     fn sections_nest() {
         let root: Vec<_> = sections_of("").map(|s| s.path).collect();
-        assert_eq!(root, ["robot", "gait", "simulation"]);
+        assert_eq!(root, ["robot", "gait", "simulation", "forces"]);
         let gait: Vec<_> = sections_of("gait").map(|s| s.path).collect();
         assert_eq!(gait, ["gait.profile"]);
     }

@@ -144,9 +144,17 @@ mod tests {
             .iter()
             .filter(|k| k.applies_to_profile("constant_rate"))
         {
+            // A key the config leaves out is written commented out.
             let line = format!("\n{} = ", spec.name());
+            let absent = format!("\n# {} = ", spec.name());
             let at = text
                 .find(&line)
+                .or_else(|| {
+                    spec.default
+                        .starts_with("absent")
+                        .then(|| text.find(&absent))
+                        .flatten()
+                })
                 .unwrap_or_else(|| panic!("{} missing:\n{text}", spec.path));
             let before = &text[..at];
             let last_comment = before.lines().last().unwrap();

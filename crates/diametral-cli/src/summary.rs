@@ -7,6 +7,7 @@
 use std::io::Write;
 
 use anyhow::Result;
+use diametral::forces::ForceAnalysis;
 use diametral::simulation::Outcome;
 use diametral::{Check, Model, Simulation};
 use serde::Serialize;
@@ -170,8 +171,11 @@ pub struct Summary<'a> {
     pub geometry: GeometryRecord,
     /// Derived mass properties and limits.
     pub model: ModelRecord,
-    /// Every check, static then dynamic.
+    /// Every check: static, dynamic, then the force checks.
     pub checks: &'a [Check],
+    /// The force analysis (`null` when the run did not start): the model, per-phase and
+    /// per-cycle peaks, what each force model needs, and the energy table.
+    pub forces: Option<&'a ForceAnalysis>,
     /// One record per started cycle.
     pub cycles: &'a [diametral::simulation::CycleRecord],
     /// Number of rows of `trajectory.csv` and `legs.csv`.
@@ -187,6 +191,7 @@ impl<'a> Summary<'a> {
     /// files (including `summary.json` itself).
     pub fn new(
         sim: &'a Simulation,
+        forces: Option<&'a ForceAnalysis>,
         config: &'a Config,
         source: &Source,
         files: Vec<String>,
@@ -200,6 +205,7 @@ impl<'a> Summary<'a> {
             geometry: GeometryRecord::new(&sim.model),
             model: ModelRecord::new(&sim.model),
             checks: &sim.checks,
+            forces,
             cycles: &sim.cycles,
             samples: sim.samples.len(),
             end_time_s: sim.end_time_s,

@@ -8,12 +8,15 @@ use std::io::Write;
 
 use anyhow::Result;
 use diametral::Simulation;
+use diametral::forces::{ForceAnalysis, ForceSeries};
 use diametral::simulation::Sample;
 
 /// Name of the trajectory file.
 pub const TRAJECTORY_FILE: &str = "trajectory.csv";
 /// Name of the leg file.
 pub const LEGS_FILE: &str = "legs.csv";
+/// Name of the force file.
+pub const FORCES_FILE: &str = "forces.csv";
 
 /// Columns of `trajectory.csv`, in order.
 pub const TRAJECTORY_COLUMNS: &[&str] = &[
@@ -143,6 +146,31 @@ pub fn write_legs(sim: &Simulation, w: &mut dyn Write) -> Result<()> {
         }
         for &r in &sim.leg_rate_mps[i * n..(i + 1) * n] {
             rows.field(r);
+        }
+        rows.end_row()?;
+    }
+    rows.finish()
+}
+
+/// Writes `forces.csv`: the library's force columns (see `ForceSeries::columns`), one row
+/// per sample; an absent contact is an empty cell. With no analysis (a run that did not
+/// start) only the header is written.
+pub fn write_forces(forces: Option<&ForceAnalysis>, legs: u32, w: &mut dyn Write) -> Result<()> {
+    let mut rows = Rows::new(w);
+    let empty = ForceSeries {
+        legs,
+        ..ForceSeries::default()
+    };
+    let series = forces.map_or(&empty, |f| &f.series);
+    rows.header(&series.columns())?;
+    let mut row = Vec::new();
+    for i in 0..series.samples.len() {
+        series.row(i, &mut row);
+        for v in &row {
+            match v {
+                Some(x) => rows.field(x),
+                None => rows.field(""),
+            }
         }
         rows.end_row()?;
     }

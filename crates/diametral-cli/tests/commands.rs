@@ -225,8 +225,8 @@ fn show_config_is_commented_toml() {
     }
     assert_eq!(
         keys,
-        9 + 3 + 2 + 3,
-        "robot 9, gait 3, profile 2, simulation 3"
+        9 + 3 + 2 + 3 + 1,
+        "robot 9, gait 3, profile 2, simulation 3, forces 1 (the two limits are left out)"
     );
     assert!(
         text.contains("the paper's text writes I_c = M_d r^2"),

@@ -21,7 +21,7 @@ fn default_run_writes_paper_sim1_into_out() {
     let out = tmp.path().join("out");
     assert_eq!(
         listing(&out),
-        ["legs.csv", "summary.json", "trajectory.csv"]
+        ["forces.csv", "legs.csv", "summary.json", "trajectory.csv"]
     );
 
     // Human summary: verdict, outcome, the failed check with signed margin and unit.
@@ -45,9 +45,27 @@ fn default_run_writes_paper_sim1_into_out() {
     ] {
         assert!(stdout.contains(key), "missing {key}: {stdout}");
     }
-    assert!(stdout.contains("failed checks (1 of 7)"), "{stdout}");
-
     let s = read_json(&out.join("summary.json"));
+    let checks = s["checks"].as_array().unwrap();
+    let failed: Vec<&str> = checks
+        .iter()
+        .filter(|c| c["ok"] == false)
+        .map(|c| c["name"].as_str().unwrap())
+        .collect();
+    assert!(
+        stdout.contains(&format!(
+            "failed checks ({} of {})",
+            failed.len(),
+            checks.len()
+        )),
+        "{stdout}"
+    );
+    // The model's verdict on the paper's simulation 1: Phase II is short of energy.
+    assert!(failed.contains(&"phase2_energy"), "{failed:?}");
+    for name in &failed {
+        assert!(stdout.contains(&format!("  {name}: margin -")), "{stdout}");
+    }
+
     assert_eq!(s["tool"]["name"], "diametral");
     assert_eq!(s["tool"]["version"], env!("CARGO_PKG_VERSION"));
     assert_eq!(s["source"]["kind"], "preset");
@@ -128,7 +146,9 @@ fn default_run_writes_paper_sim1_into_out() {
         .filter(|c| c["ok"] == false)
         .map(|c| c["name"].clone())
         .collect();
-    assert_eq!(failed, ["phase2_energy"]);
+    // Phase II is short of energy, and the paper's particle forces need more friction at
+    // the front contact (0.839) than the default 0.8 available.
+    assert_eq!(failed, ["phase2_energy", "friction"]);
 
     // The stalled cycle.
     let cycles = s["cycles"].as_array().unwrap();
@@ -180,7 +200,14 @@ fn trajectory_and_legs_follow_the_documented_layout() {
         .success();
     let s = read_json(&tmp.path().join("summary.json"));
     assert_eq!(s["outcome"]["status"], "completed");
-    assert_eq!(s["feasible"], true);
+    // The verdict is the conjunction of the checks (four-legs completes its cycles but its
+    // front leg would lift off in Phase I: the force checks fail).
+    let all_ok = s["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|c| c["ok"] == true);
+    assert_eq!(s["feasible"], all_ok);
     let traj = Csv::read(&tmp.path().join("trajectory.csv"));
     assert_eq!(
         traj.header,
@@ -469,4 +496,68 @@ fn config_file_runs_and_records_its_path() {
     let ev = traj.col("event");
     assert!(traj.rows.iter().all(|r| !r[ev].is_empty()));
     assert_eq!(traj.rows.len(), 4);
+}
+
+#[test]
+fn forces_csv_matches_the_samples_and_the_model_flag() {
+    let tmp = tempfile::tempdir().unwrap();
+    diametral()
+        .args([
+            "simulate",
+            "--preset",
+            "four-legs",
+            "--cycles",
+            "1",
+            "--forces",
+            "min-friction",
+            "--out",
+        ])
+        .arg(tmp.path())
+        .assert()
+        .success();
+    let s = read_json(&tmp.path().join("summary.json"));
+    assert_eq!(s["forces"]["config"]["model"], "min_friction");
+    assert_eq!(s["config"]["forces"]["model"], "min_friction");
+    let models = s["forces"]["models"].as_array().unwrap();
+    assert_eq!(models.len(), 3);
+    let need = |name: &str| {
+        models.iter().find(|m| m["model"] == name).unwrap()["max_mu_required"]["value"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(need("min_friction") <= need("min_norm") + 1e-12);
+    let forces = Csv::read(&tmp.path().join("forces.csv"));
+    let traj = Csv::read(&tmp.path().join("trajectory.csv"));
+    assert_eq!(forces.rows.len(), traj.rows.len());
+    for col in [
+        "t_s",
+        "leg1_force_N",
+        "leg4_force_N",
+        "contact1_normal_N",
+        "contact2_mu_required",
+    ] {
+        assert!(forces.header.iter().any(|h| h == col), "{col}");
+    }
+    // same instants as the trajectory; contact 1 is empty in Phase II
+    let (ft, tt, tp) = (forces.col("t_s"), traj.col("t_s"), traj.col("phase"));
+    let c1 = forces.col("contact1_normal_N");
+    for (i, row) in forces.rows.iter().enumerate() {
+        assert_eq!(row[ft], traj.rows[i][tt]);
+        assert_eq!(row[c1].is_empty(), traj.rows[i][tp] == "2");
+    }
+    // a bad model name is invalid input
+    let bad = tempfile::tempdir().unwrap();
+    diametral()
+        .args([
+            "simulate",
+            "--preset",
+            "four-legs",
+            "--forces",
+            "rigid",
+            "--out",
+        ])
+        .arg(bad.path().join("o"))
+        .assert()
+        .code(2);
+    assert!(!bad.path().join("o").exists());
 }

@@ -654,7 +654,10 @@ pub fn leg_protrusion(sim: &Simulation, leg: usize, state: &Sample) -> (f64, f64
     let ends_mode = matches!(
         (state.mode, state.event),
         (Mode::PhaseOne, Some(EventKind::Braking))
-            | (Mode::PhaseTwo, Some(EventKind::Touchdown | EventKind::End | EventKind::FallBack))
+            | (
+                Mode::PhaseTwo,
+                Some(EventKind::Touchdown | EventKind::End | EventKind::FallBack)
+            )
     );
     let segment = if ends_mode {
         sim.schedule.segment_before(leg, t)

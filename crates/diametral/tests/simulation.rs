@@ -266,7 +266,11 @@ fn actuator_rates_at_events_belong_to_the_mode_that_ends() {
     for (i, s) in sim.samples.iter().enumerate() {
         if s.event == Some(EventKind::Braking) {
             let rear_leg = (s.cycle as usize) % n;
-            let sign = if (s.cycle as usize) % (2 * n) < n { 1.0 } else { -1.0 };
+            let sign = if (s.cycle as usize) % (2 * n) < n {
+                1.0
+            } else {
+                -1.0
+            };
             let rate = sim.leg_rate_mps[i * n + rear_leg];
             match s.mode {
                 Mode::PhaseOne => assert!((rate - sign * 0.3).abs() < 1e-12, "rate {rate}"),
