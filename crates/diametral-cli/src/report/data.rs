@@ -234,9 +234,10 @@ impl Summary {
         self.raw.get("geometry")?.get(key)?.as_f64()
     }
 
-    /// The force model named under `forces.model`, if any.
+    /// The force model of the run's force analysis: `forces.config.model` (or a string
+    /// `forces.model`), if any.
     pub fn force_model(&self) -> Option<&str> {
-        str_at(&self.raw, "/forces/model")
+        str_at(&self.raw, "/forces/config/model").or_else(|| str_at(&self.raw, "/forces/model"))
     }
 }
 

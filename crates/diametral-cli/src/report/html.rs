@@ -413,14 +413,17 @@ fn plots_section(s: &mut String, run: &RunData) -> Result<()> {
          fall back; the number is the cycle.",
     );
     match plots::forces_svg(run)? {
-        Some(svg) => figure(
-            s,
-            "plot-forces",
-            &svg,
-            "Forces and required friction (cf. Fig. 8): actuator force of every leg, tangential (dashed) \
-             and normal ground force of every contact, and the friction coefficient each contact needs \
-             (gaps: no such contact, or beyond the axis where the normal force vanishes).",
-        ),
+        Some(svg) => {
+            figure(
+                s,
+                "plot-forces",
+                &svg,
+                "Forces and required friction (cf. Fig. 8): actuator force of every leg, tangential (dashed) \
+                 and normal ground force of every contact, and the friction coefficient each contact needs \
+                 (gaps: no such contact, or beyond the axis where the normal force vanishes).",
+            );
+            force_analysis(s, run);
+        }
         None => s.push_str(
             "<p class=\"note\" id=\"forces-none\">Forces were not computed for this run (no \
              <code>forces.csv</code>).</p>\n",
@@ -431,10 +434,124 @@ fn plots_section(s: &mut String, run: &RunData) -> Result<()> {
         "plot-energy",
         &plots::energy_svg(run)?,
         "Energy of the core (kinetic, potential M g y, total) and the energy flows of every cycle: the \
-         actuators' net work over Phase I (change of total energy), the energy the speed jump at the next \
-         Phase I start adds, the kinetic energy lost at braking and at touchdown, and the net change.",
+         energy Phase I adds (change of total energy), the actuators' input under the force model (when \
+         forces were computed), the energy the speed jump at the next Phase I start adds, the kinetic \
+         energy lost at braking and at touchdown, and the net change.",
     );
     Ok(())
+}
+
+/// An `Extreme` of the force analysis, `{value, time_s, index}`, as text.
+fn extreme_text(v: &Value, index_name: &str) -> String {
+    match v {
+        Value::Object(m) if m.contains_key("value") => {
+            let mut out = m.get("value").map_or("\u{2013}".to_string(), value_text);
+            if let Some(t) = m.get("time_s").and_then(Value::as_f64) {
+                let _ = write!(out, " at t = {} s", num(t));
+            }
+            if let Some(i) = m.get("index").and_then(Value::as_u64) {
+                let _ = write!(out, " ({index_name} {i})");
+            }
+            out
+        }
+        other => value_text(other),
+    }
+}
+
+/// Which index an extreme's `index` counts: legs for actuator quantities, contacts for
+/// ground quantities.
+fn index_name(key: &str) -> &'static str {
+    if key.contains("normal") || key.contains("tangential") || key.contains("mu") {
+        "contact"
+    } else {
+        "leg"
+    }
+}
+
+/// The summary's force analysis (`forces`): what every force model needs, the run's peaks
+/// and the energy totals. Nothing when the summary has none.
+fn force_analysis(s: &mut String, run: &RunData) {
+    let Some(forces) = run.summary.raw.get("forces").and_then(Value::as_object) else {
+        return;
+    };
+    if let Some(models) = forces.get("models").and_then(Value::as_array) {
+        s.push_str(
+            "<h3>Force models</h3>\n<div class=\"scroll\"><table id=\"force-models\"><thead><tr><th>model</th>\
+             <th>max \u{3bc} required</th><th>min normal force [N]</th><th>max actuator force [N]</th>\
+             <th>normal forces \u{2265} 0</th><th>friction within \u{3bc}</th><th>instants with normal \u{2264} 0</th>\
+             </tr></thead><tbody>\n",
+        );
+        for m in models {
+            let name = m.get("model").and_then(Value::as_str).unwrap_or("?");
+            let chosen = m.get("chosen").and_then(Value::as_bool) == Some(true);
+            let flag = |k: &str| match m.get(k).and_then(Value::as_bool) {
+                Some(true) => "<td class=\"pass\">\u{2713} yes</td>",
+                Some(false) => "<td class=\"fail\">\u{2717} no</td>",
+                None => "<td>\u{2013}</td>",
+            };
+            let _ = writeln!(
+                s,
+                "<tr><td><code>{}</code>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>\
+                 <td class=\"num\">{}</td>{}{}<td class=\"num\">{}</td></tr>",
+                esc(name),
+                if chosen {
+                    " (decides the checks; plotted)"
+                } else {
+                    ""
+                },
+                esc(&extreme_text(
+                    m.get("max_mu_required").unwrap_or(&Value::Null),
+                    "contact"
+                )),
+                esc(&extreme_text(
+                    m.get("min_normal_force_n").unwrap_or(&Value::Null),
+                    "contact"
+                )),
+                esc(&extreme_text(
+                    m.get("max_actuator_force_n").unwrap_or(&Value::Null),
+                    "leg"
+                )),
+                flag("normal_ok"),
+                flag("friction_ok"),
+                esc(&m
+                    .get("nonpositive_normal_instants")
+                    .map_or("\u{2013}".to_string(), value_text)),
+            );
+        }
+        s.push_str("</tbody></table></div>\n");
+    }
+    s.push_str("<div class=\"cols\">\n");
+    if let Some(peaks) = forces
+        .get("run")
+        .and_then(|r| r.get("all"))
+        .and_then(Value::as_object)
+    {
+        s.push_str(
+            "<div><h3>Peaks over the run</h3>\n<table id=\"force-peaks\"><thead><tr><th>name</th><th>value</th>\
+             <th>unit</th></tr></thead><tbody>\n",
+        );
+        for (key, v) in peaks {
+            let _ = writeln!(
+                s,
+                "<tr><td><code>{}</code></td><td class=\"num\">{}</td><td>{}</td></tr>",
+                esc(key),
+                esc(&extreme_text(v, index_name(key))),
+                esc(unit_of(key))
+            );
+        }
+        s.push_str("</tbody></table></div>\n");
+    }
+    if let Some(energy) = forces.get("energy").and_then(Value::as_object) {
+        let rows: Vec<(String, &Value, &str)> = energy
+            .iter()
+            .filter(|(k, v)| *k != "cycles" && !v.is_object() && !v.is_array())
+            .map(|(k, v)| (k.clone(), v, ""))
+            .collect();
+        s.push_str("<div><h3>Energy and cost of transport</h3>\n");
+        kv_table(s, "force-energy", &rows);
+        s.push_str("</div>\n");
+    }
+    s.push_str("</div>\n");
 }
 
 fn heading(run: &RunData) -> String {

@@ -278,28 +278,34 @@ fn draw_header(
     let char_w = 0.58 * f64::from(style::SMALL_SIZE);
     let mut x =
         10 + (title.chars().count() as f64 * 0.6 * f64::from(style::TITLE_SIZE)) as i32 + 24;
+    let mut row_y = 15;
     for (label, colour, kind) in &key {
         let width = (label.chars().count() as f64 * char_w) as i32;
         if x + 22 + width > style::PLOT_WIDTH as i32 - 4 {
-            break;
+            if row_y > 15 {
+                break;
+            }
+            // Wrap once onto a second row, under the title.
+            row_y = 31;
+            x = 10;
         }
         match kind {
             0 => area.draw(&Rectangle::new(
-                [(x, 9), (x + 16, 21)],
+                [(x, row_y - 6), (x + 16, row_y + 6)],
                 ShapeStyle::from(&colour.rgb()).filled(),
             ))?,
             1 => area.draw(&PathElement::new(
-                vec![(x + 8, 6), (x + 8, 24)],
+                vec![(x + 8, row_y - 7), (x + 8, row_y + 7)],
                 ShapeStyle::from(&colour.rgb()).stroke_width(1),
             ))?,
             _ => area.draw(&DashedPathElement::new(
-                vec![(x + 8, 6), (x + 8, 24)],
-                4,
+                vec![(x + 8, row_y - 7), (x + 8, row_y + 7)],
                 3,
+                2,
                 ShapeStyle::from(&colour.rgb()).stroke_width(1),
             ))?,
         }
-        area.draw(&Text::new(label.clone(), (x + 21, 15), ts.clone()))?;
+        area.draw(&Text::new(label.clone(), (x + 21, row_y), ts.clone()))?;
         x += 21 + width + 16;
     }
     // Labels of the switches, above their lines (B0 = braking of cycle 0, ...).
@@ -385,7 +391,7 @@ fn time_plot(title: &str, tl: &Timeline, panels: &[Panel], x_desc: &str) -> Resu
                 draw_series(&mut chart, s, yr)?;
                 legend.push((s.label.clone(), s.colour, Glyph::line(s.dashed)));
             }
-            legend.rotate_right(panel.hlines.len());
+            legend.rotate_left(panel.hlines.len());
             if k == 0 {
                 switch_px = tl
                     .marked_events()
@@ -558,20 +564,24 @@ pub fn forces_svg(run: &RunData) -> Result<Option<String>> {
 pub struct CycleEnergy {
     /// Cycle index.
     pub index: u32,
-    /// Change of kinetic plus potential energy over Phase I: the actuators' net work.
-    pub phase1_work_j: f64,
+    /// Change of kinetic plus potential energy over Phase I (the actuators' net work on the
+    /// core).
+    pub phase1_gain_j: f64,
     /// Kinetic energy lost at braking (from the summary).
     pub braking_loss_j: f64,
     /// Kinetic energy lost at touchdown (from the summary; 0 when it did not happen).
     pub touchdown_loss_j: f64,
     /// Kinetic energy the speed jump at the start of the next Phase I adds (0 if none).
     pub speed_jump_j: f64,
+    /// Actuator input of the cycle under the force model (`forces.energy.cycles[].input_j`
+    /// of the summary; NaN without a force analysis).
+    pub actuator_input_j: f64,
 }
 
 impl CycleEnergy {
     /// Net change of the robot's energy over the cycle.
     pub fn net_j(&self) -> f64 {
-        self.phase1_work_j + self.speed_jump_j - self.braking_loss_j - self.touchdown_loss_j
+        self.phase1_gain_j + self.speed_jump_j - self.braking_loss_j - self.touchdown_loss_j
     }
 }
 
@@ -592,9 +602,22 @@ pub fn cycle_energies(run: &RunData) -> Vec<CycleEnergy> {
             continue;
         };
         let get = |k: &str| rec.get(k).and_then(|v| v.as_f64()).unwrap_or(0.0);
+        let input = run
+            .summary
+            .raw
+            .pointer("/forces/energy/cycles")
+            .and_then(|v| v.as_array())
+            .and_then(|a| {
+                a.iter()
+                    .find(|c| c.get("index").and_then(|i| i.as_u64()) == Some(u64::from(index)))
+            })
+            .and_then(|c| c.get("input_j"))
+            .and_then(|v| v.as_f64())
+            .unwrap_or(f64::NAN);
         out.push(CycleEnergy {
+            actuator_input_j: input,
             index,
-            phase1_work_j: total[last] - total[first],
+            phase1_gain_j: total[last] - total[first],
             braking_loss_j: get("braking_loss_j"),
             touchdown_loss_j: get("touchdown_loss_j"),
             speed_jump_j: get("speed_jump_energy_j"),
@@ -604,7 +627,8 @@ pub fn cycle_energies(run: &RunData) -> Vec<CycleEnergy> {
 }
 
 /// Energy: kinetic, potential and total against time, and the energy flows of every cycle
-/// (Phase I work, speed-jump energy, braking and touchdown losses, net change) as bars.
+/// (Phase I energy gain, actuator input under the force model when there is one, speed-jump
+/// energy, braking and touchdown losses, net change) as bars.
 pub fn energy_svg(run: &RunData) -> Result<String> {
     if !run.has_motion() {
         bail!("the run has no samples to plot");
@@ -666,13 +690,17 @@ fn cycle_bars(cycles: &[CycleEnergy]) -> Result<String> {
         draw_header(&header, "Energy per cycle", None)?;
         let (plot_area, legend_area) =
             body.split_horizontally(style::PLOT_WIDTH - style::LEGEND_WIDTH);
-        let kinds: [(&str, Colour, EnergyOf); 5] = [
-            ("Phase I work", style::series(2), |c| c.phase1_work_j),
+        let mut kinds: Vec<(&str, Colour, EnergyOf)> = vec![
+            ("Phase I energy gain", style::series(2), |c| c.phase1_gain_j),
+            ("actuator input", style::series(5), |c| c.actuator_input_j),
             ("speed-jump energy", style::series(3), |c| c.speed_jump_j),
             ("braking loss", style::series(1), |c| -c.braking_loss_j),
             ("touchdown loss", style::series(4), |c| -c.touchdown_loss_j),
             ("net change", style::series(6), CycleEnergy::net_j),
         ];
+        if cycles.iter().all(|c| !c.actuator_input_j.is_finite()) {
+            kinds.remove(1);
+        }
         let (mut lo, mut hi) = (0.0f64, 0.0f64);
         for c in cycles {
             for (_, _, f) in &kinds {

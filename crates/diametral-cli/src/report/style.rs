@@ -213,6 +213,8 @@ pub fn unit_of(key: &str) -> &'static str {
         ("_mps2", "m/s\u{b2}"),
         ("_mps", "m/s"),
         ("_nms", "N m s"),
+        ("_nm", "N m"),
+        ("_Nm", "N m"),
         ("_ns", "N s"),
         ("_radps", "rad/s"),
         ("_dps", "deg/s"),
@@ -223,6 +225,8 @@ pub fn unit_of(key: &str) -> &'static str {
         ("_s", "s"),
         ("_m", "m"),
         ("_N", "N"),
+        ("_n", "N"),
+        ("_w", "W"),
     ];
     UNITS
         .iter()

@@ -388,7 +388,7 @@ fn plots_have_units_shaded_phases_and_every_switch_marked() {
         "Energy per cycle",
         "braking loss",
         "touchdown loss",
-        "Phase I work",
+        "Phase I energy gain",
     ] {
         assert!(energy.contains(label), "{label}");
     }
@@ -415,7 +415,7 @@ fn energy_flows_balance_over_each_completed_cycle() {
             "cycle {c}: {de} vs {}",
             flows[c].net_j()
         );
-        assert!(flows[c].phase1_work_j > 0.0);
+        assert!(flows[c].phase1_gain_j > 0.0);
     }
 }
 
@@ -520,4 +520,48 @@ fn many_cycles_get_one_table_row_each() {
     let html = render_html(&run).unwrap();
     assert_eq!(count(&html, "<tr class=\"cycle-row\">"), 12);
     assert!(html.contains("<th><code>braking_loss_j</code> [J]</th>"));
+}
+
+#[test]
+fn force_analysis_of_the_summary_is_shown() {
+    let run = fixture("completed");
+    assert_eq!(run.summary.force_model(), Some("min_norm"));
+    let html = render_html(&run).unwrap();
+    for id in [
+        "id=\"force-models\"",
+        "id=\"force-peaks\"",
+        "id=\"force-energy\"",
+    ] {
+        assert!(html.contains(id), "{id}");
+    }
+    for model in ["particle", "min_norm", "min_friction"] {
+        assert!(
+            html.contains(&format!("<td><code>{model}</code>")),
+            "{model}"
+        );
+    }
+    assert!(html.contains("(decides the checks; plotted)"));
+    assert!(html.contains("cost_of_transport"));
+    // The per-cycle actuator input joins the energy bars.
+    let flows = plots::cycle_energies(&run);
+    assert!(
+        flows
+            .iter()
+            .all(|c| c.actuator_input_j.is_finite() && c.actuator_input_j > 0.0)
+    );
+    assert!(plots::energy_svg(&run).unwrap().contains("actuator input"));
+    // An older summary naming the model as a string.
+    let mut v: serde_json::Value =
+        serde_json::from_slice(&read("completed", "summary.json")).unwrap();
+    v["forces"] = serde_json::json!({"model": "particle"});
+    let run = RunData::from_bytes(
+        &serde_json::to_vec(&v).unwrap(),
+        &read("completed", "trajectory.csv"),
+        &read("completed", "legs.csv"),
+        Some(&read("completed", "forces.csv")),
+    )
+    .unwrap();
+    assert_eq!(run.summary.force_model(), Some("particle"));
+    assert!(!plots::energy_svg(&run).unwrap().contains("actuator input"));
+    render_html(&run).unwrap();
 }
