@@ -37,6 +37,16 @@ pub enum Command {
     Presets,
     /// Print a config as complete, commented TOML that parses back to the same config.
     ShowConfig(ConfigArgs),
+    /// Rebuild DIR/report.html (and the figure SVGs) from a run's outputs.
+    Report(ReportArgs),
+}
+
+/// Arguments of `report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// A `simulate` output directory.
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
 }
 
 /// Where the config comes from: a file or a preset, exactly one.

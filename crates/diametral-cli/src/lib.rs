@@ -18,6 +18,7 @@ pub mod console;
 pub mod error;
 pub mod output;
 pub mod presets;
+pub mod report;
 pub mod schema;
 pub mod show;
 pub mod summary;

@@ -21,7 +21,17 @@ fn default_run_writes_paper_sim1_into_out() {
     let out = tmp.path().join("out");
     assert_eq!(
         listing(&out),
-        ["forces.csv", "legs.csv", "summary.json", "trajectory.csv"]
+        [
+            "energy.svg",
+            "forces.csv",
+            "forces.svg",
+            "gait.svg",
+            "legs.csv",
+            "motion.svg",
+            "report.html",
+            "summary.json",
+            "trajectory.csv"
+        ]
     );
 
     // Human summary: verdict, outcome, the failed check with signed margin and unit.
@@ -560,4 +570,36 @@ fn forces_csv_matches_the_samples_and_the_model_flag() {
         .assert()
         .code(2);
     assert!(!bad.path().join("o").exists());
+}
+
+#[test]
+fn report_dir_rebuilds_the_same_report() {
+    let tmp = tempfile::tempdir().unwrap();
+    diametral()
+        .args([
+            "simulate",
+            "--preset",
+            "paper-sim1",
+            "--cycles",
+            "1",
+            "--out",
+        ])
+        .arg(tmp.path())
+        .assert()
+        .success();
+    let first = fs::read(tmp.path().join("report.html")).unwrap();
+    let gait = fs::read(tmp.path().join("gait.svg")).unwrap();
+    fs::remove_file(tmp.path().join("report.html")).unwrap();
+    diametral().arg("report").arg(tmp.path()).assert().success();
+    assert_eq!(fs::read(tmp.path().join("report.html")).unwrap(), first);
+    assert_eq!(fs::read(tmp.path().join("gait.svg")).unwrap(), gait);
+    // a directory that is not a run is invalid input
+    let empty = tempfile::tempdir().unwrap();
+    diametral()
+        .arg("report")
+        .arg(empty.path())
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("not a diametral run"));
+    assert_eq!(listing(empty.path()).len(), 0);
 }
