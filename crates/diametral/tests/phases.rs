@@ -97,6 +97,23 @@ proptest! {
         prop_assert!((r2 - s.r2_rate).abs() < 1e-7 * s.r2_rate.abs().max(1.0));
     }
 
+    /// Phase II conserves energy along the closed-form motion, for random robots and start
+    /// rates (completing or stalling): beta-dot from finite differences of beta(t), not the
+    /// energy integral.
+    #[test]
+    fn phase_two_energy_is_conserved(m in arb_model(), w_scale in 0.3f64..3.0, f in 0.05f64..0.95) {
+        let p2 = m.phase_two(w_scale * m.required_beta_rate());
+        let t_end = p2.end_time_s();
+        prop_assume!(t_end.is_finite() && t_end > 1e-3);
+        let t = f * t_end;
+        let h = 1e-4 * t_end;
+        let rate = d1(&|t| p2.state(t).beta, t, h);
+        let beta = p2.state(t).beta;
+        let e = |b: f64, w: f64| 0.5 * w * w + p2.k * b.sin();
+        let e0 = e(p2.beta_start, p2.beta_rate_start);
+        prop_assert!(((e(beta, rate) - e0) / e0).abs() < 1e-9, "drift {}", (e(beta, rate) - e0) / e0);
+    }
+
     /// Phase I ends exactly where r1 reaches the largest extension, i.e. theta = beta0.
     #[test]
     fn phase_one_ends_at_beta0(m in arb_model()) {
