@@ -11,6 +11,7 @@ pub mod checks;
 pub mod design;
 pub mod elliptic;
 pub mod error;
+pub mod evaluate;
 pub mod gait;
 pub mod geometry;
 pub mod limits;
@@ -27,6 +28,7 @@ pub mod vec2;
 
 pub use checks::Check;
 pub use error::ParamError;
+pub use evaluate::{DesignSummary, evaluate_design};
 pub use gait::{Gait, theta0_range_deg};
 pub use geometry::Geometry;
 pub use model::Model;

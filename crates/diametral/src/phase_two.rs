@@ -71,7 +71,8 @@ pub struct PhaseTwoState {
     pub beta_accel: f64,
 }
 
-fn g_over(x: f64, a: f64) -> f64 {
+/// G(x) of the over-the-top time integral (see the module docs).
+pub(crate) fn g_over(x: f64, a: f64) -> f64 {
     let (s, c) = x.sin_cos();
     s * carlson_rf(a * c * c, a + 2.0 * s * s, a)
 }
@@ -158,7 +159,22 @@ impl PhaseTwo {
     /// Closed-form state at angle `beta` (inside the mode's range), with its time since the
     /// start of Phase II; `falling` selects the return branch after a stall.
     pub fn state_at_beta(&self, beta: f64, falling: bool) -> (f64, PhaseTwoState) {
-        let t = match self.end {
+        let t = self.time_at_beta(beta, falling);
+        let rate = self.rate_at(beta);
+        (
+            t,
+            PhaseTwoState {
+                beta,
+                beta_rate: if falling { -rate } else { rate },
+                beta_accel: -self.k * beta.cos(),
+            },
+        )
+    }
+
+    /// Time since the start of Phase II at angle `beta` (inside the mode's range);
+    /// `falling` selects the return branch after a stall [s].
+    pub fn time_at_beta(&self, beta: f64, falling: bool) -> f64 {
+        match self.end {
             PhaseTwoEnd::Touchdown { .. } => {
                 let a = self.energy - 1.0;
                 let xs = 0.5 * (self.beta_start - std::f64::consts::FRAC_PI_2);
@@ -173,16 +189,7 @@ impl PhaseTwo {
                     apex_time_s - to_apex
                 }
             }
-        };
-        let rate = self.rate_at(beta);
-        (
-            t,
-            PhaseTwoState {
-                beta,
-                beta_rate: if falling { -rate } else { rate },
-                beta_accel: -self.k * beta.cos(),
-            },
-        )
+        }
     }
 
     /// Whether the phase reaches touchdown.

@@ -326,7 +326,9 @@ pub fn simulate(model: &Model, params: &SimulationParams) -> Result<Simulation, 
     Ok(sim)
 }
 
-fn run_cycles(sim: &mut Simulation) {
+/// Runs the cycles of `sim` (its model and params set): fills `spans`, `cycles`, `outcome`
+/// and `end_time_s`.
+pub(crate) fn run_cycles(sim: &mut Simulation) {
     let model = &sim.model;
     let p1 = &model.phase_one;
     let g = &model.geometry;
@@ -563,7 +565,8 @@ fn liftoff_time(spans: &[CycleSpan], e: u32) -> Option<f64> {
     spans.get(e as usize).map(|s| s.t1e)
 }
 
-fn build_schedule(sim: &Simulation) -> LegSchedule {
+/// The leg schedule of a run whose cycles have been run.
+pub(crate) fn build_schedule(sim: &Simulation) -> LegSchedule {
     let model = &sim.model;
     let n = model.robot.legs;
     let travel = model.leg_travel_m();

@@ -1,0 +1,234 @@
+//! Summary-only design evaluation: the unit of a design sweep and of the feasibility limits.
+//!
+//! [`evaluate_design`] runs the same hybrid simulation and the same checks as
+//! [`crate::simulate`], on the same grid and with the same arithmetic, but keeps only the
+//! numbers a design comparison needs: no samples, no leg tables, no detail strings. Its
+//! [`DesignSummary`] therefore equals [`DesignSummary::of`] a full simulation of the same
+//! design, field for field and bit for bit (a test holds the two together; a check added
+//! to [`crate::simulate`] must be added here too).
+
+use serde::{Deserialize, Serialize};
+
+use crate::checks::{self, CheckValue, PHASE2_ENERGY};
+use crate::error::ParamError;
+use crate::gait::Gait;
+use crate::model::Model;
+use crate::robot::Robot;
+use crate::schedule::LegSchedule;
+use crate::simulation::{
+    Outcome, Simulation, SimulationParams, Status, build_schedule, run_cycles,
+};
+
+/// Name reported as the first failing check of a run that did not complete although every
+/// check passed (possible only within rounding of the `phase2_energy` boundary).
+pub const NOT_COMPLETED: &str = "not_completed";
+
+/// What a design comparison needs to know about one design.
+///
+/// Fields that need the contact forces (`peak_actuator_force_n`, `max_mu_required`,
+/// `cost_of_transport`) are `None` ("not computed") until the force computations are part
+/// of the library.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DesignSummary {
+    /// Every check passed and every cycle completed.
+    pub feasible: bool,
+    /// How the run ended.
+    pub status: Status,
+    /// Cycles that reached their touchdown.
+    pub cycles_completed: u32,
+    /// Name of the first failing check, in the order of [`crate::Simulation::checks`]
+    /// (static, then dynamic); [`NOT_COMPLETED`] if none failed but the run did not
+    /// complete; `None` for a feasible design.
+    pub first_failed_check: Option<&'static str>,
+    /// Signed margin of that check, in its unit (`None` with it).
+    pub first_failed_margin: Option<f64>,
+    /// Step length a: forward travel of C per cycle [m].
+    pub step_length_m: f64,
+    /// Cycle period, touchdown time minus start of the first cycle [s]; `None` unless the
+    /// first cycle completed.
+    pub period_s: Option<f64>,
+    /// Average forward speed, step length / period [m/s]; `None` with the period.
+    pub average_speed_mps: Option<f64>,
+    /// Largest actuator force over the run [N]: not computed (`None`) until the force
+    /// computations exist.
+    pub peak_actuator_force_n: Option<f64>,
+    /// Largest friction coefficient the contacts need [-]: not computed (`None`) until
+    /// the force computations exist.
+    pub max_mu_required: Option<f64>,
+    /// Actuator energy per unit weight and distance [-]: not computed (`None`) until the
+    /// force computations exist.
+    pub cost_of_transport: Option<f64>,
+}
+
+impl DesignSummary {
+    /// The summary of a full simulation (what [`evaluate_design`] computes without one).
+    pub fn of(sim: &Simulation) -> Self {
+        let first = sim
+            .checks
+            .iter()
+            .find(|c| !c.ok)
+            .map(|c| (static_name(&c.name), c.margin));
+        let period = sim
+            .cycles
+            .first()
+            .and_then(|c| c.phase2_end_s.map(|t| t - c.phase1_start_s));
+        Self::assemble(
+            sim.outcome.status,
+            sim.outcome.cycles_completed,
+            first,
+            sim.model.geometry.step_length_m,
+            period,
+        )
+    }
+
+    fn assemble(
+        status: Status,
+        cycles_completed: u32,
+        first: Option<(&'static str, f64)>,
+        step_length_m: f64,
+        period_s: Option<f64>,
+    ) -> Self {
+        let first = match (first, status) {
+            (None, Status::Completed) => None,
+            (None, _) => Some((NOT_COMPLETED, f64::NAN)),
+            (f, _) => f,
+        };
+        Self {
+            feasible: status == Status::Completed && first.is_none(),
+            status,
+            cycles_completed,
+            first_failed_check: first.map(|f| f.0),
+            first_failed_margin: first.and_then(|f| f.1.is_finite().then_some(f.1)),
+            step_length_m,
+            period_s,
+            average_speed_mps: period_s.map(|p| step_length_m / p),
+            peak_actuator_force_n: None,
+            max_mu_required: None,
+            cost_of_transport: None,
+        }
+    }
+}
+
+/// The `'static` name of a check by its name (check names are a fixed set).
+fn static_name(name: &str) -> &'static str {
+    const NAMES: &[&str] = &[
+        "theta0_range",
+        "initial_extension",
+        "core_ground_clearance",
+        "leg_travel",
+        PHASE2_ENERGY,
+        "free_end_clearance",
+        "swing_end_clearance",
+    ];
+    NAMES
+        .iter()
+        .copied()
+        .find(|n| *n == name)
+        .unwrap_or("unknown_check")
+}
+
+/// Evaluates one design summary-only: validates `robot` and `gait` (failing with the
+/// offending field like [`Model::new`]) and `params`, runs `params.cycles` cycles and every
+/// check, and returns the [`DesignSummary`]. `params.sample_rate_hz` is ignored (no
+/// samples are made).
+pub fn evaluate_design(
+    robot: &Robot,
+    gait: &Gait,
+    params: &SimulationParams,
+) -> Result<DesignSummary, ParamError> {
+    let model = Model::new(robot, gait)?;
+    evaluate_model(&model, params)
+}
+
+/// [`evaluate_design`] for an already built model.
+pub fn evaluate_model(model: &Model, params: &SimulationParams) -> Result<DesignSummary, ParamError> {
+    params.validate()?;
+    let statics = checks::static_values(model);
+    let first_static = statics.iter().find(|c| !c.ok).copied();
+    let step = model.geometry.step_length_m;
+    let as_pair = |c: CheckValue| (c.name, c.margin);
+    // A geometric check stops the run before it starts (as in `simulate`).
+    if statics.iter().any(|c| !c.ok && c.name != PHASE2_ENERGY) {
+        return Ok(DesignSummary::assemble(
+            Status::NotStarted,
+            0,
+            first_static.map(as_pair),
+            step,
+            None,
+        ));
+    }
+    let mut sim = Simulation {
+        model: model.clone(),
+        params: params.clone(),
+        outcome: Outcome {
+            status: Status::NotStarted,
+            reason: String::new(),
+            cycles_completed: 0,
+        },
+        checks: Vec::new(),
+        cycles: Vec::with_capacity(params.cycles as usize),
+        spans: Vec::with_capacity(params.cycles as usize),
+        samples: Vec::new(),
+        schedule: LegSchedule::default(),
+        leg_protrusion_m: Vec::new(),
+        leg_rate_mps: Vec::new(),
+        end_time_s: 0.0,
+    };
+    run_cycles(&mut sim);
+    sim.schedule = build_schedule(&sim);
+    let dynamic = checks::dynamic_extrema(&sim);
+    let first = first_static.or_else(|| dynamic.values().find(|c| !c.ok));
+    let period = sim
+        .cycles
+        .first()
+        .and_then(|c| c.phase2_end_s.map(|t| t - c.phase1_start_s));
+    Ok(DesignSummary::assemble(
+        sim.outcome.status,
+        sim.outcome.cycles_completed,
+        first.map(as_pair),
+        step,
+        period,
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Profile, simulate};
+
+    #[test]
+    fn summary_only_equals_the_full_simulation() {
+        let mut kinds = std::collections::BTreeSet::new();
+        for legs in [2u32, 3, 5] {
+            let (lo, hi) = crate::theta0_range_deg(legs);
+            for frac in [0.05, 0.4, 0.7, 0.99] {
+                for rate in [0.05, 0.3, 3.0] {
+                    for length in [0.6, 1.0] {
+                        let robot = Robot {
+                            legs,
+                            leg_length_m: length,
+                            ..Robot::default()
+                        };
+                        let gait = Gait {
+                            theta0_deg: lo + (hi - lo) * frac,
+                            profile: Profile::ConstantRate { rate_mps: rate },
+                            ..Gait::default()
+                        };
+                        let params = SimulationParams {
+                            cycles: 3,
+                            sample_rate_hz: 0.0,
+                            check_points_per_mode: 16,
+                        };
+                        let model = Model::new(&robot, &gait).unwrap();
+                        let full = DesignSummary::of(&simulate(&model, &params).unwrap());
+                        let fast = evaluate_design(&robot, &gait, &params).unwrap();
+                        assert_eq!(format!("{full:?}"), format!("{fast:?}"));
+                        kinds.insert(format!("{:?} {:?}", fast.status, fast.first_failed_check));
+                    }
+                }
+            }
+        }
+        // The cases cover feasible, stalled and not-started designs.
+        assert!(kinds.len() >= 3, "{kinds:?}");
+    }
+}
