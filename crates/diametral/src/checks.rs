@@ -4,8 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::elliptic::carlson_rf;
 use crate::model::Model;
-use crate::phase_two::{PhaseTwoEnd, g_over};
+use crate::phase_two::{PhaseTwo, PhaseTwoEnd, g_over};
 use crate::schedule::{Segment, quintic_blend};
 use crate::simulation::{Mode, Simulation};
 
@@ -176,17 +177,220 @@ pub struct DynamicExtrema {
 impl DynamicExtrema {
     /// The dynamic checks as numbers only, in the order of [`dynamic_checks`].
     pub fn values(&self) -> impl Iterator<Item = CheckValue> + use<> {
-        let free = self.free.filter(|f| f.0.is_finite()).map(|(h, _, _)| CheckValue {
-            name: "free_end_clearance",
-            ok: h > 0.0,
-            margin: h,
-        });
-        let swing = self.swing.filter(|s| s.0.is_finite()).map(|(q, _, _)| CheckValue {
-            name: "swing_end_clearance",
-            ok: q > 0.0,
-            margin: q,
-        });
+        let free = self
+            .free
+            .filter(|f| f.0.is_finite())
+            .map(|(h, _, _)| CheckValue {
+                name: "free_end_clearance",
+                ok: h > 0.0,
+                margin: h,
+            });
+        let swing = self
+            .swing
+            .filter(|s| s.0.is_finite())
+            .map(|(q, _, _)| CheckValue {
+                name: "swing_end_clearance",
+                ok: q > 0.0,
+                margin: q,
+            });
         free.into_iter().chain(swing)
+    }
+}
+
+/// One instant of the check grid, relative to its mode: time since the mode's start,
+/// centre height, sin/cos of the direction of the cycle's rear end (end c) from C, and the
+/// rear and front contact protrusions.
+#[derive(Debug, Clone, Copy, Default)]
+struct GridPoint {
+    tau: f64,
+    y: f64,
+    sin_b: f64,
+    cos_b: f64,
+    r1: f64,
+    r2: f64,
+}
+
+/// Reusable buffers of [`dynamic_extrema`] (one set per thread: no allocation per design).
+#[derive(Debug, Default)]
+struct Scratch {
+    p1: Vec<GridPoint>,
+    p2: Vec<GridPoint>,
+    rot: Vec<(f64, f64)>,
+    cursor: Vec<usize>,
+    prot: Vec<f64>,
+    plans: Vec<Plan>,
+    half: Vec<(f64, f64)>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+}
+
+/// The Phase I grid, uniform in time: the same in every cycle (the profile restarts from
+/// the same state).
+fn phase_one_grid(model: &Model, pts: usize, out: &mut Vec<GridPoint>) {
+    let p1 = &model.phase_one;
+    let g = &p1.geometry;
+    let two_r = 2.0 * g.circle_radius_m;
+    let r = p1.core_radius_m;
+    let (sphi, cphi) = g.phi_rad.sin_cos();
+    let duration = p1.duration_s();
+    out.clear();
+    out.extend((0..pts).map(|i| {
+        let tau = duration * ((i as f64 + 0.5) / pts as f64);
+        // PhaseOne::state_from_extension, positions only: theta = pi - phi - asin(u) with
+        // u = (r + r1) / 2R, so sin(theta) = sin(phi) w + cos(phi) u and
+        // cos(theta) = sin(phi) u - cos(phi) w, w = sqrt(1 - u^2) (no inverse sine).
+        let r1 = p1.profile.at(tau).r;
+        let rho = r + r1;
+        let u = (rho / two_r).clamp(-1.0, 1.0);
+        let w = ((1.0 - u) * (1.0 + u)).sqrt();
+        let st = sphi * w + cphi * u;
+        let ct = sphi * u - cphi * w;
+        GridPoint {
+            tau,
+            y: st * rho,
+            // The rear end points along C - P reversed: angle pi + theta.
+            sin_b: -st,
+            cos_b: -ct,
+            r1,
+            r2: two_r * st - r,
+        }
+    }));
+}
+
+/// The Phase II grid, uniform in beta over the rise (and the fall back after a stall),
+/// with the closed-form time of each angle: the same in every cycle (the braking state is).
+fn phase_two_grid(
+    model: &Model,
+    p2: &PhaseTwo,
+    pts: usize,
+    out: &mut Vec<GridPoint>,
+    xs_first: &mut Vec<(f64, f64)>,
+) {
+    let g = &model.geometry;
+    let rho = g.pivot_radius_m;
+    let (sphi, cphi) = g.phi_rad.sin_cos();
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    out.clear();
+    let point = |sb: f64, cb: f64, tau: f64| GridPoint {
+        tau,
+        y: 0.0 + sb * rho,
+        // The rear end (end c) points at 2 pi - beta - phi.
+        sin_b: -(sb * cphi + cb * sphi),
+        cos_b: cb * cphi - sb * sphi,
+        r1: g.max_extension_m,
+        r2: g.min_extension_m,
+    };
+    match p2.end {
+        PhaseTwoEnd::Touchdown { duration_s, .. } => {
+            let a = p2.energy - 1.0;
+            let xs = 0.5 * (p2.beta_start - half_pi);
+            let clock = (2.0 / p2.k).sqrt();
+            let g_start = g_over(xs, a);
+            let span = p2.beta_end - p2.beta_start;
+            // With x = (beta - 90 deg) / 2: sin(beta) = cos 2x, cos(beta) = -sin 2x, and the
+            // time is clock (G(x) - G(xs)) with G(x) = sin x R_F(a cos^2 x, a + 2 sin^2 x, a)
+            // (see phase_two). The motion is symmetric about the upright: the instant
+            // mirrored about the middle of the grid is at -x, at time duration - tau.
+            xs_first.clear();
+            let half = pts.div_ceil(2);
+            for i in 0..half {
+                let beta = p2.beta_start + span * ((i as f64 + 0.5) / pts as f64);
+                let x = 0.5 * (beta - half_pi);
+                let (sx, cx) = x.sin_cos();
+                let tau = clock * (sx * carlson_rf(a * cx * cx, a + 2.0 * sx * sx, a) - g_start);
+                xs_first.push((sx, cx));
+                out.push(point((cx - sx) * (cx + sx), -2.0 * sx * cx, tau));
+            }
+            for i in half..pts {
+                let m = pts - 1 - i;
+                let (sx, cx) = xs_first[m];
+                let tau = duration_s - out[m].tau;
+                out.push(point((cx - sx) * (cx + sx), 2.0 * sx * cx, tau));
+            }
+        }
+        PhaseTwoEnd::Stall { apex_beta, .. } => {
+            for i in 0..pts {
+                let f = (i as f64 + 0.5) / pts as f64;
+                let (falling, u) = if f < 0.5 {
+                    (false, 2.0 * f)
+                } else {
+                    (true, 2.0 - 2.0 * f)
+                };
+                let beta = p2.beta_start + (apex_beta - p2.beta_start) * u;
+                let (sb, cb) = beta.sin_cos();
+                out.push(point(sb, cb, p2.time_at_beta(beta, falling)));
+            }
+        }
+    }
+}
+
+/// How a leg's protrusion follows the grid through one mode.
+#[derive(Debug, Clone, Copy)]
+enum Plan {
+    /// Constant protrusion.
+    Fixed(f64),
+    /// The rear (`rear`) or front contact protrusion of the grid point, of the reference
+    /// end (`flip` false) or of the other end (`flip` true).
+    Contact { rear: bool, flip: bool },
+    /// Rest-to-rest quintic.
+    Move {
+        t0: f64,
+        inv_dt: f64,
+        p0: f64,
+        dp: f64,
+    },
+    /// The segment changes inside the mode (only at rounding edges): look it up per instant.
+    Lookup,
+}
+
+/// The plan of one schedule segment in `mode` of cycle `c`.
+fn plan_of(seg: &Segment, mode: Mode, c: u32, g: &crate::Geometry, travel: f64) -> Plan {
+    match *seg {
+        Segment::Hold { p, .. } => Plan::Fixed(p),
+        Segment::Move { t0, t1, p0, p1 } => {
+            let dt = t1 - t0;
+            if dt <= 0.0 {
+                Plan::Fixed(p1)
+            } else {
+                Plan::Move {
+                    t0,
+                    inv_dt: 1.0 / dt,
+                    p0,
+                    dp: p1 - p0,
+                }
+            }
+        }
+        Segment::Contact {
+            end, reference_end, ..
+        } => {
+            let flip = !reference_end;
+            let fixed = |ext: f64| Plan::Fixed(if flip { travel - ext } else { ext });
+            match mode {
+                Mode::PhaseOne if end == c => Plan::Contact { rear: true, flip },
+                Mode::PhaseOne if end == c + 1 => Plan::Contact { rear: false, flip },
+                Mode::PhaseTwo if end == c + 1 => fixed(g.min_extension_m),
+                // The instant an end lands it has its touchdown protrusion.
+                _ => fixed(g.max_extension_m),
+            }
+        }
+    }
+}
+
+#[inline]
+fn apply(plan: Plan, gp: &GridPoint, t: f64, travel: f64) -> f64 {
+    match plan {
+        Plan::Fixed(p) => p,
+        Plan::Contact { rear, flip } => {
+            let ext = if rear { gp.r1 } else { gp.r2 };
+            if flip { travel - ext } else { ext }
+        }
+        Plan::Move { t0, inv_dt, p0, dp } => {
+            let s = ((t - t0) * inv_dt).clamp(0.0, 1.0);
+            p0 + dp * quintic_blend(s).0
+        }
+        Plan::Lookup => f64::NAN,
     }
 }
 
@@ -211,150 +415,134 @@ fn segment_index(segs: &[Segment], hint: usize, t: f64) -> usize {
 /// instant the height of every leg end that is not in contact is
 /// y_C + (r + p) sin(core angle + e phi), with p the end's scheduled protrusion.
 ///
-/// This is the hot loop of a design evaluation: it keeps no per-instant allocation, reads
-/// the leg schedule with a moving cursor, evaluates the contact protrusions from the
-/// Phase I state it already has, and gets every end's sine from one `sin_cos` of the core
-/// angle and a per-design table of sin/cos(e phi).
+/// This is the hot loop of a design evaluation. The motion of the core relative to its
+/// contacts is the same in every cycle (the prescribed profile restarts from the same state
+/// and every braking leaves the same rate), so the grid's kinematics are computed once per
+/// design, and each cycle adds only its leg schedule: protrusions from a moving cursor
+/// into the schedule, each end's sine from the grid's sin/cos and a per-design table of
+/// sin/cos(j phi) for end c + j. Buffers are reused per thread.
 pub fn dynamic_extrema(sim: &Simulation) -> DynamicExtrema {
+    SCRATCH.with(|scratch| match scratch.try_borrow_mut() {
+        Ok(mut s) => extrema_with(sim, &mut s),
+        Err(_) => extrema_with(sim, &mut Scratch::default()),
+    })
+}
+
+fn extrema_with(sim: &Simulation, scratch: &mut Scratch) -> DynamicExtrema {
     let model = &sim.model;
     let g = &model.geometry;
     let n = model.robot.legs as usize;
     let n_ends = 2 * n;
-    let phi = g.phi_rad;
     let r = model.robot.core_radius_m;
     let travel = model.leg_travel_m();
     let x_ref = g.max_extension_m;
-    let rho = g.pivot_radius_m;
-    let pi = std::f64::consts::PI;
     let pts = sim.params.check_points_per_mode as usize;
+    let legs = &sim.schedule.legs;
+    let none = DynamicExtrema {
+        free: None,
+        swing: None,
+    };
+    let Some(first) = sim.spans.first() else {
+        return none;
+    };
+    if legs.len() < n || legs.iter().any(Vec::is_empty) {
+        return none;
+    }
+    let Scratch {
+        p1,
+        p2,
+        rot,
+        cursor,
+        prot,
+        plans,
+        half,
+    } = scratch;
+    phase_one_grid(model, pts, p1);
+    let mut p2_of = first.phase_two;
+    phase_two_grid(model, &p2_of, pts, p2, half);
+    rot.clear();
+    rot.extend((0..n_ends).map(|j| (j as f64 * g.phi_rad).sin_cos()));
+    cursor.clear();
+    cursor.resize(n, 0);
+    prot.clear();
+    prot.resize(n, 0.0);
+    plans.clear();
+    plans.resize(n, Plan::Lookup);
     let mut free = (f64::INFINITY, 0.0, 0usize);
     let mut swing = (f64::INFINITY, 0.0, 0usize);
     let mut found = (false, false);
-    // Per design: sin/cos of each end's offset, a schedule cursor and a protrusion per leg.
-    let rot: Vec<(f64, f64)> = (0..n_ends).map(|e| (e as f64 * phi).sin_cos()).collect();
-    let mut cursor = vec![0usize; n];
-    let mut prot = vec![0.0; n];
-    let legs = &sim.schedule.legs;
-    if legs.len() < n {
-        return DynamicExtrema {
-            free: None,
-            swing: None,
-        };
-    }
     for (ci, span) in sim.spans.iter().enumerate() {
         let c = ci as u32;
-        let cf = f64::from(c);
+        let rear = ci % n_ends;
+        if span.phase_two != p2_of {
+            p2_of = span.phase_two;
+            phase_two_grid(model, &p2_of, pts, p2, half);
+        }
         for mode in [Mode::PhaseOne, Mode::PhaseTwo] {
-            let (t0, t1) = match mode {
-                Mode::PhaseOne => (span.t1s, span.t1e),
-                Mode::PhaseTwo => (span.t1e, span.t2e),
-            };
-            let contact: [usize; 2] = match mode {
-                Mode::PhaseOne => [ci % n_ends, (ci + 1) % n_ends],
-                Mode::PhaseTwo => [(ci + 1) % n_ends, usize::MAX],
-            };
-            let swings: [usize; 2] = match mode {
-                Mode::PhaseOne => [usize::MAX; 2],
-                Mode::PhaseTwo if span.completed => [ci % n_ends, (ci + 2) % n_ends],
-                Mode::PhaseTwo => [ci % n_ends, usize::MAX],
+            let (t0, t1, grid) = match mode {
+                Mode::PhaseOne => (span.t1s, span.t1e, &*p1),
+                Mode::PhaseTwo => (span.t1e, span.t2e, &*p2),
             };
             if t1 <= t0 {
                 continue;
             }
-            let duration = t1 - t0;
-            let p2 = &span.phase_two;
-            // Phase II constants of the closed-form time of an angle.
-            let (top, a, clock, g_start) = match p2.end {
-                PhaseTwoEnd::Touchdown { .. } => {
-                    let a = p2.energy - 1.0;
-                    let xs = 0.5 * (p2.beta_start - std::f64::consts::FRAC_PI_2);
-                    (p2.beta_end, a, (2.0 / p2.k).sqrt(), g_over(xs, a))
-                }
-                PhaseTwoEnd::Stall { apex_beta, .. } => (apex_beta, 0.0, 0.0, 0.0),
+            // Contact and swing ends, as offsets j from the rear end c.
+            let contact: [usize; 2] = match mode {
+                Mode::PhaseOne => [0, 1],
+                Mode::PhaseTwo => [1, usize::MAX],
             };
-            for i in 0..pts {
-                let f = (i as f64 + 0.5) / pts as f64;
-                // (time, centre height, core angle, r1, r2) at this instant.
-                let (t, y, angle, r1, r2) = match mode {
-                    Mode::PhaseOne => {
-                        let tau = duration * f;
-                        let st = model.phase_one.state(tau);
-                        (
-                            span.t1s + tau,
-                            0.0 + st.center.y,
-                            pi + st.theta - cf * phi,
-                            st.r1,
-                            st.r2,
-                        )
-                    }
-                    Mode::PhaseTwo => {
-                        let (falling, u) = match p2.end {
-                            PhaseTwoEnd::Touchdown { .. } => (false, f),
-                            PhaseTwoEnd::Stall { .. } => {
-                                if f < 0.5 {
-                                    (false, 2.0 * f)
-                                } else {
-                                    (true, 2.0 - 2.0 * f)
-                                }
-                            }
-                        };
-                        let beta = p2.beta_start + (top - p2.beta_start) * u;
-                        let tau = match p2.end {
-                            PhaseTwoEnd::Touchdown { .. } => {
-                                let x = 0.5 * (beta - std::f64::consts::FRAC_PI_2);
-                                clock * (g_over(x, a) - g_start)
-                            }
-                            PhaseTwoEnd::Stall { .. } => p2.time_at_beta(beta, falling),
-                        };
-                        (
-                            span.t1e + tau,
-                            0.0 + beta.sin() * rho,
-                            2.0 * pi - beta - (cf + 1.0) * phi,
-                            g.max_extension_m,
-                            g.min_extension_m,
-                        )
-                    }
+            let swings: [usize; 2] = match mode {
+                Mode::PhaseOne => [usize::MAX; 2],
+                Mode::PhaseTwo if span.completed => [0, 2 % n_ends],
+                Mode::PhaseTwo => [0, usize::MAX],
+            };
+            // Each leg's plan for this mode: its segment at the first and the last instant
+            // (the grid's times increase through a mode), looked up per instant only if
+            // they differ.
+            let (Some(first_gp), Some(last_gp)) = (grid.first(), grid.last()) else {
+                continue;
+            };
+            for (leg, plan) in plans.iter_mut().enumerate() {
+                let segs = &legs[leg];
+                let k0 = segment_index(segs, cursor[leg], t0 + first_gp.tau);
+                let k1 = segment_index(segs, k0, t0 + last_gp.tau);
+                cursor[leg] = k0;
+                *plan = if k0 == k1 {
+                    plan_of(&segs[k0], mode, c, g, travel)
+                } else {
+                    Plan::Lookup
                 };
-                for (leg, p) in prot.iter_mut().enumerate() {
-                    let segs = &legs[leg];
-                    let k = segment_index(segs, cursor[leg], t);
-                    cursor[leg] = k;
-                    *p = match segs[k] {
-                        Segment::Hold { p, .. } => p,
-                        Segment::Move { t0, t1, p0, p1 } => {
-                            let dt = t1 - t0;
-                            if dt <= 0.0 {
-                                p1
-                            } else {
-                                let s = ((t - t0) / dt).clamp(0.0, 1.0);
-                                p0 + (p1 - p0) * quintic_blend(s).0
-                            }
+            }
+            for gp in grid.iter() {
+                let t = t0 + gp.tau;
+                for (leg, (p, plan)) in prot.iter_mut().zip(plans.iter()).enumerate() {
+                    *p = match *plan {
+                        Plan::Lookup => {
+                            let segs = &legs[leg];
+                            let k = segment_index(segs, cursor[leg], t);
+                            cursor[leg] = k;
+                            apply(plan_of(&segs[k], mode, c, g, travel), gp, t, travel)
                         }
-                        Segment::Contact {
-                            end, reference_end, ..
-                        } => {
-                            let ext = match mode {
-                                Mode::PhaseOne if end == c => r1,
-                                Mode::PhaseOne if end == c + 1 => r2,
-                                Mode::PhaseTwo if end == c + 1 => g.min_extension_m,
-                                // The instant an end lands it has its touchdown protrusion.
-                                _ => g.max_extension_m,
-                            };
-                            if reference_end { ext } else { travel - ext }
-                        }
+                        plan => apply(plan, gp, t, travel),
                     };
                 }
-                let (sa, ca) = angle.sin_cos();
-                for (e, &(se, ce)) in rot.iter().enumerate() {
-                    if e == contact[0] || e == contact[1] {
+                let mut e = rear;
+                for (j, &(sj, cj)) in rot.iter().enumerate() {
+                    if j > 0 {
+                        e += 1;
+                        if e == n_ends {
+                            e = 0;
+                        }
+                    }
+                    if j == contact[0] || j == contact[1] {
                         continue;
                     }
                     let p = if e < n { prot[e] } else { travel - prot[e - n] };
-                    // sin(angle + e phi)
-                    let sin_a = sa * ce + ca * se;
-                    let height = y + (r + p) * sin_a;
-                    if e == swings[0] || e == swings[1] {
-                        let locked = y + (r + x_ref) * sin_a;
+                    // sin(direction of end c + j phi)
+                    let sin_a = gp.sin_b * cj + gp.cos_b * sj;
+                    let height = gp.y + (r + p) * sin_a;
+                    if j == swings[0] || j == swings[1] {
+                        let locked = gp.y + (r + x_ref) * sin_a;
                         let ratio = if locked > 0.0 {
                             height / locked
                         } else {
@@ -489,7 +677,11 @@ mod tests {
                         let height = s.center.y + (r + p) * sin_a;
                         if swings.contains(&e) {
                             let locked = s.center.y + (r + x_ref) * sin_a;
-                            let q = if locked > 0.0 { height / locked } else { height };
+                            let q = if locked > 0.0 {
+                                height / locked
+                            } else {
+                                height
+                            };
                             if q < swing.0 {
                                 swing = (q, s.t_s, e);
                             }
@@ -534,8 +726,14 @@ mod tests {
                     let fast = dynamic_extrema(&sim);
                     let [free, swing] = reference(&sim);
                     let (f, s) = (fast.free.unwrap(), fast.swing.unwrap());
-                    assert!((f.0 - free.0).abs() < 1e-12, "{legs} {frac} {rate}: {f:?} {free:?}");
-                    assert!((s.0 - swing.0).abs() < 1e-12, "{legs} {frac} {rate}: {s:?} {swing:?}");
+                    assert!(
+                        (f.0 - free.0).abs() < 1e-12,
+                        "{legs} {frac} {rate}: {f:?} {free:?}"
+                    );
+                    assert!(
+                        (s.0 - swing.0).abs() < 1e-12,
+                        "{legs} {frac} {rate}: {s:?} {swing:?}"
+                    );
                     // Where two ends tie (to rounding) either may be reported; otherwise the
                     // same end at the same instant.
                     for (a, b) in [(f, free), (s, swing)] {

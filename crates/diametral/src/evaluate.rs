@@ -141,7 +141,10 @@ pub fn evaluate_design(
 }
 
 /// [`evaluate_design`] for an already built model.
-pub fn evaluate_model(model: &Model, params: &SimulationParams) -> Result<DesignSummary, ParamError> {
+pub fn evaluate_model(
+    model: &Model,
+    params: &SimulationParams,
+) -> Result<DesignSummary, ParamError> {
     params.validate()?;
     let statics = checks::static_values(model);
     let first_static = statics.iter().find(|c| !c.ok).copied();
