@@ -35,6 +35,10 @@ pub enum Command {
     Presets,
     /// Print a config as complete, commented TOML that parses back to the same config.
     ShowConfig(ConfigArgs),
+    /// Gait design: optimal theta0 (Schemes 1 and 2), actuation limits, periodic gaits.
+    Design(crate::design::DesignArgs),
+    /// Evaluate a grid of designs around a config: one CSV row per design.
+    Sweep(crate::sweep::SweepArgs),
 }
 
 /// Where the config comes from: a file or a preset, exactly one.

@@ -19,6 +19,8 @@ pub fn run(command: &Command) -> Result<String> {
         Command::Check(args) => check(&args.source),
         Command::Presets => Ok(console::presets()),
         Command::ShowConfig(args) => show_config(&args.source),
+        Command::Design(args) => crate::design::run(args),
+        Command::Sweep(args) => crate::sweep::run(args),
     }
 }
 

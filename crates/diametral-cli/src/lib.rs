@@ -6,6 +6,11 @@
 //! * `diametral check CONFIG|--preset NAME`
 //! * `diametral presets`
 //! * `diametral show-config CONFIG|--preset NAME`
+//! * `diametral design scheme1|scheme2 [--legs N] [--json]`
+//! * `diametral design limits CONFIG|--preset NAME [--scan LO:HI] [--json]`
+//! * `diametral design periodic CONFIG|--preset NAME [--apex-margin X] [--json]`
+//! * `diametral sweep CONFIG|--preset NAME --vary KEY=START:STOP:STEP... [--out FILE.csv]
+//!   [--heatmap METRIC [--heatmap-out FILE.svg]] [--json]`
 //!
 //! Exit codes: 0 success, 1 failure while writing outputs, 2 invalid input.
 //! The config format is documented in `docs/config.md`, the outputs in `docs/output.md`.
@@ -15,12 +20,15 @@ pub mod cli;
 pub mod commands;
 pub mod config;
 pub mod console;
+pub mod design;
 pub mod error;
+pub mod heatmap;
 pub mod output;
 pub mod presets;
 pub mod schema;
 pub mod show;
 pub mod summary;
+pub mod sweep;
 pub mod tables;
 
 use std::io::Write;

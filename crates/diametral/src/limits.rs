@@ -83,9 +83,11 @@ pub fn actuation_limits(
         ));
     }
     let ratio = (hi / lo).powf(1.0 / (scan_points - 1) as f64);
-    let values: Vec<f64> = (0..scan_points)
+    let mut values: Vec<f64> = (0..scan_points)
         .map(|i| lo * ratio.powi(i as i32))
         .collect();
+    // The scan ends exactly at hi (not at a rounding of lo * ratio^(n-1)).
+    values[scan_points - 1] = hi;
     let verdicts: Vec<Verdict> = values
         .iter()
         .map(|&v| evaluate(&with_parameter(gait, v)))
