@@ -566,6 +566,12 @@ pub struct KeyRecord {
 }
 
 fn split_path(path: &Path) -> Result<(PathBuf, String), InputError> {
+    let text = path.to_string_lossy();
+    if text.ends_with(['/', '\\']) {
+        return Err(InputError::new(format!(
+            "invalid output path `{text}`: it must name a file, not a directory"
+        )));
+    }
     let name = path
         .file_name()
         .and_then(|n| n.to_str())

@@ -122,3 +122,31 @@ fn syntax_errors_report_line_and_column() {
         );
     }
 }
+
+#[test]
+fn design_and_sweep_reject_every_bad_config() {
+    for (file, expected) in table() {
+        let path = tests_dir().join("bad").join(&file);
+        let commands: [&[&str]; 3] = [
+            &["design", "limits"],
+            &["design", "periodic"],
+            &["sweep", "--vary", "gait.theta0_deg=70:72:1"],
+        ];
+        for args in commands {
+            let tmp = tempfile::tempdir().unwrap();
+            let output = diametral()
+                .args(args)
+                .arg(&path)
+                .current_dir(tmp.path())
+                .output()
+                .unwrap();
+            let stderr = String::from_utf8_lossy(&output.stderr);
+            let ctx = format!("{} {file}: stderr = {stderr:?}", args.join(" "));
+            assert_eq!(output.status.code(), Some(2), "{ctx}");
+            assert!(stderr.contains(&expected), "expected {expected:?} in {ctx}");
+            assert_eq!(stderr.lines().count(), 1, "{ctx}");
+            assert!(output.stdout.is_empty(), "{ctx}");
+            assert_eq!(listing(tmp.path()), Vec::<String>::new(), "{ctx}");
+        }
+    }
+}

@@ -1,0 +1,653 @@
+//! `design scheme1|scheme2|limits|periodic` and `sweep`: values against closed forms,
+//! brute force and single `simulate` runs; bad flags.
+
+mod common;
+
+use std::fs;
+use std::path::Path;
+
+use common::{Csv, diametral, f, listing, read_json};
+use serde_json::Value;
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+fn json(args: &[&str]) -> Value {
+    let out = diametral().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("{args:?}: {e}: {}", String::from_utf8_lossy(&out.stdout)))
+}
+
+/// Departures per unit r + r10 at theta0 [rad], computed here (docs/model.md).
+fn departures(n: f64, t: f64) -> (f64, f64) {
+    let phi = std::f64::consts::PI / n;
+    (
+        (1.0 + phi.cos()) / (2.0 * (phi + t).sin()) - t.sin(),
+        1.0 - t.sin(),
+    )
+}
+
+/// Minimiser of `obj` over (lo, 90] deg by brute force: a 1e-4 deg grid, then 1e-7 deg
+/// around its best point.
+fn brute_force(lo: f64, obj: impl Fn(f64) -> f64) -> f64 {
+    let search = |a: f64, b: f64, h: f64| {
+        let n = ((b - a) / h) as usize;
+        (0..=n)
+            .map(|i| (a + h * i as f64).min(90.0))
+            .filter(|t| *t > lo)
+            .min_by(|x, y| obj(*x).total_cmp(&obj(*y)))
+            .unwrap()
+    };
+    let coarse = search(lo, 90.0, 1e-4);
+    search(coarse - 2e-4, coarse + 2e-4, 1e-7)
+}
+
+#[test]
+fn schemes_match_the_closed_form_and_brute_force_for_n_2_to_6() {
+    for n in 2..=6 {
+        let nf = f64::from(n);
+        let lo = 90.0 - 90.0 / nf;
+        let legs = n.to_string();
+        // Scheme 1: theta0 = 180 - 180/N - asin(cos^2(90/N)).
+        let s1 = json(&["design", "scheme1", "--legs", &legs, "--json"]);
+        let closed = 180.0 - 180.0 / nf - ((90.0 / nf) * DEG).cos().powi(2).asin() / DEG;
+        let t1 = f(&s1["theta0_deg"], "theta0");
+        assert_eq!(s1["legs"], n);
+        assert!((t1 - closed).abs() < 1e-9, "N = {n}: {t1} vs {closed}");
+        let (q1, q2) = departures(nf, t1 * DEG);
+        assert!((f(&s1["q_max1_m_per_m"], "q1") - q1).abs() < 1e-12);
+        assert!((f(&s1["q_max2_m_per_m"], "q2") - q2).abs() < 1e-12);
+        assert!((q1 - q2).abs() < 1e-12, "Scheme 1 balances the departures");
+        let brute = brute_force(lo, |t| {
+            let (a, b) = departures(nf, t * DEG);
+            a.max(b)
+        });
+        assert!(
+            (t1 - brute).abs() < 1e-5,
+            "N = {n}: {t1} vs brute force {brute}"
+        );
+        assert!((f(&s1["numerical_theta0_deg"], "num") - closed).abs() < 1e-6);
+
+        // Scheme 2: minimum of q1 + q2.
+        let s2 = json(&["design", "scheme2", "--legs", &legs, "--json"]);
+        let t2 = f(&s2["theta0_deg"], "theta0");
+        let sum = |t: f64| {
+            let (a, b) = departures(nf, t * DEG);
+            a + b
+        };
+        let brute = brute_force(lo, sum);
+        assert!(
+            (t2 - brute).abs() < 1e-4,
+            "N = {n}: {t2} vs brute force {brute}"
+        );
+        assert!(sum(t2) <= sum(brute) + 1e-13);
+        let (q1, q2) = departures(nf, t2 * DEG);
+        assert!((f(&s2["q_max1_m_per_m"], "q1") - q1).abs() < 1e-12);
+        assert!((f(&s2["q_max2_m_per_m"], "q2") - q2).abs() < 1e-12);
+        assert!((f(&s2["numerical_theta0_deg"], "num") - t2).abs() < 1e-4);
+        if n == 3 {
+            // The paper's Eqs. (8) and (14).
+            assert_eq!(format!("{t1:.2}"), "71.41");
+            assert_eq!(format!("{t2:.2}"), "68.08");
+        }
+    }
+}
+
+#[test]
+fn scheme_text_output() {
+    let out = diametral().args(["design", "scheme1"]).output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("N = 3") && text.contains("71.4096 deg"),
+        "{text}"
+    );
+}
+
+/// `show-config` of a preset with some `key = value` lines replaced, written to `path`.
+fn config_with(dir: &Path, name: &str, preset: &str, set: &[(&str, String)]) -> std::path::PathBuf {
+    let out = diametral()
+        .args(["show-config", "--preset", preset])
+        .output()
+        .unwrap();
+    let mut text = String::from_utf8(out.stdout).unwrap();
+    for (key, value) in set {
+        let prefix = format!("\n{key} = ");
+        let at = text.find(&prefix).unwrap_or_else(|| panic!("no {key}"));
+        let end = at + 1 + text[at + 1..].find('\n').unwrap();
+        text.replace_range(at..end, &format!("\n{key} = {value}"));
+    }
+    let path = dir.join(name);
+    fs::write(&path, text).unwrap();
+    path
+}
+
+/// Runs `simulate` on `config` and returns its summary.json.
+fn simulate(config: &Path, out: &Path) -> Value {
+    diametral()
+        .arg("simulate")
+        .arg(config)
+        .arg("--out")
+        .arg(out)
+        .assert()
+        .success();
+    read_json(&out.join("summary.json"))
+}
+
+fn first_failed(s: &Value) -> Option<(String, f64)> {
+    s["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["ok"] == false)
+        .map(|c| {
+            (
+                c["name"].as_str().unwrap().to_string(),
+                f(&c["margin"], "margin"),
+            )
+        })
+}
+
+#[test]
+fn limits_are_bracketed_by_simulations() {
+    let tmp = tempfile::tempdir().unwrap();
+    for preset in ["paper-sim1", "four-legs"] {
+        let lim = json(&["design", "limits", "--preset", preset, "--json"]);
+        assert_eq!(lim["parameter"], "gait.profile.rate_mps");
+        assert_eq!(lim["unit"], "m/s");
+        assert_eq!(lim["feasible"], true);
+        let lower = f(&lim["lower"]["value"], "lower");
+        let check = lim["lower"]["check"].as_str().unwrap();
+        assert_eq!(check, "phase2_energy", "{preset}");
+        for (factor, feasible) in [(1.0 + 2e-6, true), (1.0 - 2e-6, false)] {
+            let rate = lower * factor;
+            let cfg = config_with(
+                tmp.path(),
+                &format!("{preset}-{factor}.toml"),
+                preset,
+                &[("rate_mps", format!("{rate:?}"))],
+            );
+            let s = simulate(&cfg, &tmp.path().join(format!("{preset}-{factor}")));
+            assert_eq!(s["feasible"], feasible, "{preset} at rate {rate}");
+            if !feasible {
+                assert_eq!(first_failed(&s).unwrap().0, check, "{preset} at {rate}");
+            }
+        }
+        // No check bounds the rate from above within the scan (the force checks are not
+        // part of the library yet): the upper bound is the end of the scan, and feasible.
+        assert_eq!(lim["upper"]["check"], "scan_limit");
+        let upper = f(&lim["upper"]["value"], "upper");
+        assert_eq!(upper, 50.0);
+        let cfg = config_with(
+            tmp.path(),
+            &format!("{preset}-upper.toml"),
+            preset,
+            &[("rate_mps", format!("{upper:?}"))],
+        );
+        let s = simulate(&cfg, &tmp.path().join(format!("{preset}-upper")));
+        assert_eq!(s["feasible"], true);
+    }
+    // A design no rate rescues: a result, not an error.
+    let none = json(&["design", "limits", "--preset", "paper-sim2", "--json"]);
+    assert_eq!(none["feasible"], false);
+    assert!(none["lower"].is_null() && none["upper"].is_null());
+    assert!(none["reason"].as_str().unwrap().contains("leg_travel"));
+}
+
+#[test]
+fn sweep_rows_equal_single_simulate_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let csv_path = tmp.path().join("grid.csv");
+    diametral()
+        .args([
+            "sweep",
+            "--preset",
+            "paper-sim1",
+            "--vary",
+            "gait.theta0_deg=60:80:5",
+            "--vary",
+            "gait.profile.rate_mps=0.1:0.5:0.2",
+            "--out",
+        ])
+        .arg(&csv_path)
+        .assert()
+        .success();
+    let csv = Csv::read(&csv_path);
+    assert_eq!(
+        csv.header[..2],
+        ["gait.theta0_deg", "gait.profile.rate_mps"]
+    );
+    assert_eq!(csv.rows.len(), 5 * 3);
+    // Row order: the first key varies slowest; values are exact decimals.
+    let theta: Vec<&str> = csv.rows.iter().map(|r| r[0].as_str()).collect();
+    let rate: Vec<&str> = csv.rows.iter().map(|r| r[1].as_str()).collect();
+    assert_eq!(theta[..4], ["60", "60", "60", "65"]);
+    assert_eq!(rate[..4], ["0.1", "0.3", "0.5", "0.1"]);
+    let status = csv.col("status");
+    assert_eq!(
+        csv.rows[0][status], "invalid",
+        "theta0 = 60 is outside (60, 90]"
+    );
+    assert!(csv.rows[0][csv.col("reason")].contains("gait.theta0_deg = 60 is invalid"));
+    // One row of each kind: stalled, completed, not started.
+    let pick = |s: &str| {
+        csv.rows
+            .iter()
+            .find(|r| r[status] == s)
+            .unwrap_or_else(|| panic!("no {s} row"))
+            .clone()
+    };
+    for row in [pick("stalled"), pick("completed"), pick("not_started")] {
+        let cell = |name: &str| row[csv.col(name)].clone();
+        let cfg = config_with(
+            tmp.path(),
+            "one.toml",
+            "paper-sim1",
+            &[("theta0_deg", row[0].clone()), ("rate_mps", row[1].clone())],
+        );
+        let s = simulate(&cfg, &tmp.path().join(format!("run-{}-{}", row[0], row[1])));
+        let ctx = format!("row {row:?}");
+        assert_eq!(cell("feasible"), s["feasible"].to_string(), "{ctx}");
+        assert_eq!(
+            cell("status"),
+            s["outcome"]["status"].as_str().unwrap(),
+            "{ctx}"
+        );
+        match first_failed(&s) {
+            Some((name, margin)) => {
+                assert_eq!(cell("first_failed_check"), name, "{ctx}");
+                assert_eq!(
+                    cell("first_failed_margin").parse::<f64>().unwrap(),
+                    margin,
+                    "{ctx}"
+                );
+            }
+            None => assert_eq!(cell("first_failed_check"), "", "{ctx}"),
+        }
+        let step = f(&s["geometry"]["step_length_m"], "step");
+        assert_eq!(cell("step_length_m").parse::<f64>().unwrap(), step, "{ctx}");
+        let c0 = &s["cycles"][0];
+        match c0["phase2_end_s"].as_f64() {
+            Some(end) => {
+                let period = end - f(&c0["phase1_start_s"], "start");
+                assert_eq!(cell("period_s").parse::<f64>().unwrap(), period, "{ctx}");
+                assert_eq!(
+                    cell("average_speed_mps").parse::<f64>().unwrap(),
+                    step / period,
+                    "{ctx}"
+                );
+            }
+            None => {
+                assert_eq!(cell("period_s"), "", "{ctx}");
+                assert_eq!(cell("average_speed_mps"), "", "{ctx}");
+            }
+        }
+        for col in [
+            "peak_actuator_force_n",
+            "max_mu_required",
+            "cost_of_transport",
+        ] {
+            assert_eq!(cell(col), "", "{col}: not computed yet");
+        }
+    }
+}
+
+#[test]
+fn sweep_is_deterministic_across_thread_counts_and_writes_a_heatmap() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |name: &str, threads: &str| {
+        let out = diametral()
+            .args([
+                "sweep",
+                "--preset",
+                "four-legs",
+                "--vary",
+                "gait.theta0_deg=70:80:2",
+                "--vary",
+                "gait.profile.rate_mps=0.05:0.45:0.1",
+                "--vary",
+                "robot.legs=4:5:1",
+                "--heatmap",
+                "average_speed_mps",
+                "--threads",
+                threads,
+                "--json",
+                "--out",
+                name,
+            ])
+            .current_dir(tmp.path())
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice::<Value>(&out.stdout).unwrap()
+    };
+    let one = run("one.csv", "1");
+    let two = run("two.csv", "2");
+    assert_eq!(one["designs"], 6 * 5 * 2);
+    assert_eq!(one["feasible"], two["feasible"]);
+    assert!(one["feasible"].as_u64().unwrap() > 0);
+    assert_eq!(
+        fs::read(tmp.path().join("one.csv")).unwrap(),
+        fs::read(tmp.path().join("two.csv")).unwrap()
+    );
+    assert_eq!(
+        listing(tmp.path()),
+        ["one.csv", "one.svg", "two.csv", "two.svg"]
+    );
+    let svg = fs::read_to_string(tmp.path().join("one.svg")).unwrap();
+    assert!(svg.starts_with("<svg"), "{}", &svg[..80]);
+    assert!(svg.contains("gait.theta0_deg") && svg.contains("gait.profile.rate_mps"));
+    assert!(
+        svg.contains("robot.legs = 4"),
+        "the third key is held at its first value"
+    );
+    // The outline of the feasible region: red cell edges.
+    assert!(
+        svg.matches(r##"stroke="#D62728""##).count() >= 2,
+        "no outline in the heatmap"
+    );
+
+    // An explicit --heatmap-out in another directory.
+    diametral()
+        .args([
+            "sweep",
+            "--preset",
+            "four-legs",
+            "--vary",
+            "gait.theta0_deg=70:80:5",
+            "--vary",
+            "gait.r10_m=0.1:0.2:0.05",
+            "--heatmap",
+            "period_s",
+            "--heatmap-out",
+            "maps/period.svg",
+            "--out",
+            "grid.csv",
+        ])
+        .current_dir(tmp.path())
+        .assert()
+        .success();
+    assert_eq!(listing(&tmp.path().join("maps")), ["period.svg"]);
+}
+
+#[test]
+fn periodic_gait_is_the_fixed_point_and_repeats() {
+    let tmp = tempfile::tempdir().unwrap();
+    let p = json(&["design", "periodic", "--preset", "four-legs", "--json"]);
+    assert_eq!(p["found"], true);
+    assert_eq!(f(&p["apex_margin"], "X"), 0.2);
+    let fp = &p["fixed_point"];
+    let start = f(&fp["start_rate_mps"], "start");
+    let end = f(&fp["end_rate_mps"], "end");
+    assert!(f(&fp["return_map_residual_mps"], "res").abs() < 1e-12 * start);
+    assert!(f(&p["return_map_derivative"], "d").abs() < 1e-6);
+    assert_eq!(p["stable"], true);
+    let conf = &p["confirmation"];
+    assert_eq!(conf["cycles"], 50);
+    assert_eq!(conf["cycles_completed"], 50);
+    assert!(f(&conf["max_cycle_difference"], "diff") <= 1e-9);
+    assert!(f(&conf["max_speed_jump_mps"], "jump") < 1e-9);
+    assert_eq!(conf["repeats"], true);
+    let e = &p["energy_per_cycle"];
+    let losses = f(&e["braking_loss_j"], "b") + f(&e["touchdown_loss_j"], "t");
+    assert!((f(&e["work_j"], "w") - losses).abs() < 1e-9 * losses);
+
+    // Pasting the printed profile into the config gives a run with no speed jump whose
+    // cycles repeat: the start rate is what the touchdown leaves.
+    let block = p["profile_toml"].as_str().unwrap();
+    assert!(
+        block.starts_with("[gait.profile]\nkind = \"smooth\"\n"),
+        "{block}"
+    );
+    let shown = diametral()
+        .args(["show-config", "--preset", "four-legs"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(shown.stdout).unwrap();
+    let (head, tail) = text.split_once("[gait.profile]").unwrap();
+    let rest = &tail[tail.find("\n[simulation]").unwrap()..];
+    let path = tmp.path().join("periodic.toml");
+    fs::write(&path, format!("{head}{block}{rest}")).unwrap();
+    let s = simulate(&path, &tmp.path().join("periodic"));
+    assert_eq!(s["feasible"], true);
+    let prof = &s["config"]["gait"]["profile"];
+    assert_eq!(f(&prof["start_rate_mps"], "start"), start);
+    assert_eq!(f(&prof["end_rate_mps"], "end"), end);
+    for c in s["cycles"].as_array().unwrap() {
+        assert!(
+            f(&c["touchdown_speed_jump_mps"], "jump").abs() < 1e-9,
+            "{c}"
+        );
+        assert!(
+            (f(&c["speed_after_touchdown_mps"], "v") - f(&fp["start_speed_mps"], "v0")).abs()
+                < 1e-9
+        );
+    }
+
+    // Text form: the fixed point and the pasteable block.
+    let out = diametral()
+        .args([
+            "design",
+            "periodic",
+            "--preset",
+            "four-legs",
+            "--apex-margin",
+            "0.5",
+        ])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("repeats to 1e-9") && text.contains("[gait.profile]"),
+        "{text}"
+    );
+
+    // No periodic gait on a robot that cannot take the step: a result, not an error.
+    let none = json(&["design", "periodic", "--preset", "paper-sim2", "--json"]);
+    assert_eq!(none["found"], false);
+    assert!(none["reason"].as_str().unwrap().contains("leg_travel"));
+}
+
+/// Bad flags: exit 2, one line naming the flag, value and allowed range, no files.
+#[test]
+fn bad_design_and_sweep_flags_are_rejected_without_files() {
+    let v = |s: &str| vec!["--vary".to_string(), s.to_string()];
+    let sweep = |extra: &[String]| {
+        let mut a: Vec<String> = ["sweep", "--preset", "paper-sim1"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        a.extend_from_slice(extra);
+        a
+    };
+    let strs = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let ok2 = [
+        v("gait.theta0_deg=70:80:5"),
+        v("gait.profile.rate_mps=0.1:0.3:0.1"),
+    ]
+    .concat();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            strs(&["design", "scheme1", "--legs", "1"]),
+            "invalid --legs: `1`: must be an integer in 2..=1000",
+        ),
+        (
+            strs(&["design", "scheme2", "--legs", "abc"]),
+            "invalid --legs: `abc`",
+        ),
+        (
+            strs(&["design", "scheme1", "--legs", "1001"]),
+            "invalid --legs: `1001`",
+        ),
+        (
+            strs(&["design", "scheme2", "--legs", "-3"]),
+            "invalid --legs: `-3`",
+        ),
+        (
+            strs(&[
+                "design",
+                "periodic",
+                "--preset",
+                "four-legs",
+                "--apex-margin",
+                "0",
+            ]),
+            "invalid --apex-margin: `0`: must be a number > 0",
+        ),
+        (
+            strs(&[
+                "design",
+                "periodic",
+                "--preset",
+                "four-legs",
+                "--apex-margin",
+                "-0.5",
+            ]),
+            "invalid --apex-margin: `-0.5`",
+        ),
+        (
+            strs(&[
+                "design",
+                "periodic",
+                "--preset",
+                "four-legs",
+                "--apex-margin",
+                "abc",
+            ]),
+            "invalid --apex-margin: `abc`",
+        ),
+        (
+            strs(&[
+                "design",
+                "periodic",
+                "--preset",
+                "four-legs",
+                "--apex-margin",
+                "inf",
+            ]),
+            "invalid --apex-margin: `inf`",
+        ),
+        (
+            strs(&["design", "limits", "--preset", "four-legs", "--scan", "5:1"]),
+            "invalid --scan: `5:1`",
+        ),
+        (
+            strs(&["design", "limits", "--preset", "four-legs", "--scan", "0:1"]),
+            "0 < LO < HI",
+        ),
+        (strs(&["design", "limits"]), "no config given"),
+        (
+            strs(&["design", "periodic", "--preset", "nope"]),
+            "unknown preset `nope`",
+        ),
+        (sweep(&[]), "give at least one --vary"),
+        (
+            strs(&["sweep", "--vary", "gait.theta0_deg=70:80:5"]),
+            "no config given",
+        ),
+        (
+            sweep(&v("robot.wheels=1:2:1")),
+            "unknown key `robot.wheels`",
+        ),
+        (
+            sweep(&v("gait.impact_model=1:2:1")),
+            "`gait.impact_model` is not numeric",
+        ),
+        (
+            sweep(&v("gait.profile.end_rate_mps=0.1:0.2:0.1")),
+            "is not a key of the config's profile kind \"constant_rate\"",
+        ),
+        (sweep(&v("gait.theta0_deg=70:80:0")), "STEP = 0 must be > 0"),
+        (
+            sweep(&v("gait.theta0_deg=80:70:-1")),
+            "STEP = -1 must be > 0",
+        ),
+        (
+            sweep(&v("gait.theta0_deg=80:70:1")),
+            "START = 80 must be <= STOP = 70",
+        ),
+        (
+            sweep(&v("gait.theta0_deg=61:89:0.000001")),
+            "more than the limit of 10000000",
+        ),
+        (
+            sweep(&[v("gait.theta0_deg=61:89:0.01"), v("gait.r10_m=0:1:0.0001")].concat()),
+            "the grid has 28012801 designs, more than the limit of 10000000",
+        ),
+        (sweep(&v("robot.legs=2:6:0.5")), "must be a whole number"),
+        (
+            sweep(&v("robot.legs=-2:6:1")),
+            "START = `-2` must be a whole number",
+        ),
+        (sweep(&v("gait.theta0_deg")), "must be KEY=START:STOP:STEP"),
+        (
+            sweep(&v("gait.theta0_deg=70:80")),
+            "the values must be START:STOP:STEP",
+        ),
+        (
+            sweep(&v("gait.theta0_deg=a:80:1")),
+            "START = `a` is not a number",
+        ),
+        (
+            sweep(&v("gait.theta0_deg=70:nan:1")),
+            "STOP = `nan` must be finite",
+        ),
+        (
+            sweep(&[v("gait.theta0_deg=70:80:5"), v("gait.theta0_deg=70:80:5")].concat()),
+            "varied twice",
+        ),
+        (
+            sweep(&[ok2.clone(), strs(&["--heatmap", "speed"])].concat()),
+            "invalid --heatmap `speed`: must be a numeric result column: first_failed_margin",
+        ),
+        (
+            sweep(
+                &[
+                    v("gait.theta0_deg=70:80:5"),
+                    strs(&["--heatmap", "period_s"]),
+                ]
+                .concat(),
+            ),
+            "needs at least two --vary keys",
+        ),
+        (
+            sweep(&[ok2.clone(), strs(&["--heatmap-out", "x.svg"])].concat()),
+            "--heatmap-out needs --heatmap",
+        ),
+        (
+            sweep(&[ok2.clone(), strs(&["--threads", "0"])].concat()),
+            "invalid --threads: 0",
+        ),
+        (
+            sweep(&[ok2.clone(), strs(&["--out", "dir/"])].concat()),
+            "invalid output path `dir/`",
+        ),
+    ];
+    for (args, expected) in cases {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = diametral()
+            .args(&args)
+            .current_dir(tmp.path())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let ctx = format!("{args:?}: stderr = {stderr:?}");
+        assert_eq!(out.status.code(), Some(2), "{ctx}");
+        assert!(stderr.contains(expected), "expected {expected:?} in {ctx}");
+        assert!(stderr.starts_with("error: "), "{ctx}");
+        assert_eq!(stderr.lines().count(), 1, "one line: {ctx}");
+        assert!(out.stdout.is_empty(), "{ctx}");
+        assert_eq!(
+            listing(tmp.path()),
+            Vec::<String>::new(),
+            "{ctx}: files written"
+        );
+    }
+}
