@@ -217,7 +217,6 @@ struct Scratch {
     p2: Vec<GridPoint>,
     rot: Vec<(f64, f64)>,
     cursor: Vec<usize>,
-    prot: Vec<f64>,
     plans: Vec<Plan>,
     half: Vec<(f64, f64)>,
 }
@@ -409,6 +408,61 @@ fn segment_index(segs: &[Segment], hint: usize, t: f64) -> usize {
     i
 }
 
+/// One leg end scanned over the instants of one mode.
+struct EndScan<'a> {
+    grid: &'a [GridPoint],
+    /// Start time of the mode [s].
+    t0: f64,
+    r: f64,
+    travel: f64,
+    /// Whether this is the leg's other end (protrusion L - 2r - p).
+    flip: bool,
+    /// sin/cos of the end's offset j phi from the rear end.
+    sin_j: f64,
+    cos_j: f64,
+    /// For a lifting or landing end: the extension of a locked leg, whose clearance the
+    /// end's is compared with.
+    locked_extension: Option<f64>,
+}
+
+impl EndScan<'_> {
+    /// The lowest height (free end) or clearance ratio (swing end) over the grid and its
+    /// first instant, with `prot(point, t)` the protrusion of the leg's reference end.
+    #[inline(always)]
+    fn scan(&self, prot: impl Fn(&GridPoint, f64) -> f64) -> Option<(f64, f64)> {
+        let mut best = (f64::INFINITY, 0.0);
+        let mut found = false;
+        for gp in self.grid {
+            let t = self.t0 + gp.tau;
+            let p_ref = prot(gp, t);
+            let p = if self.flip {
+                self.travel - p_ref
+            } else {
+                p_ref
+            };
+            // sin(direction of end c + j phi)
+            let sin_a = gp.sin_b * self.cos_j + gp.cos_b * self.sin_j;
+            let height = gp.y + (self.r + p) * sin_a;
+            let v = match self.locked_extension {
+                Some(x) => {
+                    let locked = gp.y + (self.r + x) * sin_a;
+                    if locked > 0.0 {
+                        height / locked
+                    } else {
+                        height
+                    }
+                }
+                None => height,
+            };
+            if v < best.0 {
+                best = (v, t);
+                found = true;
+            }
+        }
+        found.then_some(best)
+    }
+}
+
 /// The grid of the dynamic checks: `check_points_per_mode` interior instants of every mode,
 /// uniform in time in Phase I and uniform in beta in Phase II (the closed-form time of an
 /// angle needs no inversion), over the rise and the fall back after a stall. At each
@@ -418,9 +472,13 @@ fn segment_index(segs: &[Segment], hint: usize, t: f64) -> usize {
 /// This is the hot loop of a design evaluation. The motion of the core relative to its
 /// contacts is the same in every cycle (the prescribed profile restarts from the same state
 /// and every braking leaves the same rate), so the grid's kinematics are computed once per
-/// design, and each cycle adds only its leg schedule: protrusions from a moving cursor
-/// into the schedule, each end's sine from the grid's sin/cos and a per-design table of
-/// sin/cos(j phi) for end c + j. Buffers are reused per thread.
+/// design, and each cycle adds only its leg schedule: each leg's schedule segment is found
+/// once per mode (a per-instant lookup only where a segment boundary falls inside a mode,
+/// which happens only at rounding edges), and each end is scanned over the mode's instants
+/// in a tight loop, its sine from the grid's sin/cos and a per-design table of sin/cos(j
+/// phi) for end c + j. The extremes are the first occurrences in time order, as a scan
+/// instant by instant would find them. Buffers are reused per thread. The results equal
+/// those of the direct evaluation (full samples, one `sin` per end) to rounding.
 pub fn dynamic_extrema(sim: &Simulation) -> DynamicExtrema {
     SCRATCH.with(|scratch| match scratch.try_borrow_mut() {
         Ok(mut s) => extrema_with(sim, &mut s),
@@ -453,7 +511,6 @@ fn extrema_with(sim: &Simulation, scratch: &mut Scratch) -> DynamicExtrema {
         p2,
         rot,
         cursor,
-        prot,
         plans,
         half,
     } = scratch;
@@ -464,8 +521,6 @@ fn extrema_with(sim: &Simulation, scratch: &mut Scratch) -> DynamicExtrema {
     rot.extend((0..n_ends).map(|j| (j as f64 * g.phi_rad).sin_cos()));
     cursor.clear();
     cursor.resize(n, 0);
-    prot.clear();
-    prot.resize(n, 0.0);
     plans.clear();
     plans.resize(n, Plan::Lookup);
     let mut free = (f64::INFINITY, 0.0, 0usize);
@@ -513,49 +568,63 @@ fn extrema_with(sim: &Simulation, scratch: &mut Scratch) -> DynamicExtrema {
                     Plan::Lookup
                 };
             }
-            for gp in grid.iter() {
-                let t = t0 + gp.tau;
-                for (leg, (p, plan)) in prot.iter_mut().zip(plans.iter()).enumerate() {
-                    *p = match *plan {
-                        Plan::Lookup => {
-                            let segs = &legs[leg];
-                            let k = segment_index(segs, cursor[leg], t);
-                            cursor[leg] = k;
-                            apply(plan_of(&segs[k], mode, c, g, travel), gp, t, travel)
-                        }
-                        plan => apply(plan, gp, t, travel),
-                    };
+            // End by end (offset j from the rear end c), each over every instant of the
+            // mode: the lowest value and its first instant. Ends are taken in order and a
+            // later one replaces the best only when strictly lower, or as low and earlier,
+            // so the result is the first occurrence in time (then end) order.
+            let mut e = rear;
+            for (j, &(sj, cj)) in rot.iter().enumerate() {
+                if j > 0 {
+                    e += 1;
+                    if e == n_ends {
+                        e = 0;
+                    }
                 }
-                let mut e = rear;
-                for (j, &(sj, cj)) in rot.iter().enumerate() {
-                    if j > 0 {
-                        e += 1;
-                        if e == n_ends {
-                            e = 0;
-                        }
+                if j == contact[0] || j == contact[1] {
+                    continue;
+                }
+                let (leg, flip) = if e < n { (e, false) } else { (e - n, true) };
+                let is_swing = j == swings[0] || j == swings[1];
+                let end = EndScan {
+                    grid,
+                    t0,
+                    r,
+                    travel,
+                    flip,
+                    sin_j: sj,
+                    cos_j: cj,
+                    locked_extension: is_swing.then_some(x_ref),
+                };
+                let found_here = match plans[leg] {
+                    Plan::Fixed(p) => end.scan(|_, _| p),
+                    Plan::Contact {
+                        rear: true,
+                        flip: f,
+                    } => end.scan(|gp, _| if f { travel - gp.r1 } else { gp.r1 }),
+                    Plan::Contact {
+                        rear: false,
+                        flip: f,
+                    } => end.scan(|gp, _| if f { travel - gp.r2 } else { gp.r2 }),
+                    plan @ Plan::Move { .. } => end.scan(|gp, t| apply(plan, gp, t, travel)),
+                    Plan::Lookup => {
+                        let segs = &legs[leg];
+                        let cur = std::cell::Cell::new(cursor[leg]);
+                        end.scan(|gp, t| {
+                            let k = segment_index(segs, cur.get(), t);
+                            cur.set(k);
+                            apply(plan_of(&segs[k], mode, c, g, travel), gp, t, travel)
+                        })
                     }
-                    if j == contact[0] || j == contact[1] {
-                        continue;
-                    }
-                    let p = if e < n { prot[e] } else { travel - prot[e - n] };
-                    // sin(direction of end c + j phi)
-                    let sin_a = gp.sin_b * cj + gp.cos_b * sj;
-                    let height = gp.y + (r + p) * sin_a;
-                    if j == swings[0] || j == swings[1] {
-                        let locked = gp.y + (r + x_ref) * sin_a;
-                        let ratio = if locked > 0.0 {
-                            height / locked
-                        } else {
-                            height
-                        };
-                        if ratio < swing.0 {
-                            swing = (ratio, t, e);
-                            found.1 = true;
-                        }
-                    } else if height < free.0 {
-                        free = (height, t, e);
-                        found.0 = true;
-                    }
+                };
+                let Some((v, t)) = found_here else { continue };
+                let best = if is_swing {
+                    (&mut swing, &mut found.1)
+                } else {
+                    (&mut free, &mut found.0)
+                };
+                if v < best.0.0 || (v == best.0.0 && t < best.0.1) {
+                    *best.0 = (v, t, e);
+                    *best.1 = true;
                 }
             }
         }
