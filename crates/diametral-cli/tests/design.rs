@@ -651,3 +651,60 @@ fn bad_design_and_sweep_flags_are_rejected_without_files() {
         );
     }
 }
+
+/// Every key of every design `--json` object, and every sweep.csv column, is documented in
+/// docs/output.md.
+#[test]
+fn output_doc_lists_every_design_key_and_sweep_column() {
+    let text = fs::read_to_string(common::workspace_root().join("docs/output.md")).unwrap();
+    let section = text
+        .split_once("# Outputs of `diametral design` and `diametral sweep`")
+        .expect("design section in docs/output.md")
+        .1;
+    fn keys(v: &Value, out: &mut Vec<String>) {
+        match v {
+            Value::Object(o) => {
+                for (k, child) in o {
+                    out.push(k.clone());
+                    // `tool` and `source` are documented with summary.json.
+                    if k != "tool" && k != "source" {
+                        keys(child, out);
+                    }
+                }
+            }
+            Value::Array(a) => a.iter().for_each(|x| keys(x, out)),
+            _ => {}
+        }
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let sweep = diametral()
+        .args([
+            "sweep",
+            "--preset",
+            "four-legs",
+            "--vary",
+            "gait.theta0_deg=70:80:5",
+            "--json",
+        ])
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    let mut all = Vec::new();
+    for v in [
+        json(&["design", "scheme1", "--json"]),
+        json(&["design", "scheme2", "--legs", "5", "--json"]),
+        json(&["design", "limits", "--preset", "four-legs", "--json"]),
+        json(&["design", "periodic", "--preset", "four-legs", "--json"]),
+        serde_json::from_slice(&sweep.stdout).unwrap(),
+    ] {
+        keys(&v, &mut all);
+    }
+    let csv = Csv::read(&tmp.path().join("sweep.csv"));
+    all.extend(csv.header[1..].iter().cloned());
+    for k in all {
+        assert!(
+            section.contains(&format!("`{k}`")),
+            "`{k}` is not documented in the design section of docs/output.md"
+        );
+    }
+}
