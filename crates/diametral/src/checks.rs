@@ -219,6 +219,20 @@ struct Scratch {
     cursor: Vec<usize>,
     plans: Vec<Plan>,
     half: Vec<(f64, f64)>,
+    cache: Vec<(ScanKey, Option<(f64, usize)>)>,
+}
+
+/// What a cycle-independent end scan depends on: the mode (its grid), the end's offset from
+/// the rear end, its kind, which end of its leg it is, and the protrusion rule (constant
+/// `p_bits`, or the rear/front contact protrusion of the grid, flipped or not).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ScanKey {
+    mode: u8,
+    j: usize,
+    swing: bool,
+    flip: bool,
+    rule: u8,
+    p_bits: u64,
 }
 
 thread_local! {
@@ -426,40 +440,50 @@ struct EndScan<'a> {
 }
 
 impl EndScan<'_> {
-    /// The lowest height (free end) or clearance ratio (swing end) over the grid and its
-    /// first instant, with `prot(point, t)` the protrusion of the leg's reference end.
+    /// The lowest height (free end) or clearance ratio (swing end) over the grid and the
+    /// index of its first instant, with `prot(point, t)` the protrusion of the leg's
+    /// reference end.
     #[inline(always)]
-    fn scan(&self, prot: impl Fn(&GridPoint, f64) -> f64) -> Option<(f64, f64)> {
-        let mut best = (f64::INFINITY, 0.0);
-        let mut found = false;
-        for gp in self.grid {
-            let t = self.t0 + gp.tau;
-            let p_ref = prot(gp, t);
-            let p = if self.flip {
-                self.travel - p_ref
-            } else {
-                p_ref
-            };
+    fn scan(&self, prot: impl Fn(&GridPoint, f64) -> f64) -> Option<(f64, usize)> {
+        match (self.flip, self.locked_extension) {
+            (false, None) => self.scan_with::<false, false>(prot, 0.0),
+            (true, None) => self.scan_with::<true, false>(prot, 0.0),
+            (false, Some(x)) => self.scan_with::<false, true>(prot, x),
+            (true, Some(x)) => self.scan_with::<true, true>(prot, x),
+        }
+    }
+
+    /// [`Self::scan`] with the loop-invariant choices made at compile time.
+    #[inline(always)]
+    fn scan_with<const FLIP: bool, const SWING: bool>(
+        &self,
+        prot: impl Fn(&GridPoint, f64) -> f64,
+        locked_extension: f64,
+    ) -> Option<(f64, usize)> {
+        let mut best = f64::INFINITY;
+        let mut at = usize::MAX;
+        for (i, gp) in self.grid.iter().enumerate() {
+            let p_ref = prot(gp, self.t0 + gp.tau);
+            let p = if FLIP { self.travel - p_ref } else { p_ref };
             // sin(direction of end c + j phi)
             let sin_a = gp.sin_b * self.cos_j + gp.cos_b * self.sin_j;
             let height = gp.y + (self.r + p) * sin_a;
-            let v = match self.locked_extension {
-                Some(x) => {
-                    let locked = gp.y + (self.r + x) * sin_a;
-                    if locked > 0.0 {
-                        height / locked
-                    } else {
-                        height
-                    }
+            let v = if SWING {
+                let locked = gp.y + (self.r + locked_extension) * sin_a;
+                if locked > 0.0 {
+                    height / locked
+                } else {
+                    height
                 }
-                None => height,
+            } else {
+                height
             };
-            if v < best.0 {
-                best = (v, t);
-                found = true;
+            if v < best {
+                best = v;
+                at = i;
             }
         }
-        found.then_some(best)
+        (at < self.grid.len()).then_some((best, at))
     }
 }
 
@@ -513,7 +537,9 @@ fn extrema_with(sim: &Simulation, scratch: &mut Scratch) -> DynamicExtrema {
         cursor,
         plans,
         half,
+        cache,
     } = scratch;
+    cache.clear();
     phase_one_grid(model, pts, p1);
     let mut p2_of = first.phase_two;
     phase_two_grid(model, &p2_of, pts, p2, half);
@@ -532,6 +558,7 @@ fn extrema_with(sim: &Simulation, scratch: &mut Scratch) -> DynamicExtrema {
         if span.phase_two != p2_of {
             p2_of = span.phase_two;
             phase_two_grid(model, &p2_of, pts, p2, half);
+            cache.clear();
         }
         for mode in [Mode::PhaseOne, Mode::PhaseTwo] {
             let (t0, t1, grid) = match mode {
@@ -595,18 +622,45 @@ fn extrema_with(sim: &Simulation, scratch: &mut Scratch) -> DynamicExtrema {
                     cos_j: cj,
                     locked_extension: is_swing.then_some(x_ref),
                 };
-                let found_here = match plans[leg] {
-                    Plan::Fixed(p) => end.scan(|_, _| p),
-                    Plan::Contact {
-                        rear: true,
-                        flip: f,
-                    } => end.scan(|gp, _| if f { travel - gp.r1 } else { gp.r1 }),
-                    Plan::Contact {
-                        rear: false,
-                        flip: f,
-                    } => end.scan(|gp, _| if f { travel - gp.r2 } else { gp.r2 }),
-                    plan @ Plan::Move { .. } => end.scan(|gp, t| apply(plan, gp, t, travel)),
-                    Plan::Lookup => {
+                // A constant or contact protrusion does not depend on the cycle's times:
+                // its scan is the same in every cycle with the same plan, so it is cached.
+                let key = match plans[leg] {
+                    Plan::Fixed(p) => Some((0u8, p.to_bits())),
+                    Plan::Contact { rear, flip: f } => {
+                        Some((1 + u8::from(rear) + 2 * u8::from(f), 0))
+                    }
+                    _ => None,
+                }
+                .map(|(rule, p_bits)| ScanKey {
+                    mode: mode.number(),
+                    j,
+                    swing: is_swing,
+                    flip,
+                    rule,
+                    p_bits,
+                });
+                let cached = key.and_then(|k| cache.iter().find(|(ck, _)| *ck == k).map(|c| c.1));
+                let found_here = match (cached, plans[leg]) {
+                    (Some(hit), _) => hit,
+                    (None, Plan::Fixed(p)) => end.scan(|_, _| p),
+                    (
+                        None,
+                        Plan::Contact {
+                            rear: true,
+                            flip: f,
+                        },
+                    ) => end.scan(|gp, _| if f { travel - gp.r1 } else { gp.r1 }),
+                    (
+                        None,
+                        Plan::Contact {
+                            rear: false,
+                            flip: f,
+                        },
+                    ) => end.scan(|gp, _| if f { travel - gp.r2 } else { gp.r2 }),
+                    (None, plan @ Plan::Move { .. }) => {
+                        end.scan(|gp, t| apply(plan, gp, t, travel))
+                    }
+                    (None, Plan::Lookup) => {
                         let segs = &legs[leg];
                         let cur = std::cell::Cell::new(cursor[leg]);
                         end.scan(|gp, t| {
@@ -616,7 +670,11 @@ fn extrema_with(sim: &Simulation, scratch: &mut Scratch) -> DynamicExtrema {
                         })
                     }
                 };
-                let Some((v, t)) = found_here else { continue };
+                if let (Some(k), None) = (key, cached) {
+                    cache.push((k, found_here));
+                }
+                let Some((v, i)) = found_here else { continue };
+                let t = t0 + grid[i].tau;
                 let best = if is_swing {
                     (&mut swing, &mut found.1)
                 } else {

@@ -7,22 +7,28 @@
 pub fn carlson_rf(x: f64, y: f64, z: f64) -> f64 {
     const ERRTOL: f64 = 0.0025;
     let (mut x, mut y, mut z) = (x, y, z);
-    loop {
+    // Each step divides the spread by about 4: 200 steps cover any finite input (a NaN
+    // input gives NaN instead of looping forever).
+    for _ in 0..200 {
         let (sx, sy, sz) = (x.sqrt(), y.sqrt(), z.sqrt());
         let lambda = sx * (sy + sz) + sy * sz;
         x = 0.25 * (x + lambda);
         y = 0.25 * (y + lambda);
         z = 0.25 * (z + lambda);
         let mean = (x + y + z) / 3.0;
-        let dx = (mean - x) / mean;
-        let dy = (mean - y) / mean;
-        let dz = (mean - z) / mean;
-        if dx.abs().max(dy.abs()).max(dz.abs()) < ERRTOL {
+        // max |mean - v| / mean < ERRTOL, without a division per iteration.
+        let spread = (mean - x).abs().max((mean - y).abs()).max((mean - z).abs());
+        if spread < ERRTOL * mean {
+            let inv = 1.0 / mean;
+            let dx = (mean - x) * inv;
+            let dy = (mean - y) * inv;
+            let dz = (mean - z) * inv;
             let e2 = dx * dy - dz * dz;
             let e3 = dx * dy * dz;
             return (1.0 + (e2 / 24.0 - 0.1 - 3.0 * e3 / 44.0) * e2 + e3 / 14.0) / mean.sqrt();
         }
     }
+    f64::NAN
 }
 
 /// Incomplete elliptic integral of the first kind, F(phi | m) = integral over [0, phi] of

@@ -338,11 +338,18 @@ pub(crate) fn run_cycles(sim: &mut Simulation) {
     let end1 = p1.state(t_phase1);
     let mut t = 0.0;
     let mut completed = 0;
+    // Every Phase I starts from the same prescribed state, so every braking, Phase II and
+    // touchdown is the same: solved once.
+    let brake = braking(model.gait.impact_model, p1, &end1, model.mass);
+    let p2 = model.phase_two(brake.rate_after);
+    let td_of = |beta_rate| touchdown(model.gait.impact_model, p1, beta_rate, model.mass);
+    let td_same = match p2.end {
+        PhaseTwoEnd::Touchdown { beta_rate, .. } => Some(td_of(beta_rate)),
+        PhaseTwoEnd::Stall { .. } => None,
+    };
     for c in 0..sim.params.cycles {
         let t1s = t;
         let t1e = t1s + t_phase1;
-        let brake = braking(model.gait.impact_model, p1, &end1, model.mass);
-        let p2 = model.phase_two(brake.rate_after);
         let start_z = f64::from(c) * g.step_length_m + start.center.z;
         let mut rec = CycleRecord {
             index: c,
@@ -373,7 +380,7 @@ pub(crate) fn run_cycles(sim: &mut Simulation) {
                 beta_rate,
             } => {
                 let t2e = t1e + duration_s;
-                let td = touchdown(model.gait.impact_model, p1, beta_rate, model.mass);
+                let td = td_same.unwrap_or_else(|| td_of(beta_rate));
                 record_jump(&mut rec, model, &td, &start);
                 rec.phase2_end_s = Some(t2e);
                 rec.phase2_apex_s = Some(t1e + apex_time_over_top(&p2));
