@@ -16,6 +16,9 @@ use crate::sweep::{Axis, Row};
 
 /// Colour of the outline of the feasible region.
 pub const OUTLINE_COLOR: RGBColor = RGBColor(0xD6, 0x27, 0x28);
+/// Most cells a heatmap may have (larger grids would give unwieldy SVG files).
+pub const MAX_CELLS: usize = 1_000_000;
+
 /// Colour of infeasible cells.
 pub const INFEASIBLE_COLOR: RGBColor = RGBColor(0xC8, 0xC8, 0xC8);
 
@@ -206,10 +209,13 @@ pub fn render(axes: &[Axis], rows: &[Row], metric: &str) -> Result<String> {
             )
         }))
         .map_err(err)?;
+        let any_feasible = rows.iter().any(Row::feasible);
         let note = if have_range {
             "grey, hatched: infeasible; red: feasible boundary".to_string()
-        } else {
+        } else if any_feasible {
             format!("{metric}: not computed for any feasible design")
+        } else {
+            "no feasible design in this map (grey, hatched: infeasible)".to_string()
         };
         root.draw(&Text::new(
             note,

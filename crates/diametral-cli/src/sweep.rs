@@ -615,6 +615,16 @@ pub fn run(args: &SweepArgs) -> Result<String> {
                 ))
                 .into());
             }
+            let cells = plan.axes[0].values.len() * plan.axes[1].values.len();
+            if cells > heatmap::MAX_CELLS {
+                return Err(InputError::new(format!(
+                    "invalid --heatmap `{m}`: the map would have {cells} cells ({} x {}), more than {}; use coarser steps for the first two --vary keys",
+                    plan.axes[0].values.len(),
+                    plan.axes[1].values.len(),
+                    heatmap::MAX_CELLS
+                ))
+                .into());
+            }
             Some(m.clone())
         }
     };

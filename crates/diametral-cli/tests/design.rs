@@ -622,6 +622,17 @@ fn bad_design_and_sweep_flags_are_rejected_without_files() {
             "--heatmap-out needs --heatmap",
         ),
         (
+            sweep(
+                &[
+                    v("gait.theta0_deg=61:89:0.01"),
+                    v("gait.r10_m=0:0.5:0.001"),
+                    strs(&["--heatmap", "period_s"]),
+                ]
+                .concat(),
+            ),
+            "more than 1000000; use coarser steps",
+        ),
+        (
             sweep(&[ok2.clone(), strs(&["--threads", "0"])].concat()),
             "invalid --threads: 0",
         ),
