@@ -109,7 +109,9 @@ impl DesignSummary {
     }
 }
 
-/// The `'static` name of a check by its name (check names are a fixed set).
+/// The `'static` name of a check by its name (check names are a fixed set: a check added
+/// to the library is added here too, or it reads `unknown_check` and the test comparing
+/// [`evaluate_design`] with [`crate::simulate`] fails).
 fn static_name(name: &str) -> &'static str {
     const NAMES: &[&str] = &[
         "theta0_range",
@@ -197,7 +199,7 @@ pub fn evaluate_model(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Profile, simulate};
+    use crate::{ImpactModel, Profile, simulate};
 
     #[test]
     fn summary_only_equals_the_full_simulation() {
@@ -206,15 +208,34 @@ mod tests {
             let (lo, hi) = crate::theta0_range_deg(legs);
             for frac in [0.05, 0.4, 0.7, 0.99] {
                 for rate in [0.05, 0.3, 3.0] {
-                    for length in [0.6, 1.0] {
+                    for (length, kind) in [(0.6, 0), (1.0, 0), (1.0, 1), (1.0, 2)] {
                         let robot = Robot {
                             legs,
                             leg_length_m: length,
                             ..Robot::default()
                         };
+                        let (profile, impact_model) = match kind {
+                            0 => (Profile::ConstantRate { rate_mps: rate }, ImpactModel::Paper),
+                            1 => (
+                                Profile::Smooth {
+                                    start_rate_mps: 0.5 * rate,
+                                    end_rate_mps: rate,
+                                    duration_s: None,
+                                },
+                                ImpactModel::RigidBody,
+                            ),
+                            _ => (
+                                Profile::ConstantAcceleration {
+                                    start_rate_mps: rate,
+                                    acceleration_mps2: 2.0 * rate,
+                                },
+                                ImpactModel::Paper,
+                            ),
+                        };
                         let gait = Gait {
                             theta0_deg: lo + (hi - lo) * frac,
-                            profile: Profile::ConstantRate { rate_mps: rate },
+                            profile,
+                            impact_model,
                             ..Gait::default()
                         };
                         let params = SimulationParams {
