@@ -39,6 +39,10 @@ pub enum Command {
     ShowConfig(ConfigArgs),
     /// Rebuild DIR/report.html (and the figure SVGs) from a run's outputs.
     Report(ReportArgs),
+    /// Gait design: optimal theta0 (Schemes 1 and 2), actuation limits, periodic gaits.
+    Design(crate::design::DesignArgs),
+    /// Evaluate a grid of designs around a config: one CSV row per design.
+    Sweep(crate::sweep::SweepArgs),
 }
 
 /// Arguments of `report`.

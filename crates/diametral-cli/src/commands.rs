@@ -22,6 +22,8 @@ pub fn run(command: &Command) -> Result<String> {
         Command::Presets => Ok(console::presets()),
         Command::Report(args) => rebuild_report(&args.dir),
         Command::ShowConfig(args) => show_config(&args.source),
+        Command::Design(args) => crate::design::run(args),
+        Command::Sweep(args) => crate::sweep::run(args),
     }
 }
 

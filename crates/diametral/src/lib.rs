@@ -12,6 +12,7 @@ pub mod design;
 pub mod elliptic;
 pub mod energy;
 pub mod error;
+pub mod evaluate;
 pub mod forces;
 pub mod gait;
 pub mod geometry;
@@ -30,6 +31,7 @@ pub mod vec2;
 pub use checks::Check;
 pub use energy::{CycleEnergy, EnergyState, EnergyTable};
 pub use error::ParamError;
+pub use evaluate::{DesignSummary, evaluate_design};
 pub use forces::{
     ForceAnalysis, ForceConfig, ForceModel, ForceSeries, analyze_forces, force_series,
 };

@@ -326,7 +326,9 @@ pub fn simulate(model: &Model, params: &SimulationParams) -> Result<Simulation, 
     Ok(sim)
 }
 
-fn run_cycles(sim: &mut Simulation) {
+/// Runs the cycles of `sim` (its model and params set): fills `spans`, `cycles`, `outcome`
+/// and `end_time_s`.
+pub(crate) fn run_cycles(sim: &mut Simulation) {
     let model = &sim.model;
     let p1 = &model.phase_one;
     let g = &model.geometry;
@@ -336,11 +338,18 @@ fn run_cycles(sim: &mut Simulation) {
     let end1 = p1.state(t_phase1);
     let mut t = 0.0;
     let mut completed = 0;
+    // Every Phase I starts from the same prescribed state, so every braking, Phase II and
+    // touchdown is the same: solved once.
+    let brake = braking(model.gait.impact_model, p1, &end1, model.mass);
+    let p2 = model.phase_two(brake.rate_after);
+    let td_of = |beta_rate| touchdown(model.gait.impact_model, p1, beta_rate, model.mass);
+    let td_same = match p2.end {
+        PhaseTwoEnd::Touchdown { beta_rate, .. } => Some(td_of(beta_rate)),
+        PhaseTwoEnd::Stall { .. } => None,
+    };
     for c in 0..sim.params.cycles {
         let t1s = t;
         let t1e = t1s + t_phase1;
-        let brake = braking(model.gait.impact_model, p1, &end1, model.mass);
-        let p2 = model.phase_two(brake.rate_after);
         let start_z = f64::from(c) * g.step_length_m + start.center.z;
         let mut rec = CycleRecord {
             index: c,
@@ -371,7 +380,7 @@ fn run_cycles(sim: &mut Simulation) {
                 beta_rate,
             } => {
                 let t2e = t1e + duration_s;
-                let td = touchdown(model.gait.impact_model, p1, beta_rate, model.mass);
+                let td = td_same.unwrap_or_else(|| td_of(beta_rate));
                 record_jump(&mut rec, model, &td, &start);
                 rec.phase2_end_s = Some(t2e);
                 rec.phase2_apex_s = Some(t1e + apex_time_over_top(&p2));
@@ -563,7 +572,8 @@ fn liftoff_time(spans: &[CycleSpan], e: u32) -> Option<f64> {
     spans.get(e as usize).map(|s| s.t1e)
 }
 
-fn build_schedule(sim: &Simulation) -> LegSchedule {
+/// The leg schedule of a run whose cycles have been run.
+pub(crate) fn build_schedule(sim: &Simulation) -> LegSchedule {
     let model = &sim.model;
     let n = model.robot.legs;
     let travel = model.leg_travel_m();
