@@ -11,8 +11,7 @@ use crate::presets::DEFAULT_PRESET;
 use crate::summary::{self, Summary};
 use crate::tables::{self, FORCES_FILE, LEGS_FILE, TRAJECTORY_FILE};
 use crate::{console, report, show};
-use diametral::Status;
-use diametral::forces::analyze_forces;
+use diametral::forces::simulate_with_forces;
 
 /// Runs `command` and returns what it prints on stdout.
 pub fn run(command: &Command) -> Result<String> {
@@ -45,17 +44,9 @@ pub fn simulate(args: &SimulateArgs) -> Result<String> {
         loaded.override_force_model(m);
     }
     let valid = loaded.validate()?;
-    let mut sim = diametral::simulate(&valid.model, &valid.params)
-        .map_err(|e| InputError::new(format!("{}: {e}", loaded.source)))?;
     // Forces of every started run; their checks join the verdict.
-    let forces = if sim.outcome.status == Status::NotStarted {
-        None
-    } else {
-        let f = analyze_forces(&sim, &valid.forces)
-            .map_err(|e| InputError::new(format!("{}: {e}", loaded.source)))?;
-        sim.checks.extend(f.checks.iter().cloned());
-        Some(f)
-    };
+    let (sim, forces) = simulate_with_forces(&valid.model, &valid.params, &valid.forces)
+        .map_err(|e| InputError::new(format!("{}: {e}", loaded.source)))?;
 
     // Nothing touches the file system before this point.
     let mut files: Vec<String> = [summary::FILE_NAME, TRAJECTORY_FILE, LEGS_FILE, FORCES_FILE]

@@ -383,8 +383,13 @@ fn evaluation_params(loaded: &LoadedConfig) -> SimulationParams {
 
 /// The verdict of one design for the limits search: feasible, or the name of the first
 /// failing check (whatever checks the library's design evaluation has).
-pub fn verdict(robot: &Robot, gait: &Gait, params: &SimulationParams) -> Verdict {
-    match evaluate_design(robot, gait, params) {
+pub fn verdict(
+    robot: &Robot,
+    gait: &Gait,
+    params: &SimulationParams,
+    forces: &diametral::forces::ForceConfig,
+) -> Verdict {
+    match evaluate_design(robot, gait, params, forces) {
         Err(e) => Err(format!("invalid {}", e.field)),
         Ok(s) if s.feasible => Ok(()),
         Ok(s) => Err(s
@@ -414,7 +419,7 @@ pub fn limits_record(
         hi,
         SCAN_POINTS,
         BISECTION_REL_TOL,
-        |g: &Gait| verdict(&c.robot, g, &params),
+        |g: &Gait| verdict(&c.robot, g, &params, &c.forces),
     );
     let bound = |b: &diametral::limits::Bound, side: &str| BoundRecord {
         value: b.value,
@@ -665,18 +670,24 @@ pub fn profile_toml(p: &Profile) -> String {
     }
 }
 
-fn confirm(robot: &Robot, p: &PeriodicGait, points: u32) -> Result<ConfirmationRecord, String> {
+fn confirm(
+    robot: &Robot,
+    p: &PeriodicGait,
+    points: u32,
+    forces: &diametral::forces::ForceConfig,
+) -> Result<ConfirmationRecord, String> {
     let model = Model::new(robot, &p.gait).map_err(|e| e.to_string())?;
-    let sim = simulate(
+    let (sim, analysis) = diametral::forces::simulate_with_forces(
         &model,
         &SimulationParams {
             cycles: CONFIRM_CYCLES,
             sample_rate_hz: 0.0,
             check_points_per_mode: points,
         },
+        forces,
     )
     .map_err(|e| e.to_string())?;
-    let summary = DesignSummary::of(&sim);
+    let summary = DesignSummary::of(&sim, analysis.as_ref());
     let mut jump: f64 = 0.0;
     let mut diff: f64 = 0.0;
     let key = |c: &diametral::simulation::CycleRecord| {
@@ -744,7 +755,7 @@ pub fn periodic_record(loaded: &LoadedConfig, margin: f64) -> Result<PeriodicRec
     };
     let next = return_map(&c.robot, &p.gait, p.end_rate_mps, p.start_rate_mps)
         .map_or(f64::NAN, |n| n - p.start_rate_mps);
-    let confirmation = confirm(&c.robot, &p, valid.params.check_points_per_mode);
+    let confirmation = confirm(&c.robot, &p, valid.params.check_points_per_mode, &c.forces);
     let model = Model::new(&c.robot, &p.gait).ok();
     let first = model.as_ref().and_then(|m| {
         simulate(

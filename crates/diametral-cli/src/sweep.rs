@@ -364,7 +364,7 @@ pub fn evaluate_index(base: &Config, axes: &[Axis], index: u64) -> Row {
             return Row::Invalid(format!("{}: {e}", axis.spec.path));
         }
     }
-    match evaluate_design(&c.robot, &c.gait, &c.simulation) {
+    match evaluate_design(&c.robot, &c.gait, &c.simulation, &c.forces) {
         Ok(s) => Row::Done(s),
         Err(e) => Row::Invalid(e.to_string()),
     }

@@ -154,42 +154,39 @@ fn first_failed(s: &Value) -> Option<(String, f64)> {
 #[test]
 fn limits_are_bracketed_by_simulations() {
     let tmp = tempfile::tempdir().unwrap();
-    for preset in ["paper-sim1", "four-legs"] {
+    // four-legs: Phase II energy bounds the rate from below, front-leg lift-off from above.
+    for preset in ["four-legs"] {
         let lim = json(&["design", "limits", "--preset", preset, "--json"]);
         assert_eq!(lim["parameter"], "gait.profile.rate_mps");
         assert_eq!(lim["unit"], "m/s");
         assert_eq!(lim["feasible"], true);
-        let lower = f(&lim["lower"]["value"], "lower");
-        let check = lim["lower"]["check"].as_str().unwrap();
-        assert_eq!(check, "phase2_energy", "{preset}");
-        for (factor, feasible) in [(1.0 + 2e-6, true), (1.0 - 2e-6, false)] {
-            let rate = lower * factor;
-            let cfg = config_with(
-                tmp.path(),
-                &format!("{preset}-{factor}.toml"),
-                preset,
-                &[("rate_mps", format!("{rate:?}"))],
-            );
-            let s = simulate(&cfg, &tmp.path().join(format!("{preset}-{factor}")));
-            assert_eq!(s["feasible"], feasible, "{preset} at rate {rate}");
-            if !feasible {
-                assert_eq!(first_failed(&s).unwrap().0, check, "{preset} at {rate}");
+        for (bound, inside, outside, check) in [
+            ("lower", 1.0 + 2e-6, 1.0 - 2e-6, "phase2_energy"),
+            ("upper", 1.0 - 2e-6, 1.0 + 2e-6, "normal_force"),
+        ] {
+            let value = f(&lim[bound]["value"], bound);
+            assert_eq!(lim[bound]["check"], check, "{preset} {bound}");
+            for (factor, feasible) in [(inside, true), (outside, false)] {
+                let rate = value * factor;
+                let name = format!("{preset}-{bound}-{factor}");
+                let cfg = config_with(
+                    tmp.path(),
+                    &format!("{name}.toml"),
+                    preset,
+                    &[("rate_mps", format!("{rate:?}"))],
+                );
+                let s = simulate(&cfg, &tmp.path().join(&name));
+                assert_eq!(s["feasible"], feasible, "{preset} at rate {rate}");
+                if !feasible {
+                    assert_eq!(first_failed(&s).unwrap().0, check, "{preset} at {rate}");
+                }
             }
         }
-        // No check bounds the rate from above within the scan (the force checks are not
-        // part of the library yet): the upper bound is the end of the scan, and feasible.
-        assert_eq!(lim["upper"]["check"], "scan_limit");
-        let upper = f(&lim["upper"]["value"], "upper");
-        assert_eq!(upper, 50.0);
-        let cfg = config_with(
-            tmp.path(),
-            &format!("{preset}-upper.toml"),
-            preset,
-            &[("rate_mps", format!("{upper:?}"))],
-        );
-        let s = simulate(&cfg, &tmp.path().join(format!("{preset}-upper")));
-        assert_eq!(s["feasible"], true);
     }
+    // paper-sim1 has no feasible rate: below 0.2508 m/s Phase II stalls, above it the
+    // paper's particle forces need more friction than the 0.8 available.
+    let sim1 = json(&["design", "limits", "--preset", "paper-sim1", "--json"]);
+    assert_eq!(sim1["feasible"], false);
     // A design no rate rescues: a result, not an error.
     let none = json(&["design", "limits", "--preset", "paper-sim2", "--json"]);
     assert_eq!(none["feasible"], false);
@@ -285,12 +282,26 @@ fn sweep_rows_equal_single_simulate_runs() {
                 assert_eq!(cell("average_speed_mps"), "", "{ctx}");
             }
         }
-        for col in [
-            "peak_actuator_force_n",
-            "max_mu_required",
-            "cost_of_transport",
-        ] {
-            assert_eq!(cell(col), "", "{col}: not computed yet");
+        // The force columns are the run's peaks from the summary.
+        if let Some(forces) = s["forces"].as_object() {
+            let peak = forces["run"]["all"]["max_actuator_force_n"]["value"].as_f64();
+            assert_eq!(
+                cell("peak_actuator_force_n").parse::<f64>().ok(),
+                peak,
+                "{ctx}"
+            );
+            let mu = forces["run"]["all"]["max_mu_required"]["value"].as_f64();
+            assert_eq!(cell("max_mu_required").parse::<f64>().ok(), mu, "{ctx}");
+            let cot = forces["energy"]["cost_of_transport"].as_f64();
+            assert_eq!(cell("cost_of_transport").parse::<f64>().ok(), cot, "{ctx}");
+        } else {
+            for col in [
+                "peak_actuator_force_n",
+                "max_mu_required",
+                "cost_of_transport",
+            ] {
+                assert_eq!(cell(col), "", "{col}: the run did not start");
+            }
         }
     }
 }

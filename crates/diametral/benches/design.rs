@@ -2,6 +2,7 @@
 //! robot (N = 3) with 1 and 3 cycles at the default 64 check points per mode, and on a
 //! six-legged robot; plus `simulate` with no samples for comparison.
 use criterion::{Criterion, criterion_group, criterion_main};
+use diametral::forces::ForceConfig;
 use diametral::*;
 use std::hint::black_box;
 
@@ -32,17 +33,41 @@ fn params(cycles: u32) -> SimulationParams {
 
 fn bench(c: &mut Criterion) {
     let (r3, g3) = (robot(3), gait(72.0));
-    let s = evaluate_design(&r3, &g3, &params(3)).unwrap();
+    let s = evaluate_design(&r3, &g3, &params(3), &ForceConfig::default()).unwrap();
     assert!(s.feasible, "{s:?}");
     c.bench_function("evaluate_design_n3_1_cycle", |b| {
-        b.iter(|| evaluate_design(black_box(&r3), black_box(&g3), &params(1)).unwrap())
+        b.iter(|| {
+            evaluate_design(
+                black_box(&r3),
+                black_box(&g3),
+                &params(1),
+                &ForceConfig::default(),
+            )
+            .unwrap()
+        })
     });
     c.bench_function("evaluate_design_n3_3_cycles", |b| {
-        b.iter(|| evaluate_design(black_box(&r3), black_box(&g3), &params(3)).unwrap())
+        b.iter(|| {
+            evaluate_design(
+                black_box(&r3),
+                black_box(&g3),
+                &params(3),
+                &ForceConfig::default(),
+            )
+            .unwrap()
+        })
     });
     let (r6, g6) = (robot(6), gait(80.0));
     c.bench_function("evaluate_design_n6_3_cycles", |b| {
-        b.iter(|| evaluate_design(black_box(&r6), black_box(&g6), &params(3)).unwrap())
+        b.iter(|| {
+            evaluate_design(
+                black_box(&r6),
+                black_box(&g6),
+                &params(3),
+                &ForceConfig::default(),
+            )
+            .unwrap()
+        })
     });
     let m3 = Model::new(&r3, &g3).unwrap();
     c.bench_function("simulate_summary_only_n3_3_cycles", |b| {

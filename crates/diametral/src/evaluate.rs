@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::checks::{self, CheckValue, PHASE2_ENERGY};
 use crate::error::ParamError;
+use crate::forces::{ForceAnalysis, ForceConfig, analyze_forces};
 use crate::gait::Gait;
 use crate::model::Model;
 use crate::robot::Robot;
@@ -25,9 +26,9 @@ pub const NOT_COMPLETED: &str = "not_completed";
 
 /// What a design comparison needs to know about one design.
 ///
-/// Fields that need the contact forces (`peak_actuator_force_n`, `max_mu_required`,
-/// `cost_of_transport`) are `None` ("not computed") until the force computations are part
-/// of the library.
+/// The force fields come from the force analysis under the configured force model
+/// ([`crate::forces::analyze_forces`]); they are `None` when the run did not start (or the
+/// value is not finite).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DesignSummary {
     /// Every check passed and every cycle completed.
@@ -37,7 +38,7 @@ pub struct DesignSummary {
     /// Cycles that reached their touchdown.
     pub cycles_completed: u32,
     /// Name of the first failing check, in the order of [`crate::Simulation::checks`]
-    /// (static, then dynamic); [`NOT_COMPLETED`] if none failed but the run did not
+    /// (static, dynamic, then force checks); [`NOT_COMPLETED`] if none failed but the run did not
     /// complete; `None` for a feasible design.
     pub first_failed_check: Option<&'static str>,
     /// Signed margin of that check, in its unit (`None` with it).
@@ -49,20 +50,20 @@ pub struct DesignSummary {
     pub period_s: Option<f64>,
     /// Average forward speed, step length / period [m/s]; `None` with the period.
     pub average_speed_mps: Option<f64>,
-    /// Largest actuator force over the run [N]: not computed (`None`) until the force
-    /// computations exist.
+    /// Largest actuator force abs(F_m) over the run [N].
     pub peak_actuator_force_n: Option<f64>,
-    /// Largest friction coefficient the contacts need [-]: not computed (`None`) until
-    /// the force computations exist.
+    /// Largest friction ratio the contacts need, over instants with a positive normal
+    /// force [-].
     pub max_mu_required: Option<f64>,
-    /// Actuator energy per unit weight and distance [-]: not computed (`None`) until the
-    /// force computations exist.
+    /// Actuator input per unit weight and distance over the completed cycles [-].
     pub cost_of_transport: Option<f64>,
 }
 
 impl DesignSummary {
     /// The summary of a full simulation (what [`evaluate_design`] computes without one).
-    pub fn of(sim: &Simulation) -> Self {
+    /// `sim.checks` must hold every check of the verdict (as
+    /// [`crate::forces::simulate_with_forces`] leaves them); `forces` gives the peaks.
+    pub fn of(sim: &Simulation, forces: Option<&ForceAnalysis>) -> Self {
         let first = sim
             .checks
             .iter()
@@ -72,13 +73,23 @@ impl DesignSummary {
             .cycles
             .first()
             .and_then(|c| c.phase2_end_s.map(|t| t - c.phase1_start_s));
-        Self::assemble(
+        let mut s = Self::assemble(
             sim.outcome.status,
             sim.outcome.cycles_completed,
             first,
             sim.model.geometry.step_length_m,
             period,
-        )
+        );
+        s.set_forces(forces);
+        s
+    }
+
+    fn set_forces(&mut self, forces: Option<&ForceAnalysis>) {
+        let Some(f) = forces else { return };
+        let finite = |v: f64| v.is_finite().then_some(v);
+        self.peak_actuator_force_n = finite(f.run.all.max_actuator_force_n.value);
+        self.max_mu_required = finite(f.run.all.max_mu_required.value);
+        self.cost_of_transport = f.energy.cost_of_transport.and_then(finite);
     }
 
     fn assemble(
@@ -121,6 +132,10 @@ fn static_name(name: &str) -> &'static str {
         PHASE2_ENERGY,
         "free_end_clearance",
         "swing_end_clearance",
+        crate::forces::NORMAL_FORCE,
+        crate::forces::FRICTION,
+        "actuator_force_limit",
+        "actuator_speed_limit",
     ];
     NAMES
         .iter()
@@ -137,17 +152,20 @@ pub fn evaluate_design(
     robot: &Robot,
     gait: &Gait,
     params: &SimulationParams,
+    forces: &ForceConfig,
 ) -> Result<DesignSummary, ParamError> {
     let model = Model::new(robot, gait)?;
-    evaluate_model(&model, params)
+    evaluate_model(&model, params, forces)
 }
 
 /// [`evaluate_design`] for an already built model.
 pub fn evaluate_model(
     model: &Model,
     params: &SimulationParams,
+    forces: &ForceConfig,
 ) -> Result<DesignSummary, ParamError> {
     params.validate()?;
+    forces.validate()?;
     let statics = checks::static_values(model);
     let first_static = statics.iter().find(|c| !c.ok).copied();
     let step = model.geometry.step_length_m;
@@ -182,24 +200,36 @@ pub fn evaluate_model(
     run_cycles(&mut sim);
     sim.schedule = build_schedule(&sim);
     let dynamic = checks::dynamic_extrema(&sim);
-    let first = first_static.or_else(|| dynamic.values().find(|c| !c.ok));
+    let analysis = analyze_forces(&sim, forces)?;
+    let first = first_static
+        .or_else(|| dynamic.values().find(|c| !c.ok))
+        .map(as_pair)
+        .or_else(|| {
+            analysis
+                .checks
+                .iter()
+                .find(|c| !c.ok)
+                .map(|c| (static_name(&c.name), c.margin))
+        });
     let period = sim
         .cycles
         .first()
         .and_then(|c| c.phase2_end_s.map(|t| t - c.phase1_start_s));
-    Ok(DesignSummary::assemble(
+    let mut s = DesignSummary::assemble(
         sim.outcome.status,
         sim.outcome.cycles_completed,
-        first.map(as_pair),
+        first,
         step,
         period,
-    ))
+    );
+    s.set_forces(Some(&analysis));
+    Ok(s)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{ImpactModel, Profile, simulate};
+    use crate::{ImpactModel, Profile};
 
     #[test]
     fn summary_only_equals_the_full_simulation() {
@@ -244,8 +274,11 @@ mod tests {
                             check_points_per_mode: 16,
                         };
                         let model = Model::new(&robot, &gait).unwrap();
-                        let full = DesignSummary::of(&simulate(&model, &params).unwrap());
-                        let fast = evaluate_design(&robot, &gait, &params).unwrap();
+                        let forces = ForceConfig::default();
+                        let (sim, analysis) =
+                            crate::forces::simulate_with_forces(&model, &params, &forces).unwrap();
+                        let full = DesignSummary::of(&sim, analysis.as_ref());
+                        let fast = evaluate_design(&robot, &gait, &params, &forces).unwrap();
                         assert_eq!(format!("{full:?}"), format!("{fast:?}"));
                         kinds.insert(format!("{:?} {:?}", fast.status, fast.first_failed_check));
                     }

@@ -1149,6 +1149,24 @@ fn phase_name(mode: Mode) -> &'static str {
 /// Runs the force analysis of `sim` under `config`: forces at every sample (for
 /// `forces.csv`), peaks per phase and cycle, the force checks, what every model would
 /// need, and the energy table. Pure; cost is linear in the samples and cycles.
+/// Simulates `model` and, when the run started, analyses its forces and appends the force
+/// checks to the simulation's checks, so [`Simulation::feasible`] is the whole verdict.
+pub fn simulate_with_forces(
+    model: &crate::model::Model,
+    params: &crate::simulation::SimulationParams,
+    config: &ForceConfig,
+) -> Result<(Simulation, Option<ForceAnalysis>), ParamError> {
+    config.validate()?;
+    let mut sim = crate::simulation::simulate(model, params)?;
+    if sim.outcome.status == crate::simulation::Status::NotStarted {
+        return Ok((sim, None));
+    }
+    let f = analyze_forces(&sim, config)?;
+    sim.checks.extend(f.checks.iter().cloned());
+    Ok((sim, Some(f)))
+}
+
+/// Analyses the forces of every started cycle of `sim` under `config`.
 pub fn analyze_forces(sim: &Simulation, config: &ForceConfig) -> Result<ForceAnalysis, ParamError> {
     config.validate()?;
     let n = sim.model.robot.legs as usize;
@@ -1180,7 +1198,9 @@ pub fn analyze_forces(sim: &Simulation, config: &ForceConfig) -> Result<ForceAna
             (0, Mode::PhaseOne, span.t1s, span.t1e),
             (1, Mode::PhaseTwo, span.t1e, span.t2e),
         ] {
-            // Output samples of this mode first, then the interior check points.
+            // Output samples of this mode feed forces.csv only; the checks, needs and peaks
+            // are evaluated at the mode's two ends and its interior check points, so the
+            // verdict does not depend on the output sample rate (as for the clearance checks).
             let mut taus_from_samples = 0usize;
             while sample_i < sim.samples.len()
                 && sim.samples[sample_i].cycle == c
@@ -1190,12 +1210,19 @@ pub fn analyze_forces(sim: &Simulation, config: &ForceConfig) -> Result<ForceAna
                 sample_i += 1;
             }
             let first = sample_i - taus_from_samples;
-            for k in 0..(taus_from_samples + pts) {
+            for k in 0..(taus_from_samples + pts + 2) {
                 let (tau, row) = if k < taus_from_samples {
                     (sample_local_time(sim, first + k), true)
                 } else {
                     let i = k - taus_from_samples;
-                    ((t1 - t0) * (i as f64 + 0.5) / pts as f64, false)
+                    let tau = if i < pts {
+                        (t1 - t0) * (i as f64 + 0.5) / pts as f64
+                    } else if i == pts {
+                        0.0
+                    } else {
+                        t1 - t0
+                    };
+                    (tau, false)
                 };
                 if !row && t1 <= t0 {
                     continue;
@@ -1206,6 +1233,18 @@ pub fn analyze_forces(sim: &Simulation, config: &ForceConfig) -> Result<ForceAna
                 }
                 let t = kin.t_s;
                 solver.prepare(&kin);
+                if row {
+                    let f = solver.finish(&kin, chosen, &mut legs);
+                    series.leg_forces.extend_from_slice(&legs);
+                    series.samples.push(ForceSample {
+                        t_s: t,
+                        mode,
+                        cycle: c,
+                        contacts: f.contacts,
+                        residual_moment_nm: f.residual_moment_nm,
+                    });
+                    continue;
+                }
                 for (mi, m) in ForceModel::ALL.iter().enumerate() {
                     if mi == chosen_idx {
                         continue;
@@ -1223,16 +1262,6 @@ pub fn analyze_forces(sim: &Simulation, config: &ForceConfig) -> Result<ForceAna
                     where_max_mu = Some((mode, c, nd.1.index.unwrap_or(0)));
                 }
                 phase_peaks[pi].add(t, &kin, &legs, &f);
-                if row {
-                    series.leg_forces.extend_from_slice(&legs);
-                    series.samples.push(ForceSample {
-                        t_s: t,
-                        mode,
-                        cycle: c,
-                        contacts: f.contacts,
-                        residual_moment_nm: f.residual_moment_nm,
-                    });
-                }
             }
         }
         let [mut p1, mut p2] = phase_peaks;
