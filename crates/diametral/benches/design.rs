@@ -34,7 +34,8 @@ fn params(cycles: u32) -> SimulationParams {
 fn bench(c: &mut Criterion) {
     let (r3, g3) = (robot(3), gait(72.0));
     let s = evaluate_design(&r3, &g3, &params(3), &ForceConfig::default()).unwrap();
-    assert!(s.feasible, "{s:?}");
+    // A completed run (its front leg lifts off near braking, so it is not feasible).
+    assert_eq!(s.status, Status::Completed, "{s:?}");
     c.bench_function("evaluate_design_n3_1_cycle", |b| {
         b.iter(|| {
             evaluate_design(
