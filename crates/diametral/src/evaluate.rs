@@ -15,10 +15,7 @@ use crate::forces::{ForceAnalysis, ForceConfig, analyze_forces};
 use crate::gait::Gait;
 use crate::model::Model;
 use crate::robot::Robot;
-use crate::schedule::LegSchedule;
-use crate::simulation::{
-    Outcome, Simulation, SimulationParams, Status, build_schedule, run_cycles,
-};
+use crate::simulation::{Simulation, SimulationParams, Status, build_schedule, run_cycles};
 
 /// Name reported as the first failing check of a run that did not complete although every
 /// check passed (possible only within rounding of the `phase2_energy` boundary).
@@ -180,23 +177,7 @@ pub fn evaluate_model(
             None,
         ));
     }
-    let mut sim = Simulation {
-        model: model.clone(),
-        params: params.clone(),
-        outcome: Outcome {
-            status: Status::NotStarted,
-            reason: String::new(),
-            cycles_completed: 0,
-        },
-        checks: Vec::new(),
-        cycles: Vec::with_capacity(params.cycles as usize),
-        spans: Vec::with_capacity(params.cycles as usize),
-        samples: Vec::new(),
-        schedule: LegSchedule::default(),
-        leg_protrusion_m: Vec::new(),
-        leg_rate_mps: Vec::new(),
-        end_time_s: 0.0,
-    };
+    let mut sim = Simulation::empty(model, params);
     run_cycles(&mut sim);
     sim.schedule = build_schedule(&sim);
     let dynamic = checks::dynamic_extrema(&sim);

@@ -275,6 +275,27 @@ pub struct Simulation {
 }
 
 impl Simulation {
+    /// A run of `model` that has not started: no cycles, checks or samples yet.
+    pub(crate) fn empty(model: &Model, params: &SimulationParams) -> Self {
+        Self {
+            model: model.clone(),
+            params: params.clone(),
+            outcome: Outcome {
+                status: Status::NotStarted,
+                reason: String::new(),
+                cycles_completed: 0,
+            },
+            checks: Vec::new(),
+            cycles: Vec::with_capacity(params.cycles as usize),
+            spans: Vec::with_capacity(params.cycles as usize),
+            samples: Vec::new(),
+            schedule: LegSchedule::default(),
+            leg_protrusion_m: Vec::new(),
+            leg_rate_mps: Vec::new(),
+            end_time_s: 0.0,
+        }
+    }
+
     /// Whether every check passed and every cycle completed.
     pub fn feasible(&self) -> bool {
         self.outcome.status == Status::Completed && self.checks.iter().all(|c| c.ok)
@@ -291,23 +312,7 @@ impl Simulation {
 pub fn simulate(model: &Model, params: &SimulationParams) -> Result<Simulation, ParamError> {
     params.validate()?;
     let mut checks = checks::static_checks(model);
-    let mut sim = Simulation {
-        model: model.clone(),
-        params: params.clone(),
-        outcome: Outcome {
-            status: Status::NotStarted,
-            reason: String::new(),
-            cycles_completed: 0,
-        },
-        checks: Vec::new(),
-        cycles: Vec::new(),
-        spans: Vec::new(),
-        samples: Vec::new(),
-        schedule: LegSchedule::default(),
-        leg_protrusion_m: Vec::new(),
-        leg_rate_mps: Vec::new(),
-        end_time_s: 0.0,
-    };
+    let mut sim = Simulation::empty(model, params);
     // Geometric checks decide whether the robot can take the start pose and perform Phase I
     // at all; the energy check does not: a short Phase II is simulated up to its stall.
     if let Some(failed) = checks
