@@ -555,6 +555,24 @@ fn forces_csv_matches_the_samples_and_the_model_flag() {
         assert_eq!(row[ft], traj.rows[i][tt]);
         assert_eq!(row[c1].is_empty(), traj.rows[i][tp] == "2");
     }
+    // actuator power = force x extension rate, the rate taken from legs.csv
+    let legs = Csv::read(&tmp.path().join("legs.csv"));
+    for k in 1..=4 {
+        let (fc, pc) = (
+            forces.col(&format!("leg{k}_force_N")),
+            forces.col(&format!("leg{k}_power_W")),
+        );
+        let rc = legs.col(&format!("leg{k}_rate_mps"));
+        for (i, row) in forces.rows.iter().enumerate() {
+            let force: f64 = row[fc].parse().unwrap();
+            let power: f64 = row[pc].parse().unwrap();
+            let rate: f64 = legs.rows[i][rc].parse().unwrap();
+            assert!(
+                (power - force * rate).abs() <= 1e-9 * (1.0 + power.abs()),
+                "leg {k} row {i}"
+            );
+        }
+    }
     // a bad model name is invalid input
     let bad = tempfile::tempdir().unwrap();
     diametral()

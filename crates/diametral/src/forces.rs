@@ -793,7 +793,8 @@ impl ForceSeries {
     /// Column names of `forces.csv`: `t_s`, `leg{k}_force_N` (k = 1..=N, F_m), then for
     /// j = 1, 2: `contact{j}_tangential_N`, `contact{j}_normal_N`, `contact{j}_mu_required`;
     /// then the extras `phase`, `cycle`, `contact{j}_leg`, `contact{j}_mu_signed`,
-    /// `residual_moment_Nm`.
+    /// `residual_moment_Nm`, and per leg the bearing's `leg{k}_transverse_N` (F_t),
+    /// `leg{k}_torque_Nm` (T) and the actuator power `leg{k}_power_W`.
     pub fn columns(&self) -> Vec<String> {
         let mut c = vec!["t_s".to_string()];
         c.extend((1..=self.legs).map(|k| format!("leg{k}_force_N")));
@@ -811,6 +812,9 @@ impl ForceSeries {
             c.push(format!("contact{j}_mu_signed"));
         }
         c.push("residual_moment_Nm".into());
+        c.extend((1..=self.legs).map(|k| format!("leg{k}_transverse_N")));
+        c.extend((1..=self.legs).map(|k| format!("leg{k}_torque_Nm")));
+        c.extend((1..=self.legs).map(|k| format!("leg{k}_power_W")));
         c
     }
 
@@ -836,6 +840,9 @@ impl ForceSeries {
             out.push(c.map(|c| c.mu_signed));
         }
         out.push(Some(s.residual_moment_nm));
+        out.extend(self.legs_at(i).iter().map(|l| Some(l.transverse_n)));
+        out.extend(self.legs_at(i).iter().map(|l| Some(l.torque_nm)));
+        out.extend(self.legs_at(i).iter().map(|l| Some(l.power_w)));
     }
 }
 
