@@ -688,11 +688,22 @@ pub fn fill_phase_two(
     tau: f64,
     out: &mut Kinematics,
 ) {
+    fill_phase_two_state(sim, cycle, t1e, tau, &p2.state(tau), out);
+}
+
+/// [`fill_phase_two`] for a pendulum state `st` already known at local time `tau`.
+pub fn fill_phase_two_state(
+    sim: &Simulation,
+    cycle: u32,
+    t1e: f64,
+    tau: f64,
+    st: &crate::phase_two::PhaseTwoState,
+    out: &mut Kinematics,
+) {
     let model = &sim.model;
     let g = &model.geometry;
     let n = model.robot.legs as usize;
     let travel = model.leg_travel_m();
-    let st = p2.state(tau);
     let rho = g.pivot_radius_m;
     let (sb, cb) = st.beta.sin_cos();
     let cf = f64::from(cycle);
@@ -1234,7 +1245,30 @@ pub fn analyze_forces(sim: &Simulation, config: &ForceConfig) -> Result<ForceAna
                 if !row && t1 <= t0 {
                     continue;
                 }
-                kinematics_at(sim, mode, c, tau, &mut kin);
+                match (mode, row, k - taus_from_samples.min(k)) {
+                    // Interior Phase II check points: uniform in beta, with the closed-form
+                    // time of each angle (no inversion), as the clearance checks do.
+                    (Mode::PhaseTwo, false, i) if i < pts => {
+                        let p2 = &span.phase_two;
+                        let (top, falling, u) = match p2.end {
+                            crate::phase_two::PhaseTwoEnd::Touchdown { .. } => {
+                                (p2.beta_end, false, (i as f64 + 0.5) / pts as f64)
+                            }
+                            crate::phase_two::PhaseTwoEnd::Stall { apex_beta, .. } => {
+                                let f = (i as f64 + 0.5) / pts as f64;
+                                if f < 0.5 {
+                                    (apex_beta, false, 2.0 * f)
+                                } else {
+                                    (apex_beta, true, 2.0 - 2.0 * f)
+                                }
+                            }
+                        };
+                        let beta = p2.beta_start + (top - p2.beta_start) * u;
+                        let (tau_b, st) = p2.state_at_beta(beta, falling);
+                        fill_phase_two_state(sim, c, span.t1e, tau_b, &st, &mut kin);
+                    }
+                    _ => kinematics_at(sim, mode, c, tau, &mut kin),
+                }
                 if row {
                     kin.t_s = sim.samples[first + k].t_s;
                 }
