@@ -58,6 +58,31 @@ pub struct Momentum {
     pub angular_nms: f64,
 }
 
+/// Inertia of one leg (uniform rod) about its own centre, M_r L^2 / 12 [kg m^2].
+fn leg_inertia(model: &Model) -> f64 {
+    let r = &model.robot;
+    r.leg_mass_kg * r.leg_length_m * r.leg_length_m / 12.0
+}
+
+/// Each leg's centre relative to C and its velocity: the leg centre is at
+/// (p_k + r - L/2) u_k, and it slides along u_k while turning with the core.
+fn leg_centres<'a>(
+    model: &'a Model,
+    kin: &'a Kinematics,
+) -> impl Iterator<Item = (Vec2, Vec2)> + 'a {
+    let robot = &model.robot;
+    let off = robot.core_radius_m - 0.5 * robot.leg_length_m;
+    let phi = model.geometry.phi_rad;
+    kin.legs.iter().enumerate().map(move |(k, lm)| {
+        let u = Vec2::polar(kin.angle_rad + k as f64 * phi);
+        let d = lm.protrusion_m + off;
+        (
+            u * d,
+            kin.velocity + u * lm.rate_mps + u.perp() * (d * kin.spin),
+        )
+    })
+}
+
 /// Mechanical energy of `kin` (core and legs).
 pub fn mechanical_energy(model: &Model, kin: &Kinematics) -> EnergyState {
     let robot = &model.robot;
@@ -68,15 +93,10 @@ pub fn mechanical_energy(model: &Model, kin: &Kinematics) -> EnergyState {
     let mut potential = md * g * kin.center.y;
     let mr = robot.leg_mass_kg;
     if mr > 0.0 {
-        let jr = mr * robot.leg_length_m * robot.leg_length_m / 12.0;
-        let off = robot.core_radius_m - 0.5 * robot.leg_length_m;
-        let phi = model.geometry.phi_rad;
-        for (k, lm) in kin.legs.iter().enumerate() {
-            let u = Vec2::polar(kin.angle_rad + k as f64 * phi);
-            let d = lm.protrusion_m + off;
-            let v = kin.velocity + u * lm.rate_mps + u.perp() * (d * w);
+        let jr = leg_inertia(model);
+        for (r, v) in leg_centres(model, kin) {
             kinetic += 0.5 * mr * v.norm2() + 0.5 * jr * w * w;
-            potential += mr * g * (kin.center.y + d * u.y);
+            potential += mr * g * (kin.center.y + r.y);
         }
     }
     EnergyState {
@@ -95,15 +115,10 @@ pub fn momentum(model: &Model, kin: &Kinematics) -> Momentum {
     let mut h = model.mass.inertia_kgm2 * w;
     let mr = robot.leg_mass_kg;
     if mr > 0.0 {
-        let jr = mr * robot.leg_length_m * robot.leg_length_m / 12.0;
-        let off = robot.core_radius_m - 0.5 * robot.leg_length_m;
-        let phi = model.geometry.phi_rad;
-        for (k, lm) in kin.legs.iter().enumerate() {
-            let u = Vec2::polar(kin.angle_rad + k as f64 * phi);
-            let d = lm.protrusion_m + off;
-            let v = kin.velocity + u * lm.rate_mps + u.perp() * (d * w);
+        let jr = leg_inertia(model);
+        for (r, v) in leg_centres(model, kin) {
             p = p + v * mr;
-            h += jr * w + mr * (u * d).cross(v);
+            h += jr * w + mr * r.cross(v);
         }
     }
     Momentum {

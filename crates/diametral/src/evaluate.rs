@@ -131,8 +131,8 @@ fn static_name(name: &str) -> &'static str {
         "swing_end_clearance",
         crate::forces::NORMAL_FORCE,
         crate::forces::FRICTION,
-        "actuator_force_limit",
-        "actuator_speed_limit",
+        crate::forces::ACTUATOR_FORCE_LIMIT,
+        crate::forces::ACTUATOR_SPEED_LIMIT,
     ];
     NAMES
         .iter()

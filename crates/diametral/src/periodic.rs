@@ -79,21 +79,7 @@ pub fn periodic_gait(
     let beta_rate = base.required_beta_rate() * (1.0 + apex_margin).sqrt();
     let end_rate = beta_rate / gain_brake;
     let start_rate = gain_touch * beta_rate;
-    let mut periodic = gait.clone();
-    periodic.profile = Profile::Smooth {
-        start_rate_mps: start_rate,
-        end_rate_mps: end_rate,
-        duration_s: None,
-    };
-    let model = Model::new(robot, &periodic)?;
-    let sim = simulate(
-        &model,
-        &SimulationParams {
-            cycles: 1,
-            sample_rate_hz: 0.0,
-            ..SimulationParams::default()
-        },
-    )?;
+    let (periodic, model, sim) = smooth_cycle(robot, gait, start_rate, end_rate)?;
     let c = sim.cycles.first().ok_or_else(|| {
         ParamError::new(
             "gait",
@@ -102,10 +88,8 @@ pub fn periodic_gait(
         )
     })?;
     let period = c.phase2_end_s.unwrap_or(f64::NAN) - c.phase1_start_s;
-    let ke_start = model.mass.kinetic_energy(
-        p1_state_velocity(&model, 0.0),
-        model.phase_one.state(0.0).theta_rate,
-    );
+    let start = model.phase_one.state(0.0);
+    let ke_start = model.mass.kinetic_energy(start.velocity, start.theta_rate);
     let end = model.phase_one.state(model.phase_one.duration_s());
     let ke_end = model.mass.kinetic_energy(end.velocity, end.theta_rate);
     let derivative = {
@@ -129,21 +113,17 @@ pub fn periodic_gait(
     })
 }
 
-fn p1_state_velocity(model: &Model, t: f64) -> crate::vec2::Vec2 {
-    model.phase_one.state(t).velocity
-}
-
-/// One cycle of the no-jump controller: Phase I blends from `incoming_rate` to `end_rate`;
-/// returns the rate the touchdown leaves for the next Phase I [m/s].
-pub fn return_map(
+/// `gait` with the smooth profile from `start_rate` to `end_rate` over the whole Phase I,
+/// its model, and one summary-only cycle of it.
+fn smooth_cycle(
     robot: &Robot,
     gait: &Gait,
+    start_rate: f64,
     end_rate: f64,
-    incoming_rate: f64,
-) -> Result<f64, ParamError> {
+) -> Result<(Gait, Model, crate::simulation::Simulation), ParamError> {
     let mut g = gait.clone();
     g.profile = Profile::Smooth {
-        start_rate_mps: incoming_rate,
+        start_rate_mps: start_rate,
         end_rate_mps: end_rate,
         duration_s: None,
     };
@@ -156,6 +136,18 @@ pub fn return_map(
             ..SimulationParams::default()
         },
     )?;
+    Ok((g, model, sim))
+}
+
+/// One cycle of the no-jump controller: Phase I blends from `incoming_rate` to `end_rate`;
+/// returns the rate the touchdown leaves for the next Phase I [m/s].
+pub fn return_map(
+    robot: &Robot,
+    gait: &Gait,
+    end_rate: f64,
+    incoming_rate: f64,
+) -> Result<f64, ParamError> {
+    let (_, model, sim) = smooth_cycle(robot, gait, incoming_rate, end_rate)?;
     if sim.outcome.status != Status::Completed {
         return Err(ParamError::new(
             "gait.profile.end_rate_mps",
