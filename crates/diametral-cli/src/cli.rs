@@ -24,8 +24,8 @@ pub struct Cli {
 /// The commands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run the hybrid simulation and write summary.json, trajectory.csv, legs.csv and
-    /// forces.csv.
+    /// Run the hybrid simulation and write summary.json, trajectory.csv, legs.csv,
+    /// forces.csv, report.html and the figure SVGs.
     ///
     /// With neither CONFIG nor --preset, runs the `paper-sim1` preset.
     Simulate(SimulateArgs),

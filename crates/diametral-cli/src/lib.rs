@@ -2,7 +2,8 @@
 //! library. It parses a config (TOML file or built-in preset), calls the library, and writes
 //! the results atomically:
 //!
-//! * `diametral simulate [CONFIG|--preset NAME] [--cycles K] [--out DIR]`
+//! * `diametral simulate [CONFIG|--preset NAME] [--cycles K] [--forces MODEL] [--out DIR]`
+//! * `diametral report DIR`
 //! * `diametral check CONFIG|--preset NAME`
 //! * `diametral presets`
 //! * `diametral show-config CONFIG|--preset NAME`
