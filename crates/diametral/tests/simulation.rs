@@ -279,3 +279,34 @@ fn actuator_rates_at_events_belong_to_the_mode_that_ends() {
         }
     }
 }
+
+#[test]
+fn verdict_does_not_depend_on_the_output_sample_rate() {
+    // Clearance and force checks use the mode ends and the check points, not the samples.
+    use diametral::forces::{ForceConfig, simulate_with_forces};
+    for (theta0, rate) in [(72.0, 0.22), (72.0, 0.3), (70.0, 0.25)] {
+        let m = Model::new(&paper_robot(), &gait(theta0, rate)).unwrap();
+        let run = |hz: f64| {
+            let p = SimulationParams {
+                cycles: 2,
+                sample_rate_hz: hz,
+                check_points_per_mode: 32,
+            };
+            simulate_with_forces(&m, &p, &ForceConfig::default())
+                .unwrap()
+                .0
+                .checks
+        };
+        let (a, b) = (run(0.0), run(997.0));
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(&b) {
+            assert_eq!((x.name.as_str(), x.ok), (y.name.as_str(), y.ok));
+            assert!(
+                (x.margin - y.margin).abs() <= 1e-12 * (1.0 + x.margin.abs()),
+                "{}",
+                x.name
+            );
+        }
+        assert!(a.iter().any(|c| c.name == "normal_force"));
+    }
+}
