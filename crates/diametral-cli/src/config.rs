@@ -8,36 +8,25 @@
 //! 1. TOML syntax (the `toml` crate's parser);
 //! 2. structure against [`crate::schema`]: unknown keys, missing required keys, wrong value
 //!    types, integers out of range, and profile keys that the chosen `kind` does not have;
-//! 3. semantics, by the library itself ([`Model::new`], [`SimulationParams::validate`]),
-//!    whose [`ParamError`] already names the field, its value and the allowed range.
+//! 3. semantics, by the library itself ([`Config::validate`]: every key against the bounds
+//!    of the key table, then the model's rules relating keys), whose [`ParamError`] already
+//!    names the field, its value and the allowed range.
 
 use std::fmt;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use diametral::forces::ForceConfig;
-use diametral::{Gait, Model, ParamError, Robot, SimulationParams};
-use serde::{Deserialize, Serialize};
+use diametral::{Model, ParamError, SimulationParams};
 use toml::de::{DeTable, DeValue};
 
 use crate::error::InputError;
 use crate::presets;
 use crate::schema::{self, KeySpec, ValueKind};
 
-/// A complete, effective config: the library's own parameter types, every default filled in.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-pub struct Config {
-    /// The robot (`[robot]`).
-    pub robot: Robot,
-    /// The gait (`[gait]`, `[gait.profile]`).
-    pub gait: Gait,
-    /// Run parameters (`[simulation]`).
-    pub simulation: SimulationParams,
-    /// Force analysis (`[forces]`, optional).
-    #[serde(default)]
-    pub forces: ForceConfig,
-}
+/// A complete, effective config: the library's [`diametral::keys::Config`] (robot, gait,
+/// run parameters, forces), every default filled in.
+pub use diametral::keys::Config;
 
 /// Where a config came from.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -108,9 +97,7 @@ impl LoadedConfig {
     /// parameters. Every failure is an [`InputError`] naming the field.
     pub fn validate(&self) -> Result<Validated, InputError> {
         let c = &self.config;
-        let model = Model::new(&c.robot, &c.gait).map_err(|e| self.param_error(&e))?;
-        c.simulation.validate().map_err(|e| self.param_error(&e))?;
-        c.forces.validate().map_err(|e| self.param_error(&e))?;
+        let model = c.validate().map_err(|e| self.param_error(&e))?;
         Ok(Validated {
             model,
             params: c.simulation.clone(),
@@ -349,7 +336,7 @@ impl Checker<'_> {
                     at: (!path.is_empty()).then_some(span.start),
                     message: format!(
                         "missing required key `{}`{kind_note} ({} [{}]; allowed: {})",
-                        spec.path, spec.meaning, spec.unit, spec.range
+                        spec.path, spec.meaning, spec.unit, spec.range()
                     ),
                 });
             }
@@ -388,7 +375,7 @@ impl Checker<'_> {
                 at: Some(span.start),
                 message: format!(
                     "missing required key `gait.profile.kind` ({}; allowed: {})",
-                    spec.meaning, spec.range
+                    spec.meaning, spec.range()
                 ),
             });
         };
@@ -412,7 +399,7 @@ impl Checker<'_> {
                 value.type_str(),
                 spec.meaning,
                 spec.unit,
-                spec.range
+                spec.range()
             ),
         };
         match spec.kind {
@@ -431,7 +418,7 @@ impl Checker<'_> {
                         at: Some(span.start),
                         message: format!(
                             "{} = {raw} is invalid: must be an {}",
-                            spec.path, spec.range
+                            spec.path, spec.range()
                         ),
                     });
                 }
@@ -541,6 +528,7 @@ fn edit_distance(a: &str, b: &str) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use diametral::Robot;
 
     const MINIMAL: &str = r#"
 [robot]

@@ -232,7 +232,7 @@ pub fn check(model: &Model, config: &Config, source: &Source, checks: &[Check]) 
         ("transition height h", num(g.transition_height_m), "m"),
         ("beta0", num(g.beta0_deg()), "deg"),
         ("phi = 180/N", num(g.phi_rad.to_degrees()), "deg"),
-        ("theta0 range", format!("({}, {}]", num(lo), num(hi)), "deg"),
+        ("theta0 range", format!("({}, {})", num(lo), num(hi)), "deg"),
         ("max extension", num(g.max_extension_m), "m"),
         ("min extension (r10)", num(g.min_extension_m), "m"),
         ("leg travel L - 2r", num(model.leg_travel_m()), "m"),

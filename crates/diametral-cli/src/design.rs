@@ -5,15 +5,19 @@
 //! layouts are documented in `docs/output.md`). Design commands write no files.
 
 use std::fmt::Write as _;
+use std::io::IsTerminal;
 
 use anyhow::Result;
 use clap::{Args, Subcommand};
-use diametral::design::{SchemeOptimum, departures, scheme1, scheme2};
-use diametral::limits::{Limits, Verdict, actuation_limits, parameter_of};
+use diametral::design::{Scheme, SchemeSolution, solve};
+use diametral::limits::{
+    LimitsSearch, find_limits, parameter_of, parameter_value, probe, with_parameter,
+};
 use diametral::periodic::{PeriodicGait, periodic_gait, return_map};
 use diametral::{
-    DesignSummary, Gait, Model, Profile, Robot, SimulationParams, Status, evaluate_design, simulate,
+    DesignSummary, Model, Profile, Robot, SimulationParams, Status, simulate,
 };
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::cli::ConfigSource;
@@ -73,6 +77,9 @@ pub struct LimitsArgs {
     /// m/s, 0.001:500 for accelerations in m/s^2).
     #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
     pub scan: Option<String>,
+    /// Worker threads for the scan, 1 to 4 per core (default: one per core).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
@@ -131,93 +138,17 @@ pub fn parse_legs(text: &str) -> Result<u32, InputError> {
 // ---------------------------------------------------------------------------------------
 // Schemes 1 and 2
 
-/// The `--json` object of `design scheme1` / `design scheme2`.
-#[derive(Debug, Clone, Serialize)]
-pub struct SchemeRecord {
-    /// 1 or 2.
-    pub scheme: u8,
-    /// Leg count N.
-    pub legs: u32,
-    /// Optimal theta0 [deg].
-    pub theta0_deg: f64,
-    /// Phase I departure of C above h per metre of r + r_{1,0} [m/m].
-    pub q_max1_m_per_m: f64,
-    /// Phase II departure per metre of r + r_{1,0} [m/m].
-    pub q_max2_m_per_m: f64,
-    /// The minimised objective: max(q1, q2) (Scheme 1) or q1 + q2 (Scheme 2) [m/m].
-    pub objective_m_per_m: f64,
-    /// How `theta0_deg` is obtained.
-    pub method: &'static str,
-    /// The minimiser found by direct numerical minimisation of the objective [deg].
-    pub numerical_theta0_deg: f64,
-    /// The objective there [m/m].
-    pub numerical_objective_m_per_m: f64,
-    /// The feasible theta0 interval (lo, hi] for N legs [deg].
-    pub theta0_range_deg: [f64; 2],
-}
+/// The `--json` object of `design scheme1` / `design scheme2`: the library's solution.
+pub type SchemeRecord = SchemeSolution;
 
-fn objective(scheme: u8, legs: u32, theta0: f64) -> f64 {
-    let (q1, q2) = departures(legs, theta0);
-    if scheme == 1 { q1.max(q2) } else { q1 + q2 }
-}
-
-/// Minimises the scheme's objective over the feasible theta0 range by a dense scan and a
-/// golden-section refinement, independently of the closed form [rad].
-fn minimise(scheme: u8, legs: u32) -> f64 {
-    let (lo, hi) = diametral::theta0_range_deg(legs);
-    let (lo, hi) = (lo.to_radians(), hi.to_radians());
-    let f = |t: f64| objective(scheme, legs, t);
-    let n = 2000;
-    let step = (hi - lo) / n as f64;
-    let best = (1..=n)
-        .map(|i| lo + step * i as f64)
-        .min_by(|a, b| f(*a).total_cmp(&f(*b)))
-        .unwrap_or(hi);
-    let (mut a, mut b) = ((best - step).max(lo), (best + step).min(hi));
-    let golden = 0.5 * (5f64.sqrt() - 1.0);
-    let mut c = b - golden * (b - a);
-    let mut d = a + golden * (b - a);
-    for _ in 0..200 {
-        if f(c) < f(d) {
-            b = d;
-        } else {
-            a = c;
-        }
-        c = b - golden * (b - a);
-        d = a + golden * (b - a);
-        if b - a < 1e-15 {
-            break;
-        }
-    }
-    0.5 * (a + b)
-}
-
-/// The record of Scheme `scheme` for `legs` legs.
+/// The record of Scheme `scheme` (1 or 2) for `legs` legs.
 pub fn scheme_record(scheme: u8, legs: u32) -> Result<SchemeRecord, InputError> {
-    let opt: SchemeOptimum = if scheme == 1 {
-        scheme1(legs)
+    let which = if scheme == 1 {
+        Scheme::MinMax
     } else {
-        scheme2(legs)
-    }
-    .map_err(|e| InputError::new(format!("invalid --legs: {e}")))?;
-    let numeric = minimise(scheme, legs);
-    let (lo, hi) = diametral::theta0_range_deg(legs);
-    Ok(SchemeRecord {
-        scheme,
-        legs,
-        theta0_deg: opt.theta0_deg,
-        q_max1_m_per_m: opt.q_max1_m_per_m,
-        q_max2_m_per_m: opt.q_max2_m_per_m,
-        objective_m_per_m: objective(scheme, legs, opt.theta0_deg.to_radians()),
-        method: if scheme == 1 {
-            "closed form: theta0 = 180 - 180/N - asin(cos^2(90/N)) (q1 = q2)"
-        } else {
-            "root of dD/dtheta0 = -(1 + cos phi) cos(phi + theta0) / (2 sin^2(phi + theta0)) - 2 cos theta0 (bisection; no closed form)"
-        },
-        numerical_theta0_deg: numeric.to_degrees(),
-        numerical_objective_m_per_m: objective(scheme, legs, numeric),
-        theta0_range_deg: [lo, hi],
-    })
+        Scheme::MinSum
+    };
+    solve(which, legs).map_err(|e| InputError::new(format!("invalid --legs: {e}")))
 }
 
 fn scheme(which: u8, args: &SchemeArgs) -> Result<String> {
@@ -252,7 +183,7 @@ fn scheme(which: u8, args: &SchemeArgs) -> Result<String> {
     );
     let _ = writeln!(
         out,
-        "  feasible theta0 range for N = {legs}: ({}, {}] deg",
+        "  feasible theta0 range for N = {legs}: ({}, {}) deg",
         num(rec.theta0_range_deg[0]),
         num(rec.theta0_range_deg[1])
     );
@@ -279,6 +210,15 @@ pub struct BoundRecord {
     pub meaning: String,
 }
 
+/// One feasible window of the `--json` object of `design limits`.
+#[derive(Debug, Clone, Serialize)]
+pub struct WindowRecord {
+    /// Least feasible value.
+    pub lower: BoundRecord,
+    /// Largest feasible value.
+    pub upper: BoundRecord,
+}
+
 /// The scanned range.
 #[derive(Debug, Clone, Serialize)]
 pub struct ScanRecord {
@@ -292,6 +232,13 @@ pub struct ScanRecord {
     pub rel_tol: f64,
     /// Cycles simulated per evaluation.
     pub cycles: u32,
+    /// Evaluations made (scan, refinement between scan points, bisections).
+    pub evaluations: usize,
+    /// Most evaluations the search may make.
+    pub max_evaluations: usize,
+    /// Whether the search finished within that budget (if not, a window narrower than the
+    /// unexplored segments may be missing).
+    pub complete: bool,
 }
 
 /// The `--json` object of `design limits`.
@@ -311,35 +258,18 @@ pub struct LimitsRecord {
     pub configured_value: f64,
     /// Whether some value in the scanned range passes every check.
     pub feasible: bool,
-    /// Least feasible value (`null` when none is feasible).
+    /// Least feasible value of the first window (`null` when none is feasible).
     pub lower: Option<BoundRecord>,
-    /// Largest feasible value (`null` when none is feasible).
+    /// Largest feasible value of the first window (`null` when none is feasible).
     pub upper: Option<BoundRecord>,
-    /// Feasible sub-intervals found by the scan (more than 1: `lower`/`upper` describe the
-    /// first).
+    /// Number of feasible windows (more than 1: `lower`/`upper` describe the first).
     pub intervals: usize,
+    /// Every feasible window, in increasing order.
+    pub windows: Vec<WindowRecord>,
     /// Why nothing is feasible (`null` otherwise).
     pub reason: Option<String>,
     /// The scan.
     pub scan: ScanRecord,
-}
-
-fn profile_kind(p: &Profile) -> &'static str {
-    match p {
-        Profile::ConstantRate { .. } => "constant_rate",
-        Profile::ConstantAcceleration { .. } => "constant_acceleration",
-        Profile::Smooth { .. } => "smooth",
-    }
-}
-
-fn configured_parameter(p: &Profile) -> f64 {
-    match *p {
-        Profile::ConstantRate { rate_mps } => rate_mps,
-        Profile::ConstantAcceleration {
-            acceleration_mps2, ..
-        } => acceleration_mps2,
-        Profile::Smooth { end_rate_mps, .. } => end_rate_mps,
-    }
 }
 
 /// What a failing check at a bound means, in words.
@@ -373,87 +303,86 @@ fn parse_scan(text: &str) -> Result<(f64, f64), InputError> {
     Ok((lo, hi))
 }
 
-/// The run parameters of one evaluation: the config's, with at least 2 cycles.
-fn evaluation_params(loaded: &LoadedConfig) -> SimulationParams {
-    let mut p = loaded.config.simulation.clone();
-    p.cycles = p.cycles.max(2);
-    p.sample_rate_hz = 0.0;
-    p
-}
-
-/// The verdict of one design for the limits search: feasible, or the name of the first
-/// failing check (whatever checks the library's design evaluation has).
-pub fn verdict(
-    robot: &Robot,
-    gait: &Gait,
-    params: &SimulationParams,
-    forces: &diametral::forces::ForceConfig,
-) -> Verdict {
-    match evaluate_design(robot, gait, params, forces) {
-        Err(e) => Err(format!("invalid {}", e.field)),
-        Ok(s) if s.feasible => Ok(()),
-        Ok(s) => Err(s
-            .first_failed_check
-            .unwrap_or(diametral::evaluate::NOT_COMPLETED)
-            .to_string()),
-    }
-}
-
-/// The limits record of a loaded (valid) config.
+/// The limits record of a loaded (valid) config. The scan is evaluated on the current
+/// rayon pool; `progress` sees the number of evaluations made.
 pub fn limits_record(
     loaded: &LoadedConfig,
     scan: Option<(f64, f64)>,
+    mut progress: impl FnMut(usize),
 ) -> Result<LimitsRecord, InputError> {
     loaded.validate()?;
     let c = &loaded.config;
-    let (key, unit) = parameter_of(&c.gait.profile);
-    let (lo, hi) = scan.unwrap_or(if unit == "m/s" {
-        (1e-3, 50.0)
-    } else {
-        (1e-3, 500.0)
-    });
-    let params = evaluation_params(loaded);
-    let result: Result<Limits, _> = actuation_limits(
+    let (_, unit) = parameter_of(&c.gait.profile);
+    let mut search = LimitsSearch::for_profile(&c.gait.profile);
+    search.scan_points = SCAN_POINTS;
+    search.rel_tol = BISECTION_REL_TOL;
+    if let Some((lo, hi)) = scan {
+        search.lo = lo;
+        search.hi = hi;
+    }
+    let params = diametral::limits::evaluation_params(c);
+    let outcome = find_limits(
         &c.gait,
-        lo,
-        hi,
-        SCAN_POINTS,
-        BISECTION_REL_TOL,
-        |g: &Gait| verdict(&c.robot, g, &params, &c.forces),
+        &search,
+        |values| {
+            let probe_at = |v: f64| {
+                let mut d = c.clone();
+                d.gait = with_parameter(&c.gait, v);
+                probe(&d)
+            };
+            if values.len() > 1 {
+                values.par_iter().map(|&v| probe_at(v)).collect()
+            } else {
+                values.iter().map(|&v| probe_at(v)).collect()
+            }
+        },
+        &mut progress,
     );
     let bound = |b: &diametral::limits::Bound, side: &str| BoundRecord {
         value: b.value,
         check: b.check.clone(),
         meaning: bound_meaning(&b.check, side, unit),
     };
-    let (feasible, lower, upper, intervals, reason) = match &result {
+    let (feasible, lower, upper, intervals, windows, reason) = match &outcome.limits {
         Ok(l) => (
             true,
             Some(bound(&l.lower, "lower")),
             Some(bound(&l.upper, "upper")),
             l.intervals,
+            l.windows
+                .iter()
+                .map(|w| WindowRecord {
+                    lower: bound(&w.lower, "lower"),
+                    upper: bound(&w.upper, "upper"),
+                })
+                .collect(),
             None,
         ),
-        Err(e) => (false, None, None, 0, Some(e.allowed.clone())),
+        Err(e) => (false, None, None, 0, Vec::new(), Some(e.allowed.clone())),
     };
+    let (key, unit) = parameter_of(&c.gait.profile);
     Ok(LimitsRecord {
         tool: Tool::current(),
         source: (&loaded.source).into(),
-        profile_kind: profile_kind(&c.gait.profile),
+        profile_kind: c.profile_kind(),
         parameter: key.to_string(),
         unit: unit.to_string(),
-        configured_value: configured_parameter(&c.gait.profile),
+        configured_value: parameter_value(&c.gait.profile),
         feasible,
         lower,
         upper,
         intervals,
+        windows,
         reason,
         scan: ScanRecord {
-            min: lo,
-            max: hi,
-            points: SCAN_POINTS,
-            rel_tol: BISECTION_REL_TOL,
+            min: search.lo,
+            max: search.hi,
+            points: search.scan_points,
+            rel_tol: search.rel_tol,
             cycles: params.cycles,
+            evaluations: outcome.evaluations,
+            max_evaluations: search.max_evaluations,
+            complete: outcome.complete,
         },
     })
 }
@@ -469,7 +398,33 @@ fn header(out: &mut String, source: &Source) {
 fn limits(args: &LimitsArgs) -> Result<String> {
     let scan = args.scan.as_deref().map(parse_scan).transpose()?;
     let loaded = load(&args.source)?;
-    let rec = limits_record(&loaded, scan)?;
+    let threads = crate::sweep::threads(args.threads)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| anyhow::anyhow!("cannot start the worker threads: {e}"))?;
+    // A spinner on a terminal: the count of evaluations (the total is not known ahead).
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let pb = indicatif::ProgressBar::new_spinner();
+        pb.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] design limits: {pos} evaluations ({per_sec})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+        );
+        pb
+    });
+    let rec = pool.install(|| {
+        limits_record(&loaded, scan, |n| {
+            if let Some(pb) = &bar {
+                pb.set_position(n as u64);
+            }
+        })
+    });
+    if let Some(pb) = &bar {
+        pb.finish_and_clear();
+    }
+    let rec = rec?;
     if args.json {
         return json_text(&rec);
     }
@@ -499,11 +454,25 @@ fn limits(args: &LimitsArgs) -> Result<String> {
             if rec.intervals > 1 {
                 let _ = writeln!(
                     out,
-                    "  note: the feasible set has {} separate intervals in the scan; these bounds are those of the first",
+                    "  note: the feasible set has {} separate intervals; these bounds are those of the first; all of them:",
                     rec.intervals
                 );
+                for w in &rec.windows {
+                    let _ = writeln!(
+                        out,
+                        "    {} .. {} {} (set by {} and {})",
+                        num(w.lower.value),
+                        num(w.upper.value),
+                        rec.unit,
+                        w.lower.check,
+                        w.upper.check
+                    );
+                }
             }
-            let inside = (lo.value..=hi.value).contains(&rec.configured_value);
+            let inside = rec
+                .windows
+                .iter()
+                .any(|w| (w.lower.value..=w.upper.value).contains(&rec.configured_value));
             let _ = writeln!(
                 out,
                 "  the configured value {} {} is {} this range",
@@ -530,6 +499,19 @@ fn limits(args: &LimitsArgs) -> Result<String> {
         s.points,
         s.rel_tol,
         s.cycles
+    );
+    let _ = writeln!(
+        out,
+        "{} evaluations (scan, refinement where a check's margin allows a window between scan points, bisections){}",
+        s.evaluations,
+        if s.complete {
+            String::new()
+        } else {
+            format!(
+                "; STOPPED at the budget of {}: a narrow window may be missing",
+                s.max_evaluations
+            )
+        }
     );
     Ok(out)
 }

@@ -65,7 +65,7 @@ fn comment(out: &mut String, spec: &KeySpec, value: Option<&toml::Value>, config
     };
     let mut text = format!(
         "{} [{}]. {default} Range: {}.",
-        spec.meaning, spec.unit, spec.range
+        spec.meaning, spec.unit, spec.range()
     );
     if spec.path == "robot.core_inertia_kgm2" {
         match value.and_then(toml::Value::as_float) {
@@ -84,7 +84,7 @@ fn comment(out: &mut String, spec: &KeySpec, value: Option<&toml::Value>, config
     }
     if spec.path == "gait.theta0_deg" {
         let (lo, hi) = diametral::theta0_range_deg(config.robot.legs);
-        let _ = write!(text, " Here N = {}: ({lo}, {hi}].", config.robot.legs);
+        let _ = write!(text, " Here N = {}: ({lo}, {hi}).", config.robot.legs);
     }
     for line in wrap(&text, 92) {
         let _ = writeln!(out, "# {line}");

@@ -12,26 +12,50 @@ fn doc(name: &str) -> String {
     fs::read_to_string(workspace_root().join("docs").join(name)).unwrap()
 }
 
+const BEGIN: &str = "<!-- BEGIN generated key table `";
+const END: &str = "<!-- END generated key table -->";
+
+/// `docs/config.md` with every generated key table replaced by the library's current one.
+fn regenerated(text: &str) -> String {
+    let mut out = String::new();
+    let mut rest = text;
+    while let Some(at) = rest.find(BEGIN) {
+        let (before, from) = rest.split_at(at);
+        out.push_str(before);
+        let header_end = from.find("-->").expect("generated block header ends") + 3;
+        let section = &from[BEGIN.len()..from.find("`:").expect("section name")];
+        out.push_str(&from[..header_end]);
+        out.push('\n');
+        out.push_str(&schema::markdown_table(section));
+        let end = from.find(END).expect("generated block has its END marker");
+        rest = &from[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// The key tables of docs/config.md are the library's key table, verbatim: regenerate
+/// them with `DIAMETRAL_BLESS=1 cargo test -p diametral-cli --test docs`.
 #[test]
-fn config_doc_lists_every_key_with_its_default_and_range() {
+fn config_doc_key_tables_are_generated_and_fresh() {
+    let path = workspace_root().join("docs").join("config.md");
     let text = doc("config.md");
+    let fresh = regenerated(&text);
+    if std::env::var_os("DIAMETRAL_BLESS").is_some() {
+        fs::write(&path, &fresh).unwrap();
+        return;
+    }
+    assert!(
+        text == fresh,
+        "docs/config.md is stale: run `DIAMETRAL_BLESS=1 cargo test -p diametral-cli --test docs`"
+    );
+    // Every key has its row, every table its heading.
     for spec in schema::KEYS {
-        let row = text
-            .lines()
-            .find(|l| l.starts_with(&format!("| `{}` |", spec.path)))
-            .unwrap_or_else(|| panic!("docs/config.md has no table row for `{}`", spec.path));
         assert!(
-            row.contains(&format!("| {} |", spec.unit)),
-            "{}: unit {}: {row}",
-            spec.path,
-            spec.unit
-        );
-        let default = spec.default.split(' ').next().unwrap().trim_matches('"');
-        assert!(
-            row.contains(default),
-            "{}: default {}: {row}",
-            spec.path,
-            spec.default
+            text.lines()
+                .any(|l| l.starts_with(&format!("| `{}` |", spec.path))),
+            "docs/config.md has no table row for `{}`",
+            spec.path
         );
     }
     for section in schema::SECTIONS {
@@ -40,6 +64,46 @@ fn config_doc_lists_every_key_with_its_default_and_range() {
             "{}",
             section.path
         );
+        assert!(
+            text.contains(&format!("{BEGIN}{}`", section.path)),
+            "no generated table for {}",
+            section.path
+        );
+    }
+}
+
+/// No key is documented as unused or as a later feature: every key of the table changes
+/// a result (the library's `every_result_key_changes_the_evaluation` test proves it) or is
+/// marked output-only. Checked in the key table itself, the generated docs, `show-config`,
+/// and the prose of docs/config.md and docs/output.md.
+#[test]
+fn no_doc_calls_a_used_key_unused_or_later() {
+    const STALE: &[&str] = &[
+        "not used",
+        "unused",
+        "later feature",
+        "reserved for",
+        "recorded, but",
+        "is ignored",
+        "treats legs as massless in everything",
+    ];
+    let show = diametral()
+        .args(["show-config", "--preset", "paper-sim1"])
+        .output()
+        .unwrap();
+    let show = String::from_utf8(show.stdout).unwrap();
+    let mut texts: Vec<(String, String)> = schema::KEYS
+        .iter()
+        .map(|k| (k.path.to_string(), format!("{} {}", k.meaning, k.range())))
+        .collect();
+    texts.push(("docs/config.md".into(), doc("config.md")));
+    texts.push(("docs/output.md".into(), doc("output.md")));
+    texts.push(("show-config".into(), show));
+    for (what, text) in texts {
+        let lower = text.to_lowercase();
+        for word in STALE {
+            assert!(!lower.contains(word), "{what} says `{word}`");
+        }
     }
 }
 

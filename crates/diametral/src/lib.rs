@@ -16,6 +16,7 @@ pub mod evaluate;
 pub mod forces;
 pub mod gait;
 pub mod geometry;
+pub mod keys;
 pub mod limits;
 pub mod model;
 pub mod periodic;
@@ -25,6 +26,7 @@ pub mod profile;
 pub mod robot;
 pub mod schedule;
 pub mod simulation;
+pub mod sweep;
 pub mod transition;
 pub mod vec2;
 
