@@ -2,47 +2,70 @@
 //! diametral legs that translate along their axes, after "Locomotion of circular robots with
 //! diametrically translating legs" (equation numbers below refer to that paper).
 //!
-//! The static description ([`Robot`], [`Gait`], [`Geometry`], [`Model`]) is kept apart from
-//! the simulated data ([`Simulation`]). The hybrid system has two modes, [`PhaseOne`] and
-//! [`PhaseTwo`], and two reset maps, [`braking`] and [`touchdown`].
+//! The library is layered; each layer uses only the layers below it:
+//!
+//! * [`math`]: plane vectors, Carlson's elliptic integral.
+//! * [`model`]: the static description of a design ([`Robot`], [`Gait`], [`Profile`],
+//!   [`ImpactModel`], [`Model`]).
+//! * [`motion`]: the closed-form [`Geometry`], the two modes [`PhaseOne`] and [`PhaseTwo`],
+//!   the two reset maps [`braking`] and [`touchdown`], the leg schedule and the hybrid run
+//!   ([`motion::run::Motion`]).
+//! * [`analysis`]: the checks, the inverse dynamics and force checks, the energy table.
+//! * [`pipeline`]: the one run ([`simulate`], [`simulate_with_forces`]) and its summary-only
+//!   form ([`evaluate_design`]).
+//! * [`design`]: Schemes 1 and 2, actuation limits, periodic gaits.
+//!
+//! The modules of the former flat layout (`diametral::forces`, `diametral::simulation`, ...)
+//! remain as re-exports of their new places.
 #![warn(missing_docs)]
 
-pub mod checks;
+pub mod analysis;
 pub mod design;
-pub mod elliptic;
-pub mod energy;
 pub mod error;
-pub mod evaluate;
-pub mod forces;
-pub mod gait;
-pub mod geometry;
-pub mod limits;
+pub mod math;
 pub mod model;
-pub mod periodic;
-pub mod phase_one;
-pub mod phase_two;
-pub mod profile;
-pub mod robot;
-pub mod schedule;
-pub mod simulation;
-pub mod transition;
-pub mod vec2;
+pub mod motion;
+pub mod pipeline;
 
-pub use checks::Check;
-pub use energy::{CycleEnergy, EnergyState, EnergyTable};
-pub use error::ParamError;
-pub use evaluate::{DesignSummary, evaluate_design};
-pub use forces::{
+// The former flat module paths.
+pub use analysis::{checks, energy};
+pub use design::{limits, periodic};
+pub use math::{elliptic, vec2};
+pub use model::{gait, profile, robot};
+pub use motion::{geometry, phase_one, phase_two, schedule, transition};
+pub use pipeline::evaluate;
+
+/// Inverse dynamics (former path: now [`analysis::forces`], with
+/// [`pipeline::simulate::simulate_with_forces`]).
+pub mod forces {
+    pub use crate::analysis::forces::*;
+    pub use crate::pipeline::simulate::simulate_with_forces;
+}
+
+/// The hybrid run and its records (former path: now [`motion::run`], with the checked
+/// [`pipeline::simulate::Simulation`]).
+pub mod simulation {
+    pub use crate::motion::run::*;
+    pub use crate::pipeline::simulate::{Simulation, simulate};
+}
+
+pub use analysis::checks::Check;
+pub use analysis::energy::{CycleEnergy, EnergyState, EnergyTable};
+pub use analysis::forces::{
     ForceAnalysis, ForceConfig, ForceModel, ForceSeries, analyze_forces, force_series,
 };
-pub use gait::{Gait, theta0_range_deg};
-pub use geometry::Geometry;
+pub use error::ParamError;
+pub use evaluate::{DesignSummary, evaluate_design};
+pub use math::vec2::Vec2;
 pub use model::Model;
-pub use phase_one::{PhaseOne, PhaseOneState};
-pub use phase_two::{PhaseTwo, PhaseTwoEnd, PhaseTwoState};
-pub use profile::Profile;
-pub use robot::Robot;
-pub use schedule::LegSchedule;
-pub use simulation::{Simulation, SimulationParams, Status, simulate};
-pub use transition::{ImpactModel, braking, touchdown};
-pub use vec2::Vec2;
+pub use model::gait::{Gait, theta0_range_deg};
+pub use model::impact::ImpactModel;
+pub use model::profile::Profile;
+pub use model::robot::Robot;
+pub use motion::geometry::Geometry;
+pub use motion::phase_one::{PhaseOne, PhaseOneState};
+pub use motion::phase_two::{PhaseTwo, PhaseTwoEnd, PhaseTwoState};
+pub use motion::run::{Motion, SimulationParams, Status};
+pub use motion::schedule::LegSchedule;
+pub use motion::transition::{braking, touchdown};
+pub use pipeline::simulate::{Simulation, simulate, simulate_with_forces};

@@ -12,9 +12,9 @@
 //! derivative is the corrected Eq. (18): the printed Eq. (18) shows first derivatives on the
 //! left and r1-dot sin(theta) where r1-ddot sin(theta) belongs.
 
-use crate::geometry::Geometry;
-use crate::profile::BoundProfile;
-use crate::vec2::Vec2;
+use crate::math::vec2::Vec2;
+use crate::model::profile::BoundProfile;
+use crate::motion::geometry::Geometry;
 
 /// The Phase I mode: geometry and rear-leg actuation of one cycle.
 #[derive(Debug, Clone, Copy)]

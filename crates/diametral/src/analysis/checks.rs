@@ -4,11 +4,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::elliptic::carlson_rf;
+use crate::math::elliptic::carlson_rf;
 use crate::model::Model;
-use crate::phase_two::{PhaseTwo, PhaseTwoEnd, g_over};
-use crate::schedule::{Segment, quintic_blend};
-use crate::simulation::{Mode, Simulation};
+use crate::motion::phase_two::{PhaseTwo, PhaseTwoEnd, g_over};
+use crate::motion::run::{Mode, Motion};
+use crate::motion::schedule::{Segment, quintic_blend};
 
 /// Name of the Phase II energy check (Eq. 5), the one static check that does not stop a run
 /// from starting.
@@ -85,7 +85,7 @@ fn static_parts(model: &Model) -> StaticParts {
     let end = p1.state(p1.duration_s());
     let speed = end.velocity.norm();
     let probe = p1.state_from_extension(g.max_extension_m, 1.0, 0.0);
-    let gain = crate::transition::braking(model.gait.impact_model, p1, &probe, model.mass)
+    let gain = crate::motion::transition::braking(model.gait.impact_model, p1, &probe, model.mass)
         .rate_after
         / probe.velocity.norm();
     let need = model.required_beta_rate() / gain;
@@ -149,8 +149,8 @@ pub fn static_checks(model: &Model) -> Vec<Check> {
         format!(
             "speed before braking {speed:.6} m/s must exceed {need:.6} m/s for Phase II to pass its apex (Eq. 5 corrected, {} impacts)",
             match model.gait.impact_model {
-                crate::transition::ImpactModel::Paper => "paper",
-                crate::transition::ImpactModel::RigidBody => "rigid_body",
+                crate::model::impact::ImpactModel::Paper => "paper",
+                crate::model::impact::ImpactModel::RigidBody => "rigid_body",
             }
         ),
     ];
@@ -359,7 +359,13 @@ enum Plan {
 }
 
 /// The plan of one schedule segment in `mode` of cycle `c`.
-fn plan_of(seg: &Segment, mode: Mode, c: u32, g: &crate::Geometry, travel: f64) -> Plan {
+fn plan_of(
+    seg: &Segment,
+    mode: Mode,
+    c: u32,
+    g: &crate::motion::geometry::Geometry,
+    travel: f64,
+) -> Plan {
     match *seg {
         Segment::Hold { p, .. } => Plan::Fixed(p),
         Segment::Move { t0, t1, p0, p1 } => {
@@ -503,14 +509,14 @@ impl EndScan<'_> {
 /// phi) for end c + j. The extremes are the first occurrences in time order, as a scan
 /// instant by instant would find them. Buffers are reused per thread. The results equal
 /// those of the direct evaluation (full samples, one `sin` per end) to rounding.
-pub fn dynamic_extrema(sim: &Simulation) -> DynamicExtrema {
+pub fn dynamic_extrema(sim: &Motion) -> DynamicExtrema {
     SCRATCH.with(|scratch| match scratch.try_borrow_mut() {
         Ok(mut s) => extrema_with(sim, &mut s),
         Err(_) => extrema_with(sim, &mut Scratch::default()),
     })
 }
 
-fn extrema_with(sim: &Simulation, scratch: &mut Scratch) -> DynamicExtrema {
+fn extrema_with(sim: &Motion, scratch: &mut Scratch) -> DynamicExtrema {
     let model = &sim.model;
     let g = &model.geometry;
     let n = model.robot.legs as usize;
@@ -696,7 +702,7 @@ fn extrema_with(sim: &Simulation, scratch: &mut Scratch) -> DynamicExtrema {
 /// Checks that need the simulated run and the leg schedule: ground clearance of every free
 /// leg end, evaluated at `check_points_per_mode` interior instants of every mode (see
 /// [`dynamic_extrema`]).
-pub fn dynamic_checks(sim: &Simulation) -> Vec<Check> {
+pub fn dynamic_checks(sim: &Motion) -> Vec<Check> {
     let ext = dynamic_extrema(sim);
     let free = ext
         .free
@@ -743,12 +749,12 @@ pub fn dynamic_checks(sim: &Simulation) -> Vec<Check> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::simulation::{Sample, core_state, leg_protrusion, phase_two_sample};
+    use crate::motion::run::{Sample, core_state, leg_protrusion, phase_two_sample};
     use crate::{Gait, Model, Profile, Robot, SimulationParams, simulate};
 
     /// The straightforward form of the grid (full samples, schedule lookups, one `sin` per
     /// end): the optimised loop must find the same extremes.
-    fn reference(sim: &Simulation) -> [(f64, f64, usize); 2] {
+    fn reference(sim: &Motion) -> [(f64, f64, usize); 2] {
         let model = &sim.model;
         let n = model.robot.legs as usize;
         let n_ends = 2 * n;

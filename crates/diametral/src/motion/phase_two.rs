@@ -16,7 +16,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::elliptic::{carlson_rf, ellip_f, ellip_f_inverse};
+use crate::math::elliptic::{carlson_rf, ellip_f, ellip_f_inverse};
 
 /// How a Phase II ends.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

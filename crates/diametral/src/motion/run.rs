@@ -9,13 +9,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::checks::{self, Check};
 use crate::error::{ParamError, non_negative};
+use crate::math::vec2::Vec2;
 use crate::model::Model;
-use crate::phase_two::{PhaseTwo, PhaseTwoEnd, PhaseTwoState};
-use crate::schedule::{LegSchedule, Segment, quintic_blend};
-use crate::transition::{Impact, braking, touchdown};
-use crate::vec2::Vec2;
+use crate::motion::phase_two::{PhaseTwo, PhaseTwoEnd, PhaseTwoState};
+use crate::motion::schedule::{LegSchedule, Segment, quintic_blend};
+use crate::motion::transition::{Impact, braking, touchdown};
 
 /// Run parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -245,17 +244,16 @@ pub struct CycleSpan {
     pub phase_two: PhaseTwo,
 }
 
-/// Everything a run produces (the simulated "data").
+/// The solved hybrid run of a model (no checks): its cycles, their timing and solution, the
+/// leg schedule and, when asked for, the output samples.
 #[derive(Debug, Clone)]
-pub struct Simulation {
+pub struct Motion {
     /// The model it ran.
     pub model: Model,
     /// Run parameters.
     pub params: SimulationParams,
     /// How it ended.
     pub outcome: Outcome,
-    /// All checks, static and dynamic.
-    pub checks: Vec<Check>,
     /// One record per started cycle.
     pub cycles: Vec<CycleRecord>,
     /// Timing of every started cycle.
@@ -274,9 +272,10 @@ pub struct Simulation {
     pub end_time_s: f64,
 }
 
-impl Simulation {
-    /// A run of `model` that has not started: no cycles, checks or samples yet.
-    pub(crate) fn empty(model: &Model, params: &SimulationParams) -> Self {
+impl Motion {
+    /// A run of `model` that has not started: no cycles or samples yet (status `NotStarted`,
+    /// empty reason).
+    pub fn empty(model: &Model, params: &SimulationParams) -> Self {
         Self {
             model: model.clone(),
             params: params.clone(),
@@ -285,7 +284,6 @@ impl Simulation {
                 reason: String::new(),
                 cycles_completed: 0,
             },
-            checks: Vec::new(),
             cycles: Vec::with_capacity(params.cycles as usize),
             spans: Vec::with_capacity(params.cycles as usize),
             samples: Vec::new(),
@@ -296,11 +294,6 @@ impl Simulation {
         }
     }
 
-    /// Whether every check passed and every cycle completed.
-    pub fn feasible(&self) -> bool {
-        self.outcome.status == Status::Completed && self.checks.iter().all(|c| c.ok)
-    }
-
     /// Protrusions of all legs at sample `i` [m].
     pub fn legs_at(&self, i: usize) -> &[f64] {
         let n = self.model.robot.legs as usize;
@@ -308,32 +301,18 @@ impl Simulation {
     }
 }
 
-/// Runs the hybrid simulation of `model` for `params.cycles` cycles.
-pub fn simulate(model: &Model, params: &SimulationParams) -> Result<Simulation, ParamError> {
-    params.validate()?;
-    let mut checks = checks::static_checks(model);
-    let mut sim = Simulation::empty(model, params);
-    // Geometric checks decide whether the robot can take the start pose and perform Phase I
-    // at all; the energy check does not: a short Phase II is simulated up to its stall.
-    if let Some(failed) = checks
-        .iter()
-        .find(|c| !c.ok && c.name != checks::PHASE2_ENERGY)
-    {
-        sim.outcome.reason = format!("static check `{}` failed: {}", failed.name, failed.detail);
-        sim.checks = checks;
-        return Ok(sim);
-    }
-    run_cycles(&mut sim);
-    sim.schedule = build_schedule(&sim);
-    checks.extend(checks::dynamic_checks(&sim));
-    sim.checks = checks;
-    fill_samples(&mut sim);
-    Ok(sim)
+/// Solves the motion of `model` for `params.cycles` cycles (no samples): the cycles, their
+/// outcome and the leg schedule. The caller has checked that the robot can start.
+pub fn solve(model: &Model, params: &SimulationParams) -> Motion {
+    let mut m = Motion::empty(model, params);
+    run_cycles(&mut m);
+    m.schedule = build_schedule(&m);
+    m
 }
 
 /// Runs the cycles of `sim` (its model and params set): fills `spans`, `cycles`, `outcome`
 /// and `end_time_s`.
-pub(crate) fn run_cycles(sim: &mut Simulation) {
+pub fn run_cycles(sim: &mut Motion) {
     let model = &sim.model;
     let p1 = &model.phase_one;
     let g = &model.geometry;
@@ -465,7 +444,7 @@ fn record_jump(
     rec: &mut CycleRecord,
     model: &Model,
     td: &Impact,
-    start: &crate::phase_one::PhaseOneState,
+    start: &crate::motion::phase_one::PhaseOneState,
 ) {
     let p1 = &model.phase_one;
     let j = p1.center_tangent(model.geometry.theta0_rad);
@@ -490,7 +469,7 @@ fn record_jump(
 }
 
 /// Kinematic state of the core at local time `tau` into `mode` of cycle `c`.
-pub fn core_state(sim: &Simulation, mode: Mode, c: u32, tau: f64) -> Sample {
+pub fn core_state(sim: &Motion, mode: Mode, c: u32, tau: f64) -> Sample {
     let model = &sim.model;
     let g = &model.geometry;
     let phi = g.phi_rad;
@@ -527,7 +506,7 @@ pub fn core_state(sim: &Simulation, mode: Mode, c: u32, tau: f64) -> Sample {
 }
 
 /// Core state in Phase II of cycle `c` at local time `tau`, given the pendulum state `s`.
-pub fn phase_two_sample(sim: &Simulation, c: u32, tau: f64, s: &PhaseTwoState) -> Sample {
+pub fn phase_two_sample(sim: &Motion, c: u32, tau: f64, s: &PhaseTwoState) -> Sample {
     let model = &sim.model;
     let g = &model.geometry;
     let phi = g.phi_rad;
@@ -578,7 +557,7 @@ fn liftoff_time(spans: &[CycleSpan], e: u32) -> Option<f64> {
 }
 
 /// The leg schedule of a run whose cycles have been run.
-pub(crate) fn build_schedule(sim: &Simulation) -> LegSchedule {
+pub fn build_schedule(sim: &Motion) -> LegSchedule {
     let model = &sim.model;
     let n = model.robot.legs;
     let travel = model.leg_travel_m();
@@ -660,7 +639,7 @@ pub(crate) fn build_schedule(sim: &Simulation) -> LegSchedule {
 }
 
 /// Protrusion and rate of leg `leg`'s reference end at the instant of `state`.
-pub fn leg_protrusion(sim: &Simulation, leg: usize, state: &Sample) -> (f64, f64) {
+pub fn leg_protrusion(sim: &Motion, leg: usize, state: &Sample) -> (f64, f64) {
     let model = &sim.model;
     let travel = model.leg_travel_m();
     let t = state.t_s;
@@ -704,7 +683,7 @@ pub fn leg_protrusion(sim: &Simulation, leg: usize, state: &Sample) -> (f64, f64
 }
 
 /// Protrusion and rate of contact end `end` (unwrapped) at `state`.
-fn contact_extension(sim: &Simulation, end: u32, state: &Sample) -> (f64, f64) {
+fn contact_extension(sim: &Motion, end: u32, state: &Sample) -> (f64, f64) {
     let g = &sim.model.geometry;
     let c = state.cycle;
     match state.mode {
@@ -728,7 +707,9 @@ fn contact_extension(sim: &Simulation, end: u32, state: &Sample) -> (f64, f64) {
     }
 }
 
-fn fill_samples(sim: &mut Simulation) {
+/// Fills the output samples of `sim` (at `params.sample_rate_hz` plus every event at its
+/// exact time) and the protrusion and rate of every leg at each.
+pub fn fill_samples(sim: &mut Motion) {
     let rate = sim.params.sample_rate_hz;
     let mut samples = Vec::new();
     let n_spans = sim.spans.len();
@@ -816,7 +797,7 @@ fn fill_samples(sim: &mut Simulation) {
 
 #[allow(clippy::too_many_arguments)]
 fn push_mode(
-    sim: &Simulation,
+    sim: &Motion,
     out: &mut Vec<Sample>,
     mode: Mode,
     c: u32,
@@ -863,7 +844,7 @@ fn push_mode(
     out.push(last);
 }
 
-fn push_apex(sim: &Simulation, out: &mut Vec<Sample>, mode: Mode, c: u32, tau: f64) {
+fn push_apex(sim: &Motion, out: &mut Vec<Sample>, mode: Mode, c: u32, tau: f64) {
     let mut s = core_state(sim, mode, c, tau);
     s.event = Some(EventKind::StallApex);
     out.push(s);

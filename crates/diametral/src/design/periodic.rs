@@ -20,12 +20,13 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{ParamError, non_negative};
-use crate::gait::Gait;
 use crate::model::Model;
-use crate::profile::Profile;
-use crate::robot::Robot;
-use crate::simulation::{SimulationParams, Status, simulate};
-use crate::transition::{braking, touchdown};
+use crate::model::gait::Gait;
+use crate::model::profile::Profile;
+use crate::model::robot::Robot;
+use crate::motion::run::{SimulationParams, Status};
+use crate::motion::transition::{braking, touchdown};
+use crate::pipeline::simulate::{Simulation, simulate};
 
 /// A periodic gait and its properties.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -120,7 +121,7 @@ fn smooth_cycle(
     gait: &Gait,
     start_rate: f64,
     end_rate: f64,
-) -> Result<(Gait, Model, crate::simulation::Simulation), ParamError> {
+) -> Result<(Gait, Model, Simulation), ParamError> {
     let mut g = gait.clone();
     g.profile = Profile::Smooth {
         start_rate_mps: start_rate,

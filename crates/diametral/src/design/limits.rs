@@ -9,8 +9,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::ParamError;
-use crate::gait::Gait;
-use crate::profile::Profile;
+use crate::model::gait::Gait;
+use crate::model::profile::Profile;
 
 /// One bound of the feasible range.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -9,13 +9,15 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::checks::{self, CheckValue, PHASE2_ENERGY};
+use crate::analysis::checks::{self, CheckValue, PHASE2_ENERGY};
+use crate::analysis::forces::analysis::{ForceAnalysis, analyze_forces};
+use crate::analysis::forces::config::ForceConfig;
 use crate::error::ParamError;
-use crate::forces::{ForceAnalysis, ForceConfig, analyze_forces};
-use crate::gait::Gait;
 use crate::model::Model;
-use crate::robot::Robot;
-use crate::simulation::{Simulation, SimulationParams, Status, build_schedule, run_cycles};
+use crate::model::gait::Gait;
+use crate::model::robot::Robot;
+use crate::motion::run::{SimulationParams, Status, solve};
+use crate::pipeline::simulate::Simulation;
 
 /// Name reported as the first failing check of a run that did not complete although every
 /// check passed (possible only within rounding of the `phase2_energy` boundary).
@@ -24,7 +26,7 @@ pub const NOT_COMPLETED: &str = "not_completed";
 /// What a design comparison needs to know about one design.
 ///
 /// The force fields come from the force analysis under the configured force model
-/// ([`crate::forces::analyze_forces`]); they are `None` when the run did not start (or the
+/// ([`crate::analysis::forces::analyze_forces`]); they are `None` when the run did not start (or the
 /// value is not finite).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DesignSummary {
@@ -59,7 +61,7 @@ pub struct DesignSummary {
 impl DesignSummary {
     /// The summary of a full simulation (what [`evaluate_design`] computes without one).
     /// `sim.checks` must hold every check of the verdict (as
-    /// [`crate::forces::simulate_with_forces`] leaves them); `forces` gives the peaks.
+    /// [`crate::pipeline::simulate::simulate_with_forces`] leaves them); `forces` gives the peaks.
     pub fn of(sim: &Simulation, forces: Option<&ForceAnalysis>) -> Self {
         let first = sim
             .checks
@@ -129,10 +131,10 @@ fn static_name(name: &str) -> &'static str {
         PHASE2_ENERGY,
         "free_end_clearance",
         "swing_end_clearance",
-        crate::forces::NORMAL_FORCE,
-        crate::forces::FRICTION,
-        crate::forces::ACTUATOR_FORCE_LIMIT,
-        crate::forces::ACTUATOR_SPEED_LIMIT,
+        crate::analysis::forces::analysis::NORMAL_FORCE,
+        crate::analysis::forces::analysis::FRICTION,
+        crate::analysis::forces::analysis::ACTUATOR_FORCE_LIMIT,
+        crate::analysis::forces::analysis::ACTUATOR_SPEED_LIMIT,
     ];
     NAMES
         .iter()
@@ -177,9 +179,7 @@ pub fn evaluate_model(
             None,
         ));
     }
-    let mut sim = Simulation::empty(model, params);
-    run_cycles(&mut sim);
-    sim.schedule = build_schedule(&sim);
+    let sim = solve(model, params);
     let dynamic = checks::dynamic_extrema(&sim);
     let analysis = analyze_forces(&sim, forces)?;
     let first = first_static
@@ -210,7 +210,8 @@ pub fn evaluate_model(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{ImpactModel, Profile};
+    use crate::model::impact::ImpactModel;
+    use crate::model::profile::Profile;
 
     #[test]
     fn summary_only_equals_the_full_simulation() {
@@ -256,8 +257,10 @@ mod tests {
                         };
                         let model = Model::new(&robot, &gait).unwrap();
                         let forces = ForceConfig::default();
-                        let (sim, analysis) =
-                            crate::forces::simulate_with_forces(&model, &params, &forces).unwrap();
+                        let (sim, analysis) = crate::pipeline::simulate::simulate_with_forces(
+                            &model, &params, &forces,
+                        )
+                        .unwrap();
                         let full = DesignSummary::of(&sim, analysis.as_ref());
                         let fast = evaluate_design(&robot, &gait, &params, &forces).unwrap();
                         assert_eq!(format!("{full:?}"), format!("{fast:?}"));

@@ -1,13 +1,13 @@
 //! The static model: robot, gait and everything derived from them before any simulation
-//! (MuJoCo's "model", as opposed to the simulated data in [`crate::simulation`]).
+//! (MuJoCo's "model", as opposed to the simulated data in [`crate::motion::run`]).
 
 use crate::error::ParamError;
-use crate::gait::Gait;
-use crate::geometry::Geometry;
-use crate::phase_one::PhaseOne;
-use crate::phase_two::PhaseTwo;
-use crate::robot::Robot;
-use crate::transition::MassProperties;
+use crate::model::gait::Gait;
+use crate::model::impact::MassProperties;
+use crate::model::robot::Robot;
+use crate::motion::geometry::Geometry;
+use crate::motion::phase_one::PhaseOne;
+use crate::motion::phase_two::PhaseTwo;
 
 /// Robot, gait and derived constants of one design.
 #[derive(Debug, Clone)]

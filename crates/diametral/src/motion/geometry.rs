@@ -18,8 +18,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::ParamError;
-use crate::gait::{Gait, theta0_range_deg};
-use crate::robot::Robot;
+use crate::model::gait::{Gait, theta0_range_deg};
+use crate::model::robot::Robot;
 
 /// Derived, closed-form geometry of one gait on one robot.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -24,19 +24,21 @@
 //! W_I + W_II + W_res + E_jump = (E_next - E_start) + L_braking + L_touchdown,
 //!
 //! where W_II is the free legs' actuator work in Phase II and W_res the work of the Phase II
-//! residual couple (both zero for massless legs, see [`crate::forces`]), L the energy lost
+//! residual couple (both zero for massless legs, see [`crate::analysis::forces`]), L the energy lost
 //! at each plastic impact (the drop of E across it) and E_jump the energy the instantaneous
 //! change from the impact-left speed to the profile's start speed adds.
 
 use serde::{Deserialize, Serialize};
 
-use crate::forces::{ForceModel, ForceSolver, Kinematics, LegForce, fill_phase_one, kinematics_at};
+use crate::analysis::forces::config::ForceModel;
+use crate::analysis::forces::kinematics::{Kinematics, fill_phase_one, kinematics_at};
+use crate::analysis::forces::solver::{ForceSolver, LegForce};
+use crate::math::vec2::Vec2;
 use crate::model::Model;
-use crate::phase_two::PhaseTwoEnd;
-use crate::profile::Profile;
-use crate::simulation::{Mode, Simulation};
-use crate::transition::touchdown;
-use crate::vec2::Vec2;
+use crate::model::profile::Profile;
+use crate::motion::phase_two::PhaseTwoEnd;
+use crate::motion::run::{Mode, Motion};
+use crate::motion::transition::touchdown;
 
 /// Kinetic, potential and total mechanical energy at one instant (core and legs) [J].
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -354,7 +356,7 @@ fn profile_breaks(profile: &Profile, duration: f64) -> Vec<f64> {
 }
 
 /// The energy table of `sim`, with the per-leg work from `force_model`'s forces.
-pub fn energy_table(sim: &Simulation, force_model: ForceModel) -> EnergyTable {
+pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
     let model = &sim.model;
     let robot = &model.robot;
     let n = robot.legs as usize;

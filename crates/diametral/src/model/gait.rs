@@ -4,8 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{ParamError, finite, non_negative};
-use crate::profile::Profile;
-use crate::transition::ImpactModel;
+use crate::model::impact::ImpactModel;
+use crate::model::profile::Profile;
 
 /// Gait parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,0 +1,349 @@
+//! The force analysis of a run: peaks per phase and cycle, the force checks, what every
+//! model needs, and the energy table.
+
+use serde::{Deserialize, Serialize};
+
+use super::config::{ForceConfig, ForceModel};
+use super::kinematics::{Kinematics, fill_phase_two_state, kinematics_at, sample_local_time};
+use super::peaks::{CyclePeaks, Extreme, ModelNeeds, PhasePeaks, RunPeaks};
+use super::series::{ForceSample, ForceSeries};
+use super::solver::{ForceSolver, InstantForces, LegForce};
+use crate::analysis::checks::Check;
+use crate::analysis::energy::{self, EnergyTable};
+use crate::error::ParamError;
+use crate::motion::run::{Mode, Motion};
+
+/// Everything the force analysis of one run produces.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ForceAnalysis {
+    /// The settings used.
+    pub config: ForceConfig,
+    /// Leg mass M_r used [kg].
+    pub leg_mass_kg: f64,
+    /// Forces at every output sample (the rows of `forces.csv`); not serialised.
+    #[serde(skip)]
+    pub series: ForceSeries,
+    /// Peaks per cycle and phase.
+    pub cycles: Vec<CyclePeaks>,
+    /// Peaks over the run.
+    pub run: RunPeaks,
+    /// The force checks: `normal_force`, `friction`, and `actuator_force_limit`,
+    /// `actuator_speed_limit` when the limits are set.
+    pub checks: Vec<Check>,
+    /// What each of the three models needs (the chosen one flagged).
+    pub models: Vec<ModelNeeds>,
+    /// Work and energy of every cycle.
+    pub energy: EnergyTable,
+    /// Whether the simulated Phase II motion is consistent with the dynamics (true for
+    /// massless legs; with leg mass see `run.phase2.max_residual_moment_nm`).
+    pub phase2_motion_consistent: bool,
+}
+
+/// Normal-force check name.
+pub const NORMAL_FORCE: &str = "normal_force";
+/// Friction check name.
+pub const FRICTION: &str = "friction";
+/// Actuator force limit check name.
+pub const ACTUATOR_FORCE_LIMIT: &str = "actuator_force_limit";
+/// Actuator speed limit check name.
+pub const ACTUATOR_SPEED_LIMIT: &str = "actuator_speed_limit";
+
+fn phase_name(mode: Mode) -> &'static str {
+    match mode {
+        Mode::PhaseOne => "Phase I",
+        Mode::PhaseTwo => "Phase II",
+    }
+}
+
+/// Runs the force analysis of `sim` under `config`: forces at every sample (for
+/// `forces.csv`), peaks per phase and cycle, the force checks, what every model would
+/// need, and the energy table. Pure; cost is linear in the samples and cycles.
+/// Analyses the forces of every started cycle of `sim` under `config`.
+pub fn analyze_forces(sim: &Motion, config: &ForceConfig) -> Result<ForceAnalysis, ParamError> {
+    config.validate()?;
+    let n = sim.model.robot.legs as usize;
+    let chosen = config.model;
+    let mut series = ForceSeries {
+        model: chosen,
+        legs: n as u32,
+        samples: Vec::with_capacity(sim.samples.len()),
+        leg_forces: Vec::with_capacity(sim.samples.len() * n),
+    };
+    let mut kin = Kinematics::new(n);
+    let mut solver = ForceSolver::new(&sim.model);
+    let mut legs = vec![LegForce::default(); n];
+    let mut cycles: Vec<CyclePeaks> = Vec::with_capacity(sim.spans.len());
+    // Per model: (min normal, max mu, max |F_m|, lifted instants).
+    let mut needs = [(Extreme::min(), Extreme::max(), Extreme::max(), 0u32); 3];
+    let mut where_min_normal: Option<(Mode, u32, u32)> = None;
+    let mut where_max_mu: Option<(Mode, u32, u32)> = None;
+    let chosen_idx = ForceModel::ALL
+        .iter()
+        .position(|m| *m == chosen)
+        .unwrap_or(1);
+    let pts = sim.params.check_points_per_mode as usize;
+    let mut sample_i = 0usize;
+    for (ci, span) in sim.spans.iter().enumerate() {
+        let c = ci as u32;
+        let mut phase_peaks = [PhasePeaks::new(n), PhasePeaks::new(n)];
+        for (pi, mode, t0, t1) in [
+            (0, Mode::PhaseOne, span.t1s, span.t1e),
+            (1, Mode::PhaseTwo, span.t1e, span.t2e),
+        ] {
+            // Output samples of this mode feed forces.csv only; the checks, needs and peaks
+            // are evaluated at the mode's two ends and its interior check points, so the
+            // verdict does not depend on the output sample rate (as for the clearance checks).
+            let mut taus_from_samples = 0usize;
+            while sample_i < sim.samples.len()
+                && sim.samples[sample_i].cycle == c
+                && sim.samples[sample_i].mode == mode
+            {
+                taus_from_samples += 1;
+                sample_i += 1;
+            }
+            let first = sample_i - taus_from_samples;
+            for k in 0..(taus_from_samples + pts + 2) {
+                let (tau, row) = if k < taus_from_samples {
+                    (sample_local_time(sim, first + k), true)
+                } else {
+                    let i = k - taus_from_samples;
+                    let tau = if i < pts {
+                        (t1 - t0) * (i as f64 + 0.5) / pts as f64
+                    } else if i == pts {
+                        0.0
+                    } else {
+                        t1 - t0
+                    };
+                    (tau, false)
+                };
+                if !row && t1 <= t0 {
+                    continue;
+                }
+                match (mode, row, k - taus_from_samples.min(k)) {
+                    // Interior Phase II check points: uniform in beta, with the closed-form
+                    // time of each angle (no inversion), as the clearance checks do.
+                    (Mode::PhaseTwo, false, i) if i < pts => {
+                        let p2 = &span.phase_two;
+                        let (top, falling, u) = match p2.end {
+                            crate::motion::phase_two::PhaseTwoEnd::Touchdown { .. } => {
+                                (p2.beta_end, false, (i as f64 + 0.5) / pts as f64)
+                            }
+                            crate::motion::phase_two::PhaseTwoEnd::Stall { apex_beta, .. } => {
+                                let f = (i as f64 + 0.5) / pts as f64;
+                                if f < 0.5 {
+                                    (apex_beta, false, 2.0 * f)
+                                } else {
+                                    (apex_beta, true, 2.0 - 2.0 * f)
+                                }
+                            }
+                        };
+                        let beta = p2.beta_start + (top - p2.beta_start) * u;
+                        let (tau_b, st) = p2.state_at_beta(beta, falling);
+                        fill_phase_two_state(sim, c, span.t1e, tau_b, &st, &mut kin);
+                    }
+                    _ => kinematics_at(sim, mode, c, tau, &mut kin),
+                }
+                if row {
+                    kin.t_s = sim.samples[first + k].t_s;
+                }
+                let t = kin.t_s;
+                solver.prepare(&kin);
+                if row {
+                    let f = solver.finish(&kin, chosen, &mut legs);
+                    series.leg_forces.extend_from_slice(&legs);
+                    series.samples.push(ForceSample {
+                        t_s: t,
+                        mode,
+                        cycle: c,
+                        contacts: f.contacts,
+                        residual_moment_nm: f.residual_moment_nm,
+                    });
+                    continue;
+                }
+                for (mi, m) in ForceModel::ALL.iter().enumerate() {
+                    if mi == chosen_idx {
+                        continue;
+                    }
+                    let f = solver.finish(&kin, *m, &mut legs);
+                    accumulate_needs(&mut needs[mi], t, &legs, &f);
+                }
+                let f = solver.finish(&kin, chosen, &mut legs);
+                let (new_min, new_mu) = accumulate_needs(&mut needs[chosen_idx], t, &legs, &f);
+                let nd = &needs[chosen_idx];
+                if new_min {
+                    where_min_normal = Some((mode, c, nd.0.index.unwrap_or(0)));
+                }
+                if new_mu {
+                    where_max_mu = Some((mode, c, nd.1.index.unwrap_or(0)));
+                }
+                phase_peaks[pi].add(t, &kin, &legs, &f);
+            }
+        }
+        let [mut p1, mut p2] = phase_peaks;
+        let mut whole = p1.clone();
+        whole.merge(&p2);
+        p1.finalize();
+        p2.finalize();
+        whole.finalize();
+        cycles.push(CyclePeaks {
+            index: c,
+            phase1: p1,
+            phase2: p2,
+            cycle: whole,
+        });
+    }
+    let mut run = RunPeaks {
+        phase1: PhasePeaks::new(n),
+        phase2: PhasePeaks::new(n),
+        all: PhasePeaks::new(n),
+    };
+    for cp in &cycles {
+        run.phase1.merge(&cp.phase1);
+        run.phase2.merge(&cp.phase2);
+        run.all.merge(&cp.cycle);
+    }
+    run.phase1.finalize();
+    run.phase2.finalize();
+    run.all.finalize();
+
+    let mu_avail = sim.model.robot.friction_coefficient;
+    let models: Vec<ModelNeeds> = ForceModel::ALL
+        .iter()
+        .zip(needs.iter())
+        .map(|(m, (nmin, mu, fm, lifted))| {
+            let mut nmin = *nmin;
+            let mut mu = *mu;
+            let mut fm = *fm;
+            nmin.finalize();
+            mu.finalize();
+            fm.finalize();
+            ModelNeeds {
+                model: *m,
+                chosen: *m == chosen,
+                max_mu_required: mu,
+                min_normal_force_n: nmin,
+                max_actuator_force_n: fm,
+                normal_ok: nmin.time_s.is_none() || nmin.value >= 0.0,
+                friction_ok: mu.value <= mu_avail,
+                nonpositive_normal_instants: *lifted,
+            }
+        })
+        .collect();
+
+    let mut checks = Vec::new();
+    if !sim.spans.is_empty() {
+        let nd = &models[chosen_idx];
+        let lifted = needs[chosen_idx].3;
+        let e = nd.min_normal_force_n;
+        let loc = |w: Option<(Mode, u32, u32)>| match w {
+            Some((mode, c, j)) => format!("contact {j} in {} of cycle {c}", phase_name(mode)),
+            None => "no contact".to_string(),
+        };
+        checks.push(Check {
+            name: NORMAL_FORCE.into(),
+            ok: nd.normal_ok,
+            margin: e.value,
+            unit: "N".into(),
+            detail: format!(
+                "least normal force {:.6} N at {} at t = {:.6} s ({} model); must be >= 0, else the leg lifts off (Phase I) or the robot hops (Phase II)",
+                e.value,
+                loc(where_min_normal),
+                e.time_s.unwrap_or(0.0),
+                chosen
+            ),
+            worst_time_s: e.time_s,
+        });
+        let mu = nd.max_mu_required;
+        let extra = if lifted > 0 {
+            format!(
+                "; {lifted} evaluated contact instants with normal force <= 0 are excluded (see normal_force)"
+            )
+        } else {
+            String::new()
+        };
+        checks.push(Check {
+            name: FRICTION.into(),
+            ok: nd.friction_ok,
+            margin: mu_avail - mu.value,
+            unit: "ratio".into(),
+            detail: format!(
+                "largest required friction ratio {:.6} at {} at t = {:.6} s ({} model) must be <= available {mu_avail}{extra}",
+                mu.value,
+                loc(where_max_mu),
+                mu.time_s.unwrap_or(0.0),
+                chosen
+            ),
+            worst_time_s: mu.time_s,
+        });
+        if let Some(limit) = config.max_actuator_force_n {
+            let e = run.all.max_actuator_force_n;
+            checks.push(Check {
+                name: ACTUATOR_FORCE_LIMIT.into(),
+                ok: e.value <= limit,
+                margin: limit - e.value,
+                unit: "N".into(),
+                detail: format!(
+                    "largest actuator force |F_m| = {:.6} N (leg {}) at t = {:.6} s ({} model) must be <= {limit} N",
+                    e.value,
+                    e.index.unwrap_or(0),
+                    e.time_s.unwrap_or(0.0),
+                    chosen
+                ),
+                worst_time_s: e.time_s,
+            });
+        }
+        if let Some(limit) = config.max_actuator_speed_mps {
+            let e = run.all.max_actuator_speed_mps;
+            checks.push(Check {
+                name: ACTUATOR_SPEED_LIMIT.into(),
+                ok: e.value <= limit,
+                margin: limit - e.value,
+                unit: "m/s".into(),
+                detail: format!(
+                    "largest actuator speed |p-dot| = {:.6} m/s (leg {}) at t = {:.6} s must be <= {limit} m/s",
+                    e.value,
+                    e.index.unwrap_or(0),
+                    e.time_s.unwrap_or(0.0)
+                ),
+                worst_time_s: e.time_s,
+            });
+        }
+    }
+    let energy = energy::energy_table(sim, chosen);
+    Ok(ForceAnalysis {
+        config: config.clone(),
+        leg_mass_kg: sim.model.robot.leg_mass_kg,
+        series,
+        cycles,
+        run,
+        checks,
+        models,
+        energy,
+        phase2_motion_consistent: sim.model.robot.leg_mass_kg == 0.0,
+    })
+}
+
+/// Folds one instant into (min normal, max mu, max |F_m|, lifted count); returns whether
+/// the min normal and the max mu moved.
+fn accumulate_needs(
+    acc: &mut (Extreme, Extreme, Extreme, u32),
+    t: f64,
+    legs: &[LegForce],
+    f: &InstantForces,
+) -> (bool, bool) {
+    let (mut new_min, mut new_mu) = (false, false);
+    for (j, c) in f.contacts.iter().enumerate() {
+        let Some(c) = c else { continue };
+        let i = Some(j as u32 + 1);
+        new_min |= acc.0.down(c.normal_n, t, i);
+        if c.normal_n > 0.0 {
+            new_mu |= acc.1.up(c.mu_required, t, i);
+        } else {
+            acc.3 += 1;
+        }
+    }
+    for (k, l) in legs.iter().enumerate() {
+        acc.2.up(l.axial_n.abs(), t, Some(k as u32 + 1));
+    }
+    (new_min, new_mu)
+}
