@@ -62,6 +62,21 @@ pub enum GridError {
         /// The value, formatted.
         value: String,
     },
+    /// START, STOP or STEP of an integer key is not a whole number in `u32`.
+    #[error(
+        "{name} = `{value}` must be a whole number in 0..={max} for the integer key `{key}` ({range})",
+        max = u32::MAX
+    )]
+    NotWhole {
+        /// `START`, `STOP` or `STEP`.
+        name: &'static str,
+        /// The value, formatted.
+        value: String,
+        /// The key.
+        key: &'static str,
+        /// The key's range in words.
+        range: String,
+    },
     /// STEP <= 0.
     #[error("STEP = {step} must be > 0 (values run upwards from START to STOP)")]
     Step {
@@ -175,9 +190,16 @@ impl Axis {
             }
         }
         if spec.kind == ValueKind::Integer {
-            keys::check_kind(spec, start)?;
-            keys::check_kind(spec, stop)?;
-            keys::check_kind(spec, step)?;
+            for (name, v) in [("START", start), ("STOP", stop), ("STEP", step)] {
+                if keys::check_kind(spec, v).is_err() {
+                    return Err(GridError::NotWhole {
+                        name,
+                        value: fmt_num(v),
+                        key: spec.path,
+                        range: spec.range(),
+                    });
+                }
+            }
         }
         if step <= 0.0 {
             return Err(GridError::Step {
@@ -321,7 +343,14 @@ impl SweepGrid {
             .try_fold(1u64, |acc, a| acc.checked_mul(a.values.len() as u64))
             .filter(|n| *n <= MAX_DESIGNS)
             .ok_or_else(|| GridError::TooManyDesigns {
-                total: fmt_num(axes.iter().map(|a| a.values.len() as f64).product()),
+                total: {
+                    let t: f64 = axes.iter().map(|a| a.values.len() as f64).product();
+                    if t < 1e15 {
+                        format!("{t}")
+                    } else {
+                        fmt_num(t)
+                    }
+                },
                 detail: axes
                     .iter()
                     .map(|a| format!("{} values of {}", a.values.len(), a.spec.path))
@@ -479,6 +508,8 @@ mod tests {
         let e = Axis::stepped("gait.profile.end_rate_mps", 0.1, 1.0, 0.1, "constant_rate");
         assert!(matches!(e, Err(GridError::Key(KeyError::OtherProfile { .. }))));
         let e = Axis::stepped("robot.legs", 2.0, 6.5, 1.0, "constant_rate");
+        assert!(matches!(e, Err(GridError::NotWhole { name: "STOP", .. })));
+        let e = Axis::new("robot.legs", vec![2.0, 6.5], "constant_rate");
         assert!(matches!(e, Err(GridError::Key(KeyError::NotWhole { .. }))));
         let e = Axis::stepped("gait.theta0_deg", 80.0, 70.0, 1.0, "constant_rate");
         assert!(matches!(e, Err(GridError::Reversed { .. })));
