@@ -336,7 +336,10 @@ impl Checker<'_> {
                     at: (!path.is_empty()).then_some(span.start),
                     message: format!(
                         "missing required key `{}`{kind_note} ({} [{}]; allowed: {})",
-                        spec.path, spec.meaning, spec.unit, spec.range()
+                        spec.path,
+                        spec.meaning,
+                        spec.unit,
+                        spec.range()
                     ),
                 });
             }
@@ -375,7 +378,8 @@ impl Checker<'_> {
                 at: Some(span.start),
                 message: format!(
                     "missing required key `gait.profile.kind` ({}; allowed: {})",
-                    spec.meaning, spec.range()
+                    spec.meaning,
+                    spec.range()
                 ),
             });
         };
@@ -418,7 +422,8 @@ impl Checker<'_> {
                         at: Some(span.start),
                         message: format!(
                             "{} = {raw} is invalid: must be an {}",
-                            spec.path, spec.range()
+                            spec.path,
+                            spec.range()
                         ),
                     });
                 }

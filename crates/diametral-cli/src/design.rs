@@ -14,9 +14,7 @@ use diametral::limits::{
     LimitsSearch, find_limits, parameter_of, parameter_value, probe, with_parameter,
 };
 use diametral::periodic::{PeriodicGait, periodic_gait, return_map};
-use diametral::{
-    DesignSummary, Model, Profile, Robot, SimulationParams, Status, simulate,
-};
+use diametral::{DesignSummary, Model, Profile, Robot, SimulationParams, Status, simulate};
 use rayon::prelude::*;
 use serde::Serialize;
 

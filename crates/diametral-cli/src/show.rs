@@ -65,7 +65,9 @@ fn comment(out: &mut String, spec: &KeySpec, value: Option<&toml::Value>, config
     };
     let mut text = format!(
         "{} [{}]. {default} Range: {}.",
-        spec.meaning, spec.unit, spec.range()
+        spec.meaning,
+        spec.unit,
+        spec.range()
     );
     if spec.path == "robot.core_inertia_kgm2" {
         match value.and_then(toml::Value::as_float) {

@@ -65,7 +65,11 @@ pub fn fmt_num(x: f64) -> String {
 /// Checks that `value` is finite and strictly positive.
 pub(crate) fn positive(field: &str, value: f64) -> Result<(), ParamError> {
     if !value.is_finite() {
-        return Err(ParamError::new(field, fmt_num(value), "must be a finite number"));
+        return Err(ParamError::new(
+            field,
+            fmt_num(value),
+            "must be a finite number",
+        ));
     }
     if value <= 0.0 {
         return Err(ParamError::new(field, fmt_num(value), "must be > 0"));
@@ -76,7 +80,11 @@ pub(crate) fn positive(field: &str, value: f64) -> Result<(), ParamError> {
 /// Checks that `value` is finite and non-negative.
 pub(crate) fn non_negative(field: &str, value: f64) -> Result<(), ParamError> {
     if !value.is_finite() {
-        return Err(ParamError::new(field, fmt_num(value), "must be a finite number"));
+        return Err(ParamError::new(
+            field,
+            fmt_num(value),
+            "must be a finite number",
+        ));
     }
     if value < 0.0 {
         return Err(ParamError::new(field, fmt_num(value), "must be >= 0"));
@@ -87,7 +95,11 @@ pub(crate) fn non_negative(field: &str, value: f64) -> Result<(), ParamError> {
 /// Checks that `value` is finite.
 pub(crate) fn finite(field: &str, value: f64) -> Result<(), ParamError> {
     if !value.is_finite() {
-        return Err(ParamError::new(field, fmt_num(value), "must be a finite number"));
+        return Err(ParamError::new(
+            field,
+            fmt_num(value),
+            "must be a finite number",
+        ));
     }
     Ok(())
 }

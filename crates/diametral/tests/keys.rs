@@ -96,7 +96,12 @@ fn grid_rows_equal_hand_built_designs() {
     let base = feasible_72();
     let axes = vec![
         Axis::stepped("gait.theta0_deg", 70.0, 74.0, 2.0, "constant_rate").unwrap(),
-        Axis::new("gait.profile.rate_mps", vec![0.2, 0.22, 0.3], "constant_rate").unwrap(),
+        Axis::new(
+            "gait.profile.rate_mps",
+            vec![0.2, 0.22, 0.3],
+            "constant_rate",
+        )
+        .unwrap(),
         Axis::new("robot.legs", vec![3.0, 5.0], "constant_rate").unwrap(),
     ];
     let grid = SweepGrid::new(base.clone(), axes).unwrap();
@@ -109,15 +114,11 @@ fn grid_rows_equal_hand_built_designs() {
                 c.gait.theta0_deg = theta0;
                 c.gait.profile = Profile::ConstantRate { rate_mps: rate };
                 c.robot.legs = legs;
-                let expected = match diametral::evaluate_design(
-                    &c.robot,
-                    &c.gait,
-                    &c.simulation,
-                    &c.forces,
-                ) {
-                    Ok(s) => Row::Done(s),
-                    Err(e) => Row::Invalid(e.to_string()),
-                };
+                let expected =
+                    match diametral::evaluate_design(&c.robot, &c.gait, &c.simulation, &c.forces) {
+                        Ok(s) => Row::Done(s),
+                        Err(e) => Row::Invalid(e.to_string()),
+                    };
                 assert_eq!(grid.evaluate(index), expected, "index {index}");
                 index += 1;
             }

@@ -57,10 +57,12 @@ use proptest::prelude::*;
 
 /// The four-legs preset (N = 4, theta0 = 75 deg, the paper's robot and forces).
 fn four_legs(theta0: f64, rate: f64) -> Config {
-    let mut c = Config::default();
-    c.robot = paper_robot();
+    let mut c = Config {
+        robot: paper_robot(),
+        gait: gait(theta0, rate),
+        ..Config::default()
+    };
     c.robot.legs = 4;
-    c.gait = gait(theta0, rate);
     c.forces.model = diametral::ForceModel::Particle;
     c
 }
@@ -99,8 +101,16 @@ fn a_window_between_scan_points_is_found() {
         .filter(|&r| simulate_feasible(&four_legs(71.2, r)))
         .collect();
     let (lo, hi) = (feasible[0], *feasible.last().unwrap());
-    assert!((w.lower.value - lo).abs() <= 1e-4, "{} vs {lo}", w.lower.value);
-    assert!((w.upper.value - hi).abs() <= 1e-4, "{} vs {hi}", w.upper.value);
+    assert!(
+        (w.lower.value - lo).abs() <= 1e-4,
+        "{} vs {lo}",
+        w.lower.value
+    );
+    assert!(
+        (w.upper.value - hi).abs() <= 1e-4,
+        "{} vs {hi}",
+        w.upper.value
+    );
     assert_eq!(w.lower.check, "phase2_energy");
 }
 

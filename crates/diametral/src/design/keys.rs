@@ -20,10 +20,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{ParamError, fmt_num};
 use crate::analysis::forces::ForceConfig;
-use crate::model::gait::Gait;
+use crate::error::{ParamError, fmt_num};
 use crate::model::Model;
+use crate::model::gait::Gait;
 use crate::model::profile::Profile;
 use crate::model::robot::Robot;
 use crate::motion::run::SimulationParams;
@@ -152,11 +152,7 @@ impl Bounds {
     pub fn describe(&self) -> String {
         let lo = if self.min_inclusive { ">=" } else { ">" };
         let hi = if self.max_inclusive { "<=" } else { "<" };
-        format!(
-            "{lo} {} and {hi} {}",
-            fmt_num(self.min),
-            fmt_num(self.max)
-        )
+        format!("{lo} {} and {hi} {}", fmt_num(self.min), fmt_num(self.max))
     }
 
     /// Checks `v` for the key at `path`.
@@ -903,7 +899,8 @@ pub fn numeric_key(path: &str, kind: &'static str) -> Result<&'static KeySpec, K
 
 /// Checks that `v` can be stored in the key (whole and within `u32` for integer keys).
 pub fn check_kind(spec: &'static KeySpec, v: f64) -> Result<(), KeyError> {
-    if spec.kind == ValueKind::Integer && !(v.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(&v))
+    if spec.kind == ValueKind::Integer
+        && !(v.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(&v))
     {
         return Err(KeyError::NotWhole {
             key: spec.path,
@@ -1077,7 +1074,10 @@ mod tests {
     fn set_key_rejects_what_cannot_be_set() {
         let mut c = sample("constant_rate");
         let e = set_key(&mut c, "gait.profile.end_rate_mps", 1.0).unwrap_err();
-        assert!(e.allowed.contains("not a key of the config's profile kind"), "{e}");
+        assert!(
+            e.allowed.contains("not a key of the config's profile kind"),
+            "{e}"
+        );
         let e = set_key(&mut c, "robot.legs", 3.5).unwrap_err();
         assert!(e.allowed.contains("whole number"), "{e}");
         let e = set_key(&mut c, "forces.model", 1.0).unwrap_err();
@@ -1111,7 +1111,7 @@ mod tests {
         let mut c = good.clone();
         c.robot.gravity_mps2 = 1e-310;
         let e = c.validate().unwrap_err();
-        assert_eq!(e.to_string().len() < 300, true, "{e}");
+        assert!(e.to_string().len() < 300, "{e}");
         assert!(e.to_string().contains("1e-310"), "{e}");
     }
 

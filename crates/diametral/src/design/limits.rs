@@ -26,9 +26,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::design::keys::Config;
 use crate::error::{ParamError, fmt_num};
 use crate::model::gait::Gait;
-use crate::design::keys::Config;
 use crate::model::profile::Profile;
 
 /// One bound of a feasible range.
@@ -508,11 +508,7 @@ fn may_change(pa: &Probe, pb: &Probe, du: f64, lip: &[(String, f64)]) -> bool {
         // Different checks were evaluated (e.g. a run that starts at one end only).
         return true;
     }
-    let l_of = |name: &str| {
-        lip.iter()
-            .find(|(n, _)| n == name)
-            .map_or(0.0, |(_, l)| *l)
-    };
+    let l_of = |name: &str| lip.iter().find(|(n, _)| n == name).map_or(0.0, |(_, l)| *l);
     let reach = |ma: f64, mb: f64, l: f64| l * du * 0.5 + 0.5 * (ma + mb);
     if pa.verdict.is_ok() {
         // A gap: some passing check could dip below zero (its least value on the segment

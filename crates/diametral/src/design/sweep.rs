@@ -30,9 +30,9 @@
 
 use serde::Serialize;
 
+use crate::design::keys::{self, Config, Effect, KeyError, KeySpec, ValueKind};
 use crate::error::{ParamError, fmt_num};
 use crate::pipeline::evaluate::{DesignSummary, evaluate_model};
-use crate::design::keys::{self, Config, Effect, KeyError, KeySpec, ValueKind};
 
 /// Most designs one sweep may have.
 pub const MAX_DESIGNS: u64 = 10_000_000;
@@ -126,9 +126,7 @@ pub enum GridError {
         count: usize,
     },
     /// More than [`MAX_DESIGNS`] designs.
-    #[error(
-        "the grid has {total} designs, more than the limit of {MAX_DESIGNS} ({detail})"
-    )]
+    #[error("the grid has {total} designs, more than the limit of {MAX_DESIGNS} ({detail})")]
     TooManyDesigns {
         /// The product of the axis lengths, formatted.
         total: String,
@@ -345,11 +343,7 @@ impl SweepGrid {
             .ok_or_else(|| GridError::TooManyDesigns {
                 total: {
                     let t: f64 = axes.iter().map(|a| a.values.len() as f64).product();
-                    if t < 1e15 {
-                        format!("{t}")
-                    } else {
-                        fmt_num(t)
-                    }
+                    if t < 1e15 { format!("{t}") } else { fmt_num(t) }
                 },
                 detail: axes
                     .iter()
@@ -506,7 +500,10 @@ mod tests {
         let e = Axis::stepped("simulation.sample_rate_hz", 0.0, 10.0, 1.0, "constant_rate");
         assert!(matches!(e, Err(GridError::OutputOnly { .. })), "{e:?}");
         let e = Axis::stepped("gait.profile.end_rate_mps", 0.1, 1.0, 0.1, "constant_rate");
-        assert!(matches!(e, Err(GridError::Key(KeyError::OtherProfile { .. }))));
+        assert!(matches!(
+            e,
+            Err(GridError::Key(KeyError::OtherProfile { .. }))
+        ));
         let e = Axis::stepped("robot.legs", 2.0, 6.5, 1.0, "constant_rate");
         assert!(matches!(e, Err(GridError::NotWhole { name: "STOP", .. })));
         let e = Axis::new("robot.legs", vec![2.0, 6.5], "constant_rate");
@@ -521,7 +518,11 @@ mod tests {
         let big = Axis::stepped("gait.r10_m", 0.0, 1.0, 1e-4, "constant_rate").unwrap();
         let big2 = Axis::stepped("gait.theta0_deg", 70.0, 80.0, 1e-2, "constant_rate").unwrap();
         let e = SweepGrid::new(base(), vec![big, big2]).unwrap_err();
-        assert!(e.to_string().contains("10001 values of gait.r10_m x 1001 values"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("10001 values of gait.r10_m x 1001 values"),
+            "{e}"
+        );
     }
 
     /// The mixed-radix decoding against a brute-force enumeration of nested loops.
@@ -530,8 +531,12 @@ mod tests {
         let axes = vec![
             Axis::new("robot.legs", vec![2.0, 3.0, 4.0], "constant_rate").unwrap(),
             Axis::new("gait.r10_m", vec![0.1, 0.2], "constant_rate").unwrap(),
-            Axis::new("robot.core_mass_kg", vec![1.0, 2.0, 3.0, 4.0, 5.0], "constant_rate")
-                .unwrap(),
+            Axis::new(
+                "robot.core_mass_kg",
+                vec![1.0, 2.0, 3.0, 4.0, 5.0],
+                "constant_rate",
+            )
+            .unwrap(),
         ];
         let grid = SweepGrid::new(base(), axes).unwrap();
         assert_eq!(grid.len(), 30);
@@ -553,12 +558,12 @@ mod tests {
     /// is an invalid row naming the key.
     #[test]
     fn rows_equal_direct_evaluations() {
-        let axes = vec![Axis::new("gait.theta0_deg", vec![60.0, 75.0, 90.0], "constant_rate").unwrap()];
+        let axes =
+            vec![Axis::new("gait.theta0_deg", vec![60.0, 75.0, 90.0], "constant_rate").unwrap()];
         let grid = SweepGrid::new(base(), axes).unwrap();
         let mut c = base();
         c.gait.theta0_deg = 75.0;
-        let direct =
-            crate::evaluate_design(&c.robot, &c.gait, &c.simulation, &c.forces).unwrap();
+        let direct = crate::evaluate_design(&c.robot, &c.gait, &c.simulation, &c.forces).unwrap();
         assert_eq!(grid.evaluate(1), Row::Done(direct));
         for i in [0, 2] {
             match grid.evaluate(i) {
