@@ -13,8 +13,8 @@ use diametral::design::{Scheme, SchemeSolution, solve};
 use diametral::limits::{
     LimitsSearch, find_limits, parameter_of, parameter_value, probe, with_parameter,
 };
-use diametral::periodic::{PeriodicGait, periodic_gait, return_map};
-use diametral::{DesignSummary, Model, Profile, Robot, SimulationParams, Status, simulate};
+use diametral::periodic::periodic_report;
+use diametral::Profile;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -517,94 +517,22 @@ fn limits(args: &LimitsArgs) -> Result<String> {
 // ---------------------------------------------------------------------------------------
 // Periodic gaits
 
-/// Cycles simulated to confirm a periodic gait.
-pub const CONFIRM_CYCLES: u32 = 50;
-/// Largest cycle-to-cycle state difference accepted as "repeats".
-pub const REPEAT_TOL: f64 = 1e-9;
+pub use diametral::periodic::{
+    CONFIRM_CYCLES, ConfirmationRecord, EnergyRecord, FixedPointRecord, PeriodicReport,
+    REPEAT_TOL,
+};
 
-/// The fixed point of the cycle-to-cycle map.
-#[derive(Debug, Clone, Serialize)]
-pub struct FixedPointRecord {
-    /// r1-dot at the start of Phase I, equal to the rate the touchdown leaves [m/s].
-    pub start_rate_mps: f64,
-    /// r1-dot at the end of Phase I [m/s].
-    pub end_rate_mps: f64,
-    /// Speed of C at the start of Phase I (= the speed the touchdown impact leaves) [m/s].
-    pub start_speed_mps: f64,
-    /// Speed of C just before braking [m/s].
-    pub speed_before_braking_mps: f64,
-    /// Speed of C just after braking [m/s].
-    pub speed_after_braking_mps: f64,
-    /// Speed of C just before touchdown [m/s].
-    pub speed_before_touchdown_mps: f64,
-    /// The return map evaluated at the fixed point, minus the fixed point [m/s].
-    pub return_map_residual_mps: f64,
-}
-
-/// Energy per cycle.
-#[derive(Debug, Clone, Serialize)]
-pub struct EnergyRecord {
-    /// Actuator work per cycle (all in Phase I) [J].
-    pub work_j: f64,
-    /// Kinetic energy lost at braking [J].
-    pub braking_loss_j: f64,
-    /// Kinetic energy lost at touchdown [J].
-    pub touchdown_loss_j: f64,
-    /// Work / (M_d g step length): the mechanical cost of transport [-].
-    pub work_per_weight_distance: f64,
-}
-
-/// The confirming run.
-#[derive(Debug, Clone, Serialize)]
-pub struct ConfirmationRecord {
-    /// Cycles simulated.
-    pub cycles: u32,
-    /// Cycles that completed.
-    pub cycles_completed: u32,
-    /// Largest magnitude of the touchdown speed jump over the run [m/s].
-    pub max_speed_jump_mps: f64,
-    /// Largest difference between consecutive cycles of: speeds before and after braking
-    /// and touchdown [m/s], cycle duration [s] and forward travel [m].
-    pub max_cycle_difference: f64,
-    /// `max_cycle_difference <= 1e-9` and every cycle completed.
-    pub repeats: bool,
-    /// Whether the 50-cycle run passes every check.
-    pub feasible: bool,
-    /// First failing check of that run (`null` if none).
-    pub first_failed_check: Option<&'static str>,
-}
-
-/// The `--json` object of `design periodic`.
+/// The `--json` object of `design periodic`: the library's report with its source and the
+/// profile block to paste.
 #[derive(Debug, Clone, Serialize)]
 pub struct PeriodicRecord {
     /// The tool.
     pub tool: Tool,
     /// Where the config came from.
     pub source: SourceRecord,
-    /// Phase II apex margin X.
-    pub apex_margin: f64,
-    /// Whether a periodic gait was found and runs (`false`: see `reason`).
-    pub found: bool,
-    /// Why not (`null` when found).
-    pub reason: Option<String>,
-    /// The fixed point.
-    pub fixed_point: Option<FixedPointRecord>,
-    /// Phase I duration [s].
-    pub phase1_duration_s: Option<f64>,
-    /// Cycle period [s].
-    pub period_s: Option<f64>,
-    /// Average forward speed [m/s].
-    pub average_speed_mps: Option<f64>,
-    /// Step length [m].
-    pub step_length_m: Option<f64>,
-    /// Energy per cycle.
-    pub energy_per_cycle: Option<EnergyRecord>,
-    /// Derivative of the cycle-to-cycle return map of the incoming rate at the fixed point.
-    pub return_map_derivative: Option<f64>,
-    /// `|return_map_derivative| < 1`.
-    pub stable: Option<bool>,
-    /// The 50-cycle confirmation.
-    pub confirmation: Option<ConfirmationRecord>,
+    /// The library's report.
+    #[serde(flatten)]
+    pub report: PeriodicReport,
     /// The `[gait.profile]` TOML block of the periodic profile.
     pub profile_toml: Option<String>,
 }
@@ -650,157 +578,27 @@ pub fn profile_toml(p: &Profile) -> String {
     }
 }
 
-fn confirm(
-    robot: &Robot,
-    p: &PeriodicGait,
-    points: u32,
-    forces: &diametral::forces::ForceConfig,
-) -> Result<ConfirmationRecord, String> {
-    let model = Model::new(robot, &p.gait).map_err(|e| e.to_string())?;
-    let (sim, analysis) = diametral::forces::simulate_with_forces(
-        &model,
-        &SimulationParams {
-            cycles: CONFIRM_CYCLES,
-            sample_rate_hz: 0.0,
-            check_points_per_mode: points,
-        },
-        forces,
-    )
-    .map_err(|e| e.to_string())?;
-    let summary = DesignSummary::of(&sim, analysis.as_ref());
-    let mut jump: f64 = 0.0;
-    let mut diff: f64 = 0.0;
-    let key = |c: &diametral::simulation::CycleRecord| {
-        [
-            c.speed_before_braking_mps,
-            c.speed_after_braking_mps,
-            c.speed_before_touchdown_mps.unwrap_or(f64::NAN),
-            c.speed_after_touchdown_mps.unwrap_or(f64::NAN),
-            c.phase2_end_s.unwrap_or(f64::NAN) - c.phase1_start_s,
-            c.end_z_m.unwrap_or(f64::NAN) - c.start_z_m,
-        ]
-    };
-    for c in &sim.cycles {
-        jump = jump.max(c.touchdown_speed_jump_mps.unwrap_or(f64::INFINITY).abs());
-    }
-    for w in sim.cycles.windows(2) {
-        for (a, b) in key(&w[0]).iter().zip(key(&w[1])) {
-            let d = (a - b).abs();
-            diff = if d.is_nan() {
-                f64::INFINITY
-            } else {
-                diff.max(d)
-            };
-        }
-    }
-    let completed = sim.outcome.status == Status::Completed;
-    Ok(ConfirmationRecord {
-        cycles: CONFIRM_CYCLES,
-        cycles_completed: sim.outcome.cycles_completed,
-        max_speed_jump_mps: jump,
-        max_cycle_difference: diff,
-        repeats: completed && diff <= REPEAT_TOL,
-        feasible: summary.feasible,
-        first_failed_check: summary.first_failed_check,
-    })
-}
-
 /// The periodic-gait record of a loaded config.
 pub fn periodic_record(loaded: &LoadedConfig, margin: f64) -> Result<PeriodicRecord, InputError> {
-    let valid = loaded.validate()?;
-    let c = &loaded.config;
-    let mut rec = PeriodicRecord {
+    loaded.validate()?;
+    let report = periodic_report(&loaded.config, margin)
+        .map_err(|e| InputError::new(format!("{}: {e}", loaded.source)))?;
+    Ok(PeriodicRecord {
         tool: Tool::current(),
         source: (&loaded.source).into(),
-        apex_margin: margin,
-        found: false,
-        reason: None,
-        fixed_point: None,
-        phase1_duration_s: None,
-        period_s: None,
-        average_speed_mps: None,
-        step_length_m: None,
-        energy_per_cycle: None,
-        return_map_derivative: None,
-        stable: None,
-        confirmation: None,
-        profile_toml: None,
-    };
-    let p = match periodic_gait(&c.robot, &c.gait, margin) {
-        Ok(p) => p,
-        Err(e) => {
-            rec.reason = Some(format!("no periodic gait: {e}"));
-            return Ok(rec);
-        }
-    };
-    let next = return_map(&c.robot, &p.gait, p.end_rate_mps, p.start_rate_mps)
-        .map_or(f64::NAN, |n| n - p.start_rate_mps);
-    let confirmation = confirm(&c.robot, &p, valid.params.check_points_per_mode, &c.forces);
-    let model = Model::new(&c.robot, &p.gait).ok();
-    let first = model.as_ref().and_then(|m| {
-        simulate(
-            m,
-            &SimulationParams {
-                cycles: 1,
-                sample_rate_hz: 0.0,
-                check_points_per_mode: valid.params.check_points_per_mode,
-            },
-        )
-        .ok()
-    });
-    let cycle0 = first.as_ref().and_then(|s| s.cycles.first().cloned());
-    let step = valid.model.geometry.step_length_m;
-    let weight = c.robot.core_mass_kg * c.robot.gravity_mps2;
-    rec.found = true;
-    rec.fixed_point = Some(FixedPointRecord {
-        start_rate_mps: p.start_rate_mps,
-        end_rate_mps: p.end_rate_mps,
-        start_speed_mps: cycle0
-            .as_ref()
-            .and_then(|c| c.profile_start_speed_mps)
-            .unwrap_or(f64::NAN),
-        speed_before_braking_mps: cycle0
-            .as_ref()
-            .map_or(f64::NAN, |c| c.speed_before_braking_mps),
-        speed_after_braking_mps: cycle0
-            .as_ref()
-            .map_or(f64::NAN, |c| c.speed_after_braking_mps),
-        speed_before_touchdown_mps: cycle0
-            .as_ref()
-            .and_then(|c| c.speed_before_touchdown_mps)
-            .unwrap_or(f64::NAN),
-        return_map_residual_mps: next,
-    });
-    rec.phase1_duration_s = Some(p.phase1_duration_s);
-    rec.period_s = Some(p.period_s);
-    rec.average_speed_mps = Some(p.average_speed_mps);
-    rec.step_length_m = Some(step);
-    rec.energy_per_cycle = Some(EnergyRecord {
-        work_j: p.work_per_cycle_j,
-        braking_loss_j: p.braking_loss_j,
-        touchdown_loss_j: p.touchdown_loss_j,
-        work_per_weight_distance: p.work_per_cycle_j / (weight * step),
-    });
-    rec.return_map_derivative = Some(p.return_map_derivative);
-    rec.stable = Some(p.return_map_derivative.abs() < 1.0);
-    rec.profile_toml = Some(profile_toml(&p.gait.profile));
-    match confirmation {
-        Ok(conf) => rec.confirmation = Some(conf),
-        Err(e) => {
-            rec.found = false;
-            rec.reason = Some(format!("the periodic gait does not run: {e}"));
-        }
-    }
-    Ok(rec)
+        profile_toml: report.profile.as_ref().map(profile_toml),
+        report,
+    })
 }
 
 fn periodic(args: &PeriodicArgs) -> Result<String> {
     let margin = parse_apex_margin(&args.apex_margin)?;
     let loaded = load(&args.source)?;
-    let rec = periodic_record(&loaded, margin)?;
+    let record = periodic_record(&loaded, margin)?;
     if args.json {
-        return json_text(&rec);
+        return json_text(&record);
     }
+    let rec = &record.report;
     let mut out = String::new();
     header(&mut out, &loaded.source);
     let _ = writeln!(
@@ -895,13 +693,13 @@ fn periodic(args: &PeriodicArgs) -> Result<String> {
     );
     kv(
         "checks over the 50 cycles",
-        match conf.first_failed_check {
+        match &conf.first_failed_check {
             None if conf.feasible => "all pass".to_string(),
             Some(c) => format!("infeasible: `{c}` fails"),
             None => "infeasible".to_string(),
         },
     );
     let _ = writeln!(out, "paste into the config:");
-    out.push_str(rec.profile_toml.as_deref().unwrap_or(""));
+    out.push_str(record.profile_toml.as_deref().unwrap_or(""));
     Ok(out)
 }

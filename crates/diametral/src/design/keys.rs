@@ -58,6 +58,7 @@ impl Config {
         let model = Model::new(&self.robot, &self.gait)?;
         self.simulation.validate()?;
         self.forces.validate()?;
+        check_finite(&model)?;
         Ok(model)
     }
 
@@ -65,6 +66,38 @@ impl Config {
     pub fn profile_kind(&self) -> &'static str {
         profile_kind(&self.gait.profile)
     }
+}
+
+/// Checks that the derived quantities every run starts from are finite numbers: the
+/// geometry, the Phase I duration and the state at its end (the largest speeds of a cycle
+/// come from there). Within the key table's bounds they always are; this keeps a
+/// non-finite number out of every report should a bound be widened.
+fn check_finite(model: &Model) -> Result<(), ParamError> {
+    let g = &model.geometry;
+    let p1 = &model.phase_one;
+    let end = p1.state(p1.duration_s());
+    let quantities = [
+        ("the Phase I circle radius R [m]", g.circle_radius_m),
+        ("the step length [m]", g.step_length_m),
+        ("the largest extension [m]", g.max_extension_m),
+        ("the Phase I duration [s]", p1.duration_s()),
+        ("the speed of C before braking [m/s]", end.velocity.norm()),
+        ("the acceleration of C before braking [m/s^2]", end.acceleration.norm()),
+        (
+            "the required Phase II rate [rad/s]",
+            model.required_beta_rate(),
+        ),
+    ];
+    for (what, v) in quantities {
+        if !v.is_finite() {
+            return Err(ParamError::new(
+                "gait",
+                format!("theta0 = {} deg", fmt_num(model.gait.theta0_deg)),
+                format!("gives {what} = {v}: not a finite number (a numerically singular design)"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The name of a profile's kind, as `gait.profile.kind` spells it.

@@ -163,3 +163,246 @@ pub fn return_map(
     let theta0 = model.geometry.theta0_rad;
     Ok(v_after / p1.center_tangent(theta0).norm() * p1.extension_per_theta(theta0).abs())
 }
+
+// ---------------------------------------------------------------------------------------
+// The periodic-gait report: the gait, its fixed point, energy and a long confirmation run.
+
+/// Cycles simulated to confirm a periodic gait.
+pub const CONFIRM_CYCLES: u32 = 50;
+/// Largest cycle-to-cycle state difference accepted as "repeats".
+pub const REPEAT_TOL: f64 = 1e-9;
+
+/// The fixed point of the cycle-to-cycle map.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FixedPointRecord {
+    /// r1-dot at the start of Phase I, equal to the rate the touchdown leaves [m/s].
+    pub start_rate_mps: f64,
+    /// r1-dot at the end of Phase I [m/s].
+    pub end_rate_mps: f64,
+    /// Speed of C at the start of Phase I (= the speed the touchdown impact leaves) [m/s].
+    pub start_speed_mps: f64,
+    /// Speed of C just before braking [m/s].
+    pub speed_before_braking_mps: f64,
+    /// Speed of C just after braking [m/s].
+    pub speed_after_braking_mps: f64,
+    /// Speed of C just before touchdown [m/s].
+    pub speed_before_touchdown_mps: f64,
+    /// The return map evaluated at the fixed point, minus the fixed point [m/s].
+    pub return_map_residual_mps: f64,
+}
+
+/// Energy per cycle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EnergyRecord {
+    /// Actuator work per cycle (all in Phase I) [J].
+    pub work_j: f64,
+    /// Kinetic energy lost at braking [J].
+    pub braking_loss_j: f64,
+    /// Kinetic energy lost at touchdown [J].
+    pub touchdown_loss_j: f64,
+    /// Work / (M_d g step length): the mechanical cost of transport [-].
+    pub work_per_weight_distance: f64,
+}
+
+/// The confirming run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ConfirmationRecord {
+    /// Cycles simulated.
+    pub cycles: u32,
+    /// Cycles that completed.
+    pub cycles_completed: u32,
+    /// Largest magnitude of the touchdown speed jump over the run [m/s].
+    pub max_speed_jump_mps: f64,
+    /// Largest difference between consecutive cycles of: speeds before and after braking
+    /// and touchdown [m/s], cycle duration [s] and forward travel [m].
+    pub max_cycle_difference: f64,
+    /// `max_cycle_difference <= 1e-9` and every cycle completed.
+    pub repeats: bool,
+    /// Whether the 50-cycle run passes every check.
+    pub feasible: bool,
+    /// First failing check of that run (`null` if none).
+    pub first_failed_check: Option<String>,
+}
+
+/// Everything `design periodic` reports (the library's answer; a front end adds its source
+/// and formatting).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PeriodicReport {
+    /// Phase II apex margin X.
+    pub apex_margin: f64,
+    /// Whether a periodic gait was found and runs (`false`: see `reason`).
+    pub found: bool,
+    /// Why not (`None` when found).
+    pub reason: Option<String>,
+    /// The fixed point.
+    pub fixed_point: Option<FixedPointRecord>,
+    /// Phase I duration [s].
+    pub phase1_duration_s: Option<f64>,
+    /// Cycle period [s].
+    pub period_s: Option<f64>,
+    /// Average forward speed [m/s].
+    pub average_speed_mps: Option<f64>,
+    /// Step length [m].
+    pub step_length_m: Option<f64>,
+    /// Energy per cycle.
+    pub energy_per_cycle: Option<EnergyRecord>,
+    /// Derivative of the cycle-to-cycle return map of the incoming rate at the fixed point.
+    pub return_map_derivative: Option<f64>,
+    /// `|return_map_derivative| < 1`.
+    pub stable: Option<bool>,
+    /// The 50-cycle confirmation.
+    pub confirmation: Option<ConfirmationRecord>,
+    /// The periodic profile (`None` when none was found).
+    #[serde(skip)]
+    pub profile: Option<Profile>,
+}
+
+fn confirm(
+    robot: &Robot,
+    p: &PeriodicGait,
+    points: u32,
+    forces: &crate::analysis::forces::ForceConfig,
+) -> Result<ConfirmationRecord, String> {
+    let model = Model::new(robot, &p.gait).map_err(|e| e.to_string())?;
+    let (sim, analysis) = crate::pipeline::simulate::simulate_with_forces(
+        &model,
+        &SimulationParams {
+            cycles: CONFIRM_CYCLES,
+            sample_rate_hz: 0.0,
+            check_points_per_mode: points,
+        },
+        forces,
+    )
+    .map_err(|e| e.to_string())?;
+    let summary = crate::pipeline::evaluate::DesignSummary::of(&sim, analysis.as_ref());
+    let mut jump: f64 = 0.0;
+    let mut diff: f64 = 0.0;
+    let key = |c: &crate::motion::run::CycleRecord| {
+        [
+            c.speed_before_braking_mps,
+            c.speed_after_braking_mps,
+            c.speed_before_touchdown_mps.unwrap_or(f64::NAN),
+            c.speed_after_touchdown_mps.unwrap_or(f64::NAN),
+            c.phase2_end_s.unwrap_or(f64::NAN) - c.phase1_start_s,
+            c.end_z_m.unwrap_or(f64::NAN) - c.start_z_m,
+        ]
+    };
+    for c in &sim.cycles {
+        jump = jump.max(c.touchdown_speed_jump_mps.unwrap_or(f64::INFINITY).abs());
+    }
+    for w in sim.cycles.windows(2) {
+        for (a, b) in key(&w[0]).iter().zip(key(&w[1])) {
+            let d = (a - b).abs();
+            diff = if d.is_nan() {
+                f64::INFINITY
+            } else {
+                diff.max(d)
+            };
+        }
+    }
+    let completed = sim.outcome.status == Status::Completed;
+    Ok(ConfirmationRecord {
+        cycles: CONFIRM_CYCLES,
+        cycles_completed: sim.outcome.cycles_completed,
+        max_speed_jump_mps: jump,
+        max_cycle_difference: diff,
+        repeats: completed && diff <= REPEAT_TOL,
+        feasible: summary.feasible,
+        first_failed_check: summary.first_failed_check.map(str::to_string),
+    })
+}
+
+/// The periodic gait of `config` (its robot, theta0, r_{1,0}, impact model and force
+/// settings; the profile is replaced) with apex margin X = `apex_margin`: the fixed point,
+/// the energy per cycle, the return-map derivative and a [`CONFIRM_CYCLES`]-cycle run that
+/// confirms it repeats. The config must be valid ([`crate::keys::Config::validate`]); a
+/// config with no periodic gait is a report with `found = false` and the reason.
+pub fn periodic_report(
+    config: &crate::design::keys::Config,
+    apex_margin: f64,
+) -> Result<PeriodicReport, ParamError> {
+    let valid = config.validate()?;
+    let c = config;
+    let mut rec = PeriodicReport {
+        apex_margin,
+        found: false,
+        reason: None,
+        fixed_point: None,
+        phase1_duration_s: None,
+        period_s: None,
+        average_speed_mps: None,
+        step_length_m: None,
+        energy_per_cycle: None,
+        return_map_derivative: None,
+        stable: None,
+        confirmation: None,
+        profile: None,
+    };
+    let p = match periodic_gait(&c.robot, &c.gait, apex_margin) {
+        Ok(p) => p,
+        Err(e) => {
+            rec.reason = Some(format!("no periodic gait: {e}"));
+            return Ok(rec);
+        }
+    };
+    let points = c.simulation.check_points_per_mode;
+    let next = return_map(&c.robot, &p.gait, p.end_rate_mps, p.start_rate_mps)
+        .map_or(f64::NAN, |n| n - p.start_rate_mps);
+    let confirmation = confirm(&c.robot, &p, points, &c.forces);
+    let model = Model::new(&c.robot, &p.gait).ok();
+    let first = model.as_ref().and_then(|m| {
+        simulate(
+            m,
+            &SimulationParams {
+                cycles: 1,
+                sample_rate_hz: 0.0,
+                check_points_per_mode: points,
+            },
+        )
+        .ok()
+    });
+    let cycle0 = first.as_ref().and_then(|s| s.cycles.first().cloned());
+    let step = valid.geometry.step_length_m;
+    let weight = c.robot.core_mass_kg * c.robot.gravity_mps2;
+    rec.found = true;
+    rec.fixed_point = Some(FixedPointRecord {
+        start_rate_mps: p.start_rate_mps,
+        end_rate_mps: p.end_rate_mps,
+        start_speed_mps: cycle0
+            .as_ref()
+            .and_then(|c| c.profile_start_speed_mps)
+            .unwrap_or(f64::NAN),
+        speed_before_braking_mps: cycle0
+            .as_ref()
+            .map_or(f64::NAN, |c| c.speed_before_braking_mps),
+        speed_after_braking_mps: cycle0
+            .as_ref()
+            .map_or(f64::NAN, |c| c.speed_after_braking_mps),
+        speed_before_touchdown_mps: cycle0
+            .as_ref()
+            .and_then(|c| c.speed_before_touchdown_mps)
+            .unwrap_or(f64::NAN),
+        return_map_residual_mps: next,
+    });
+    rec.phase1_duration_s = Some(p.phase1_duration_s);
+    rec.period_s = Some(p.period_s);
+    rec.average_speed_mps = Some(p.average_speed_mps);
+    rec.step_length_m = Some(step);
+    rec.energy_per_cycle = Some(EnergyRecord {
+        work_j: p.work_per_cycle_j,
+        braking_loss_j: p.braking_loss_j,
+        touchdown_loss_j: p.touchdown_loss_j,
+        work_per_weight_distance: p.work_per_cycle_j / (weight * step),
+    });
+    rec.return_map_derivative = Some(p.return_map_derivative);
+    rec.stable = Some(p.return_map_derivative.abs() < 1.0);
+    rec.profile = Some(p.gait.profile.clone());
+    match confirmation {
+        Ok(conf) => rec.confirmation = Some(conf),
+        Err(e) => {
+            rec.found = false;
+            rec.reason = Some(format!("the periodic gait does not run: {e}"));
+        }
+    }
+    Ok(rec)
+}
