@@ -79,9 +79,9 @@ fn check_line(out: &mut String, c: &Check) {
         out,
         "  {:<4}  {:<22} {:>12} {:<6} {}",
         if c.ok { "ok" } else { "FAIL" },
-        c.name,
+        c.name(),
         signed(c.margin),
-        c.unit,
+        c.unit(),
         c.detail
     );
 }
@@ -132,9 +132,9 @@ pub fn simulation(
             let _ = writeln!(
                 out,
                 "  {}: margin {} {}: {}",
-                c.name,
+                c.name(),
                 signed(c.margin),
-                c.unit,
+                c.unit(),
                 c.detail
             );
         }
@@ -265,11 +265,7 @@ pub fn check(model: &Model, config: &Config, source: &Source, checks: &[Check]) 
     for c in checks {
         check_line(&mut out, c);
     }
-    let failed: Vec<_> = checks
-        .iter()
-        .filter(|c| !c.ok)
-        .map(|c| c.name.as_str())
-        .collect();
+    let failed: Vec<_> = checks.iter().filter(|c| !c.ok).map(|c| c.name()).collect();
     if failed.is_empty() {
         let _ = writeln!(out, "result: all {} static checks pass", checks.len());
     } else {

@@ -49,7 +49,7 @@ pub mod simulation {
     pub use crate::pipeline::simulate::{Simulation, simulate};
 }
 
-pub use analysis::checks::Check;
+pub use analysis::check_kind::{Check, CheckKind, CheckValue};
 pub use analysis::energy::{CycleEnergy, EnergyState, EnergyTable};
 pub use analysis::forces::{
     ForceAnalysis, ForceConfig, ForceModel, ForceSeries, analyze_forces, force_series,
@@ -68,4 +68,5 @@ pub use motion::phase_two::{PhaseTwo, PhaseTwoEnd, PhaseTwoState};
 pub use motion::run::{Motion, SimulationParams, Status};
 pub use motion::schedule::LegSchedule;
 pub use motion::transition::{braking, touchdown};
-pub use pipeline::simulate::{Simulation, simulate, simulate_with_forces};
+pub use pipeline::evaluate::{RunOptions, Verdict, Workspace, evaluate_design_with, evaluate_run};
+pub use pipeline::simulate::{Simulation, run, simulate, simulate_with_forces};

@@ -688,7 +688,7 @@ fn particle_work_misses_exactly_the_spin_energy() {
 fn checks_margins_and_limits() {
     let sim = design(3, 72.0, 0.15, 0.25, 0.0562, 0.0, 500.0);
     let base = analysis(&sim, ForceModel::MinFriction);
-    let names: Vec<&str> = base.checks.iter().map(|c| c.name.as_str()).collect();
+    let names: Vec<&str> = base.checks.iter().map(|c| c.name()).collect();
     assert_eq!(names, ["normal_force", "friction"]);
     for c in &base.checks {
         assert_eq!(c.ok, c.margin >= 0.0, "{c:?}");
@@ -713,7 +713,7 @@ fn checks_margins_and_limits() {
         let lim: Vec<&Check> = an
             .checks
             .iter()
-            .filter(|c| c.name.starts_with("actuator_"))
+            .filter(|c| c.name().starts_with("actuator_"))
             .collect();
         assert_eq!(lim.len(), 2);
         for c in lim {
@@ -732,7 +732,7 @@ fn checks_margins_and_limits() {
     let nc = base
         .checks
         .iter()
-        .find(|c| c.name == "normal_force")
+        .find(|c| c.name() == "normal_force")
         .unwrap();
     assert_eq!(nc.margin, mf.min_normal_force_n.value);
     // Per-cycle peaks merge into the run peaks.
@@ -763,7 +763,11 @@ fn lift_off_is_reported() {
     // paper-sim1 at 0.3 m/s: the front leg unloads at the end of Phase I.
     let sim = paper_fast(0.0, 1000.0);
     let an = analysis(&sim, ForceModel::MinNorm);
-    let nc = an.checks.iter().find(|c| c.name == "normal_force").unwrap();
+    let nc = an
+        .checks
+        .iter()
+        .find(|c| c.name() == "normal_force")
+        .unwrap();
     assert!(!nc.ok && nc.margin < 0.0);
     let t = nc.worst_time_s.unwrap();
     assert!(

@@ -17,7 +17,7 @@ fn verdict(g: &Gait) -> Verdict {
     )
     .map_err(|e| e.field)?;
     match sim.checks.iter().find(|c| !c.ok) {
-        Some(c) => Err(c.name.clone()),
+        Some(c) => Err(c.name().to_string()),
         None if sim.feasible() => Ok(()),
         None => Err(format!("{:?}", sim.outcome.status)),
     }

@@ -120,7 +120,7 @@ proptest! {
         let n = robot.legs as usize;
         let lo = robot.min_protrusion_m;
         let hi = robot.leg_travel_m() - robot.min_protrusion_m;
-        let clearance_ok = sim.checks.iter().filter(|c| c.name.ends_with("clearance")).all(|c| c.ok);
+        let clearance_ok = sim.checks.iter().filter(|c| c.name().ends_with("clearance")).all(|c| c.ok);
         for i in 0..sim.samples.len() {
             for &p in sim.legs_at(i) {
                 prop_assert!(p >= lo - 1e-12 && p <= hi + 1e-12, "protrusion {p} outside [{lo}, {hi}]");
@@ -158,7 +158,7 @@ fn paper_sim1_stalls_by_the_corrected_eq5() {
     let check = sim
         .checks
         .iter()
-        .find(|c| c.name == "phase2_energy")
+        .find(|c| c.name() == "phase2_energy")
         .unwrap();
     assert!(!check.ok);
     assert!(
@@ -190,7 +190,11 @@ fn paper_sim1_stalls_by_the_corrected_eq5() {
 fn paper_sim2_cannot_start_leg_too_short() {
     let sim = run(&paper_robot(), &gait(80.0, 0.25), 3, 100.0);
     assert_eq!(sim.outcome.status, Status::NotStarted);
-    let check = sim.checks.iter().find(|c| c.name == "leg_travel").unwrap();
+    let check = sim
+        .checks
+        .iter()
+        .find(|c| c.name() == "leg_travel")
+        .unwrap();
     // largest extension 2R sin(80) - r with R = 0.3 / (2 sin 140); L - 2r = 0.3
     let big_r = 0.3 / (2.0 * 140f64.to_radians().sin());
     let need = 2.0 * big_r * 80f64.to_radians().sin() - 0.15;
@@ -237,7 +241,7 @@ fn core_clearance_margin_is_the_lowest_sampled_height() {
     let check = sim
         .checks
         .iter()
-        .find(|c| c.name == "core_ground_clearance")
+        .find(|c| c.name() == "core_ground_clearance")
         .unwrap();
     assert!((check.margin - (min_y - 0.15)).abs() < 1e-12);
 }
@@ -300,13 +304,13 @@ fn verdict_does_not_depend_on_the_output_sample_rate() {
         let (a, b) = (run(0.0), run(997.0));
         assert_eq!(a.len(), b.len());
         for (x, y) in a.iter().zip(&b) {
-            assert_eq!((x.name.as_str(), x.ok), (y.name.as_str(), y.ok));
+            assert_eq!((x.name(), x.ok), (y.name(), y.ok));
             assert!(
                 (x.margin - y.margin).abs() <= 1e-12 * (1.0 + x.margin.abs()),
                 "{}",
-                x.name
+                x.name()
             );
         }
-        assert!(a.iter().any(|c| c.name == "normal_force"));
+        assert!(a.iter().any(|c| c.name() == "normal_force"));
     }
 }

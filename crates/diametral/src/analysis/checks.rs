@@ -2,83 +2,25 @@
 //! much, in the check's unit), a one-line reason and, where it varies in time, when it is
 //! worst.
 
-use serde::{Deserialize, Serialize};
-
 use crate::math::elliptic::carlson_rf;
 use crate::model::Model;
 use crate::motion::phase_two::{PhaseTwo, PhaseTwoEnd, g_over};
 use crate::motion::run::{Mode, Motion};
 use crate::motion::schedule::{Segment, quintic_blend};
 
-/// Name of the Phase II energy check (Eq. 5), the one static check that does not stop a run
-/// from starting.
-pub const PHASE2_ENERGY: &str = "phase2_energy";
+pub use crate::analysis::check_kind::{
+    Check, CheckKind, CheckValue, DynamicExtrema, Measurements, StaticMeasure,
+};
 
-/// The verdict of one check.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Check {
-    /// Stable snake-case name.
-    pub name: String,
-    /// Whether it passes.
-    pub ok: bool,
-    /// Signed margin in `unit`: >= 0 passes (> 0 where the boundary itself fails).
-    pub margin: f64,
-    /// Unit of the margin.
-    pub unit: String,
-    /// One line: what was required and what the design has.
-    pub detail: String,
-    /// Time of the worst instant [s], for checks that vary in time.
-    pub worst_time_s: Option<f64>,
-}
-
-impl Check {
-    fn new(name: &str, ok: bool, margin: f64, unit: &str, detail: String) -> Self {
-        Self {
-            name: name.to_string(),
-            ok,
-            margin,
-            unit: unit.to_string(),
-            detail,
-            worst_time_s: None,
-        }
-    }
-}
-
-/// The numbers behind one check, without its detail text: what a design evaluation needs
-/// (the detail strings are built only by [`static_checks`] and [`dynamic_checks`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CheckValue {
-    /// Stable snake-case name (as in [`Check::name`]).
-    pub name: &'static str,
-    /// Whether it passes.
-    pub ok: bool,
-    /// Signed margin (as in [`Check::margin`]).
-    pub margin: f64,
-}
-
-/// Intermediate numbers of the static checks, shared by the numbers-only and the full form.
-struct StaticParts {
-    values: [CheckValue; 5],
-    lo: f64,
-    hi: f64,
-    speed: f64,
-    need: f64,
-}
-
-fn static_parts(model: &Model) -> StaticParts {
+/// The static numbers of `model` (no motion): what the static checks read.
+pub fn static_measure(model: &Model) -> StaticMeasure {
     let g = &model.geometry;
     let robot = &model.robot;
-    let theta0 = model.gait.theta0_deg;
     let (lo, hi) = g.theta0_range_deg;
-    let m_theta = (theta0 - lo).min(hi - theta0);
-    let m_r10 = model.gait.r10_m - robot.min_protrusion_m;
     // Lowest C over the gait is h (Phase I: y = R[cos phi - cos(phi + 2 theta)] is least at
-    // the ends of [beta0, theta0]; Phase II: y = rho sin beta >= rho sin theta0).
-    let m_core = g.transition_height_m - robot.core_radius_m;
-    // Contact ends span [r10, max_extension]; the opposite end of a leg protrudes
-    // L - 2r - p. Free legs move monotonically between such values.
-    let top = robot.max_protrusion_m();
-    let m_travel = top - g.max_extension_m;
+    // the ends of [beta0, theta0]; Phase II: y = rho sin beta >= rho sin theta0). Contact
+    // ends span [r10, max_extension]; the opposite end of a leg protrudes L - 2r - p. Free
+    // legs move monotonically between such values.
     // Eq. (5), corrected: 1/2 J beta-dot+^2 >= M_d g rho (1 - sin theta0) with beta-dot+ from
     // the impact model, expressed as the least speed of C before braking.
     let p1 = &model.phase_one;
@@ -89,112 +31,33 @@ fn static_parts(model: &Model) -> StaticParts {
         .rate_after
         / probe.velocity.norm();
     let need = model.required_beta_rate() / gain;
-    let m_energy = speed - need;
-    let v = |name, ok, margin| CheckValue { name, ok, margin };
-    StaticParts {
-        values: [
-            v("theta0_range", theta0 > lo && theta0 <= hi, m_theta),
-            v("initial_extension", m_r10 >= 0.0, m_r10),
-            v("core_ground_clearance", m_core > 0.0, m_core),
-            v(
-                "leg_travel",
-                m_travel >= 0.0 && m_r10 >= 0.0,
-                m_travel.min(m_r10),
-            ),
-            v(PHASE2_ENERGY, m_energy > 0.0, m_energy),
-        ],
-        lo,
-        hi,
-        speed,
-        need,
+    StaticMeasure {
+        legs: robot.legs,
+        theta0_deg: model.gait.theta0_deg,
+        theta0_lo_deg: lo,
+        theta0_hi_deg: hi,
+        r10_m: model.gait.r10_m,
+        min_protrusion_m: robot.min_protrusion_m,
+        transition_height_m: g.transition_height_m,
+        core_radius_m: robot.core_radius_m,
+        max_extension_m: g.max_extension_m,
+        max_protrusion_m: robot.max_protrusion_m(),
+        speed_before_braking_mps: speed,
+        speed_needed_mps: need,
+        impact_model: model.gait.impact_model,
     }
-}
-
-/// The static checks as numbers only, in the order of [`static_checks`] (no allocation).
-pub fn static_values(model: &Model) -> [CheckValue; 5] {
-    static_parts(model).values
 }
 
 /// Checks that need no simulation: theta0 range, r_{1,0}, core clearance, leg travel and
 /// the Phase II energy condition (the corrected Eq. 5).
 pub fn static_checks(model: &Model) -> Vec<Check> {
-    let g = &model.geometry;
-    let robot = &model.robot;
-    let theta0 = model.gait.theta0_deg;
-    let StaticParts {
-        values,
-        lo,
-        hi,
-        speed,
-        need,
-    } = static_parts(model);
-    let details = [
-        format!(
-            "theta0 = {theta0} deg must lie in ({lo}, {hi}] for N = {}",
-            robot.legs
-        ),
-        format!(
-            "r10 = {} m must be >= least protrusion {} m",
-            model.gait.r10_m, robot.min_protrusion_m
-        ),
-        format!(
-            "lowest centre height h = {:.6} m must exceed core radius r = {} m",
-            g.transition_height_m, robot.core_radius_m
-        ),
-        format!(
-            "largest extension {:.6} m (2R sin theta0 - r) must be <= L - 2r - least protrusion = {:.6} m",
-            g.max_extension_m,
-            robot.max_protrusion_m()
-        ),
-        format!(
-            "speed before braking {speed:.6} m/s must exceed {need:.6} m/s for Phase II to pass its apex (Eq. 5 corrected, {} impacts)",
-            match model.gait.impact_model {
-                crate::model::impact::ImpactModel::Paper => "paper",
-                crate::model::impact::ImpactModel::RigidBody => "rigid_body",
-            }
-        ),
-    ];
-    let units = ["deg", "m", "m", "m", "m/s"];
-    values
-        .iter()
-        .zip(details)
-        .zip(units)
-        .map(|((v, detail), unit)| Check::new(v.name, v.ok, v.margin, unit, detail))
-        .collect()
-}
-
-/// Extremes of the dynamic clearance checks over the grid: `(value, time [s], end index
-/// from 0)` of the lowest free end (height [m]) and of the least swing-end ratio; `None` when
-/// the run has no such end (or did not start).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DynamicExtrema {
-    /// Lowest free leg end: height above the ground [m], time, end.
-    pub free: Option<(f64, f64, usize)>,
-    /// Least ratio of a lifting or landing end's clearance to a locked leg's, time, end.
-    pub swing: Option<(f64, f64, usize)>,
-}
-
-impl DynamicExtrema {
-    /// The dynamic checks as numbers only, in the order of [`dynamic_checks`].
-    pub fn values(&self) -> impl Iterator<Item = CheckValue> + use<> {
-        let free = self
-            .free
-            .filter(|f| f.0.is_finite())
-            .map(|(h, _, _)| CheckValue {
-                name: "free_end_clearance",
-                ok: h > 0.0,
-                margin: h,
-            });
-        let swing = self
-            .swing
-            .filter(|s| s.0.is_finite())
-            .map(|(q, _, _)| CheckValue {
-                name: "swing_end_clearance",
-                ok: q > 0.0,
-                margin: q,
-            });
-        free.into_iter().chain(swing)
+    let statics = static_measure(model);
+    Measurements {
+        statics: Some(&statics),
+        clearance: None,
+        forces: None,
     }
+    .checks()
 }
 
 /// One instant of the check grid, relative to its mode: time since the mode's start,
@@ -210,33 +73,16 @@ struct GridPoint {
     r2: f64,
 }
 
-/// Reusable buffers of [`dynamic_extrema`] (one set per thread: no allocation per design).
-#[derive(Debug, Default)]
-struct Scratch {
+/// Reusable buffers of [`dynamic_extrema_with`]: owned by the caller (one per worker), so a
+/// design evaluation allocates nothing once they have grown.
+#[derive(Debug, Default, Clone)]
+pub struct ClearanceScratch {
     p1: Vec<GridPoint>,
     p2: Vec<GridPoint>,
     rot: Vec<(f64, f64)>,
     cursor: Vec<usize>,
     plans: Vec<Plan>,
     half: Vec<(f64, f64)>,
-    cache: Vec<(ScanKey, Option<(f64, usize)>)>,
-}
-
-/// What a cycle-independent end scan depends on: the mode (its grid), the end's offset from
-/// the rear end, its kind, which end of its leg it is, and the protrusion rule (constant
-/// `p_bits`, or the rear/front contact protrusion of the grid, flipped or not).
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct ScanKey {
-    mode: u8,
-    j: usize,
-    swing: bool,
-    flip: bool,
-    rule: u8,
-    p_bits: u64,
-}
-
-thread_local! {
-    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
 }
 
 /// The Phase I grid, uniform in time: the same in every cycle (the profile restarts from
@@ -510,13 +356,11 @@ impl EndScan<'_> {
 /// instant by instant would find them. Buffers are reused per thread. The results equal
 /// those of the direct evaluation (full samples, one `sin` per end) to rounding.
 pub fn dynamic_extrema(sim: &Motion) -> DynamicExtrema {
-    SCRATCH.with(|scratch| match scratch.try_borrow_mut() {
-        Ok(mut s) => extrema_with(sim, &mut s),
-        Err(_) => extrema_with(sim, &mut Scratch::default()),
-    })
+    dynamic_extrema_with(sim, &mut ClearanceScratch::default())
 }
 
-fn extrema_with(sim: &Motion, scratch: &mut Scratch) -> DynamicExtrema {
+/// [`dynamic_extrema`] with caller-owned buffers.
+pub fn dynamic_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> DynamicExtrema {
     let model = &sim.model;
     let g = &model.geometry;
     let n = model.robot.legs as usize;
@@ -536,16 +380,14 @@ fn extrema_with(sim: &Motion, scratch: &mut Scratch) -> DynamicExtrema {
     if legs.len() < n || legs.iter().any(Vec::is_empty) {
         return none;
     }
-    let Scratch {
+    let ClearanceScratch {
         p1,
         p2,
         rot,
         cursor,
         plans,
         half,
-        cache,
     } = scratch;
-    cache.clear();
     phase_one_grid(model, pts, p1);
     let mut p2_of = first.phase_two;
     phase_two_grid(model, &p2_of, pts, p2, half);
@@ -564,7 +406,6 @@ fn extrema_with(sim: &Motion, scratch: &mut Scratch) -> DynamicExtrema {
         if span.phase_two != p2_of {
             p2_of = span.phase_two;
             phase_two_grid(model, &p2_of, pts, p2, half);
-            cache.clear();
         }
         for mode in [Mode::PhaseOne, Mode::PhaseTwo] {
             let (t0, t1, grid) = match mode {
@@ -628,45 +469,18 @@ fn extrema_with(sim: &Motion, scratch: &mut Scratch) -> DynamicExtrema {
                     cos_j: cj,
                     locked_extension: is_swing.then_some(x_ref),
                 };
-                // A constant or contact protrusion does not depend on the cycle's times:
-                // its scan is the same in every cycle with the same plan, so it is cached.
-                let key = match plans[leg] {
-                    Plan::Fixed(p) => Some((0u8, p.to_bits())),
-                    Plan::Contact { rear, flip: f } => {
-                        Some((1 + u8::from(rear) + 2 * u8::from(f), 0))
-                    }
-                    _ => None,
-                }
-                .map(|(rule, p_bits)| ScanKey {
-                    mode: mode.number(),
-                    j,
-                    swing: is_swing,
-                    flip,
-                    rule,
-                    p_bits,
-                });
-                let cached = key.and_then(|k| cache.iter().find(|(ck, _)| *ck == k).map(|c| c.1));
-                let found_here = match (cached, plans[leg]) {
-                    (Some(hit), _) => hit,
-                    (None, Plan::Fixed(p)) => end.scan(|_, _| p),
-                    (
-                        None,
-                        Plan::Contact {
-                            rear: true,
-                            flip: f,
-                        },
-                    ) => end.scan(|gp, _| if f { travel - gp.r1 } else { gp.r1 }),
-                    (
-                        None,
-                        Plan::Contact {
-                            rear: false,
-                            flip: f,
-                        },
-                    ) => end.scan(|gp, _| if f { travel - gp.r2 } else { gp.r2 }),
-                    (None, plan @ Plan::Move { .. }) => {
-                        end.scan(|gp, t| apply(plan, gp, t, travel))
-                    }
-                    (None, Plan::Lookup) => {
+                let found_here = match plans[leg] {
+                    Plan::Fixed(p) => end.scan(|_, _| p),
+                    Plan::Contact {
+                        rear: true,
+                        flip: f,
+                    } => end.scan(|gp, _| if f { travel - gp.r1 } else { gp.r1 }),
+                    Plan::Contact {
+                        rear: false,
+                        flip: f,
+                    } => end.scan(|gp, _| if f { travel - gp.r2 } else { gp.r2 }),
+                    plan @ Plan::Move { .. } => end.scan(|gp, t| apply(plan, gp, t, travel)),
+                    Plan::Lookup => {
                         let segs = &legs[leg];
                         let cur = std::cell::Cell::new(cursor[leg]);
                         end.scan(|gp, t| {
@@ -676,9 +490,6 @@ fn extrema_with(sim: &Motion, scratch: &mut Scratch) -> DynamicExtrema {
                         })
                     }
                 };
-                if let (Some(k), None) = (key, cached) {
-                    cache.push((k, found_here));
-                }
                 let Some((v, i)) = found_here else { continue };
                 let t = t0 + grid[i].tau;
                 let best = if is_swing {
@@ -697,53 +508,6 @@ fn extrema_with(sim: &Motion, scratch: &mut Scratch) -> DynamicExtrema {
         free: found.0.then_some(free),
         swing: found.1.then_some(swing),
     }
-}
-
-/// Checks that need the simulated run and the leg schedule: ground clearance of every free
-/// leg end, evaluated at `check_points_per_mode` interior instants of every mode (see
-/// [`dynamic_extrema`]).
-pub fn dynamic_checks(sim: &Motion) -> Vec<Check> {
-    let ext = dynamic_extrema(sim);
-    let free = ext
-        .free
-        .map_or((f64::INFINITY, None, 0), |(h, t, e)| (h, Some(t), e));
-    let swing = ext
-        .swing
-        .map_or((f64::INFINITY, None, 0), |(q, t, e)| (q, Some(t), e));
-    let mut out = Vec::new();
-    if free.0.is_finite() {
-        let mut c = Check::new(
-            "free_end_clearance",
-            free.0 > 0.0,
-            free.0,
-            "m",
-            format!(
-                "lowest free leg end (end {}) is {:.6} m above the ground at t = {:.6} s; must be > 0",
-                free.2 + 1,
-                free.0,
-                free.1.unwrap_or(0.0)
-            ),
-        );
-        c.worst_time_s = free.1;
-        out.push(c);
-    }
-    if swing.0.is_finite() {
-        let mut c = Check::new(
-            "swing_end_clearance",
-            swing.0 > 0.0,
-            swing.0,
-            "ratio",
-            format!(
-                "the lifting or landing end {} in Phase II keeps {:.4} of the clearance a locked leg would have at t = {:.6} s; must be > 0",
-                swing.2 + 1,
-                swing.0,
-                swing.1.unwrap_or(0.0)
-            ),
-        );
-        c.worst_time_s = swing.1;
-        out.push(c);
-    }
-    out
 }
 
 #[cfg(test)]

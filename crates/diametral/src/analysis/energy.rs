@@ -514,3 +514,57 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
     }
     table
 }
+
+/// Actuator input W_I + W_II + E_jump [J] of solved cycle `c` of `sim` under `force_model`,
+/// and its travel [m] (the step length if it completed, else 0), from the energy identity
+/// instead of quadrature where it is exact: with massless legs and a rigid model the
+/// Phase I work is the change of mechanical energy, W_I = E(end) - E(start) (every
+/// Newton-Euler equation holds, the contacts do not move, the bearings do no work); the
+/// `particle` model drops the core's rotational equation and so is short by the change of
+/// the core's spin energy, W_I = Delta E - Delta(1/2 I_c psi-dot^2); W_II = 0 (massless free
+/// legs). Returns `None` with leg mass: the Phase II work of the free legs has no such
+/// form (use the [`energy_table`] quadrature). The table's quadrature is the test oracle of
+/// this identity.
+pub fn cycle_input_exact(
+    sim: &Motion,
+    c: u32,
+    force_model: ForceModel,
+    kin: &mut Kinematics,
+) -> Option<(f64, f64)> {
+    let model = &sim.model;
+    let span = &sim.spans[c as usize];
+    if model.robot.leg_mass_kg > 0.0 {
+        return None;
+    }
+    let t1 = span.t1e - span.t1s;
+    kinematics_at(sim, Mode::PhaseOne, c, 0.0, kin);
+    let e1s = mechanical_energy(model, kin);
+    let spin_s = kin.spin;
+    kinematics_at(sim, Mode::PhaseOne, c, t1, kin);
+    let e1e = mechanical_energy(model, kin);
+    let spin_e = kin.spin;
+    let mut work = e1e.total_j - e1s.total_j;
+    if !force_model.is_rigid() {
+        let ic = model.mass.inertia_kgm2;
+        work -= 0.5 * ic * spin_e * spin_e - 0.5 * ic * spin_s * spin_s;
+    }
+    let PhaseTwoEnd::Touchdown { beta_rate, .. } = span.phase_two.end else {
+        return Some((work, 0.0));
+    };
+    let p1 = &model.phase_one;
+    let td = touchdown(model.gait.impact_model, p1, beta_rate, model.mass);
+    let left = p1.state_from_extension(
+        model.geometry.min_extension_m,
+        p1.extension_per_theta(model.geometry.theta0_rad) * td.rate_after,
+        0.0,
+    );
+    fill_phase_one(sim, c + 1, span.t2e, 0.0, &left, kin);
+    let e_left = mechanical_energy(model, kin);
+    let start = p1.state(0.0);
+    fill_phase_one(sim, c + 1, span.t2e, 0.0, &start, kin);
+    let e_next = mechanical_energy(model, kin);
+    Some((
+        work + (e_next.total_j - e_left.total_j),
+        model.geometry.step_length_m,
+    ))
+}

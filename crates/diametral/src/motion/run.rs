@@ -270,6 +270,78 @@ pub struct Motion {
     pub leg_rate_mps: Vec<f64>,
     /// End of the run [s].
     pub end_time_s: f64,
+    /// How the solved cycles stand for the run's cycles.
+    pub repetition: Repetition,
+}
+
+/// How the solved cycles of a [`Motion`] stand for the `cycles` cycles of the run (see
+/// docs/model.md, "Which cycles are distinct").
+///
+/// With massless legs every Phase I starts from the same prescribed state, so the core's
+/// motion relative to its contacts is the same in every cycle, with the roles of the ends
+/// rotated by one per cycle. What differs between cycles is only the leg schedule at the
+/// ends of the run: before its first touchdown a leg holds still (cycles 0..N-3), and after
+/// a lift-off whose next touchdown is beyond the run it holds (the last N-2 cycles). So a
+/// run of K > 2N - 3 cycles is represented by the first 2N - 3: solved cycles
+/// `0..tail_from` are the run's first cycles, and solved cycle `c >= tail_from` stands for
+/// run cycle `c + cycles - solved` (every cycle in between equals solved cycle
+/// `tail_from - 1`, the steady one). `solved == cycles` when nothing is left out.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Repetition {
+    /// K: cycles of the run.
+    pub cycles: u32,
+    /// Cycles solved.
+    pub solved: u32,
+    /// First solved cycle standing for the run's last cycles.
+    pub tail_from: u32,
+    /// Cycle period [s] (0 when nothing is left out).
+    pub period_s: f64,
+}
+
+impl Repetition {
+    /// Nothing left out: every cycle of the run is solved.
+    pub fn all(cycles: u32) -> Self {
+        Self {
+            cycles,
+            solved: cycles,
+            tail_from: cycles,
+            period_s: 0.0,
+        }
+    }
+
+    /// How many cycles run cycle `c` lies after solved cycle `c`: 0 for `c < tail_from`.
+    pub fn shift(&self, c: u32) -> u32 {
+        if c >= self.tail_from {
+            self.cycles - self.solved
+        } else {
+            0
+        }
+    }
+
+    /// The run cycle solved cycle `c` stands for.
+    pub fn run_cycle(&self, c: u32) -> u32 {
+        c + self.shift(c)
+    }
+
+    /// The run time of time `t` [s] of solved cycle `c`.
+    pub fn run_time(&self, c: u32, t: f64) -> f64 {
+        let d = self.shift(c);
+        if d == 0 {
+            t
+        } else {
+            t + f64::from(d) * self.period_s
+        }
+    }
+
+    /// How many cycles of the run each solved cycle stands for: 1, and for the steady one
+    /// (`tail_from - 1`) also every left-out cycle.
+    pub fn multiplicity(&self, c: u32) -> u32 {
+        if self.solved < self.cycles && c + 1 == self.tail_from {
+            1 + self.cycles - self.solved
+        } else {
+            1
+        }
+    }
 }
 
 impl Motion {
@@ -291,6 +363,7 @@ impl Motion {
             leg_protrusion_m: Vec::new(),
             leg_rate_mps: Vec::new(),
             end_time_s: 0.0,
+            repetition: Repetition::all(params.cycles),
         }
     }
 
@@ -307,6 +380,48 @@ pub fn solve(model: &Model, params: &SimulationParams) -> Motion {
     let mut m = Motion::empty(model, params);
     run_cycles(&mut m);
     m.schedule = build_schedule(&m);
+    m
+}
+
+/// [`solve`] with the output samples (at `params.sample_rate_hz` and every event).
+pub fn solve_with_samples(model: &Model, params: &SimulationParams) -> Motion {
+    let mut m = solve(model, params);
+    fill_samples(&mut m);
+    m
+}
+
+/// Solves only the distinct cycles of the run (see [`Repetition`]): the first 2N - 3 of a
+/// completed run of more cycles, which stand for all K. The verdict of a run is evaluated on
+/// this motion, so its cost does not grow with K.
+pub fn solve_distinct(model: &Model, params: &SimulationParams) -> Motion {
+    let n = model.robot.legs;
+    let head = n.saturating_sub(2);
+    let tail = n.saturating_sub(2);
+    let solved = head + 1 + tail;
+    if params.cycles <= solved {
+        return solve(model, params);
+    }
+    let short = SimulationParams {
+        cycles: solved,
+        ..params.clone()
+    };
+    let mut m = solve(model, &short);
+    if m.outcome.status != Status::Completed {
+        // Every cycle is the same motion: a stall happens in the first, in any run.
+        m.params = params.clone();
+        m.repetition = Repetition::all(params.cycles);
+        return m;
+    }
+    let span = m.spans[0];
+    m.params = params.clone();
+    m.repetition = Repetition {
+        cycles: params.cycles,
+        solved,
+        tail_from: head + 1,
+        period_s: span.t2e - span.t1s,
+    };
+    m.outcome.cycles_completed = params.cycles;
+    m.outcome.reason = format!("all {} cycles completed", params.cycles);
     m
 }
 
@@ -709,7 +824,7 @@ fn contact_extension(sim: &Motion, end: u32, state: &Sample) -> (f64, f64) {
 
 /// Fills the output samples of `sim` (at `params.sample_rate_hz` plus every event at its
 /// exact time) and the protrusion and rate of every leg at each.
-pub fn fill_samples(sim: &mut Motion) {
+fn fill_samples(sim: &mut Motion) {
     let rate = sim.params.sample_rate_hz;
     let mut samples = Vec::new();
     let n_spans = sim.spans.len();

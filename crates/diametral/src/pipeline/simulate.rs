@@ -1,21 +1,25 @@
-//! The full run: the motion solved and checked, with the output samples, and optionally its
-//! force analysis.
+//! The full run: the verdict of [`crate::pipeline::evaluate::evaluate_run`] (the same path
+//! as the summary evaluation) plus the outputs: the motion of all K cycles with its samples
+//! and, with forces, the force tables of every model and the energy table.
 
-use crate::analysis::checks::{self, Check};
-use crate::analysis::forces::analysis::{ForceAnalysis, analyze_forces};
+use crate::analysis::check_kind::Check;
+use crate::analysis::forces::analysis::{ForceAnalysis, analyze_forces, force_checks};
 use crate::analysis::forces::config::ForceConfig;
 use crate::error::ParamError;
 use crate::model::Model;
-use crate::motion::run::{Motion, SimulationParams, Status, fill_samples, solve};
+use crate::motion::run::{Motion, SimulationParams, solve_with_samples};
+use crate::pipeline::evaluate::{RunOptions, Verdict, Workspace, evaluate_run};
 
-/// A checked run: the solved [`Motion`] (its fields are reachable through `Deref`) and every
-/// check of its verdict.
+/// A checked run: the solved [`Motion`] of every cycle with its samples (its fields are
+/// reachable through `Deref`), its verdict and every check of it, built in one go.
 #[derive(Debug, Clone)]
 pub struct Simulation {
     /// The solved motion with its samples.
     pub motion: Motion,
-    /// All checks, static and dynamic (and the force checks after
-    /// [`simulate_with_forces`]).
+    /// The verdict (the numbers of every check).
+    pub verdict: Verdict,
+    /// All checks of the verdict with their details, in output order: static, clearance
+    /// (and the force checks after [`simulate_with_forces`]).
     pub checks: Vec<Check>,
 }
 
@@ -29,43 +33,88 @@ impl std::ops::Deref for Simulation {
 impl Simulation {
     /// Whether every check passed and every cycle completed.
     pub fn feasible(&self) -> bool {
-        self.motion.outcome.status == Status::Completed && self.checks.iter().all(|c| c.ok)
+        self.verdict.feasible()
     }
 }
 
-/// Runs the hybrid simulation of `model` for `params.cycles` cycles.
+/// Runs the hybrid simulation of `model` for `params.cycles` cycles, with the static and
+/// clearance checks (no force analysis).
 pub fn simulate(model: &Model, params: &SimulationParams) -> Result<Simulation, ParamError> {
-    params.validate()?;
-    let mut checks = checks::static_checks(model);
-    // Geometric checks decide whether the robot can take the start pose and perform Phase I
-    // at all; the energy check does not: a short Phase II is simulated up to its stall.
-    if let Some(failed) = checks
-        .iter()
-        .find(|c| !c.ok && c.name != checks::PHASE2_ENERGY)
-    {
-        let mut motion = Motion::empty(model, params);
-        motion.outcome.reason = format!("static check `{}` failed: {}", failed.name, failed.detail);
-        return Ok(Simulation { motion, checks });
-    }
-    let mut motion = solve(model, params);
-    checks.extend(checks::dynamic_checks(&motion));
-    fill_samples(&mut motion);
-    Ok(Simulation { motion, checks })
+    let (sim, _) = run(
+        model,
+        params,
+        None,
+        &RunOptions::default(),
+        &mut Workspace::default(),
+    )?;
+    Ok(sim)
 }
 
-/// Simulates `model` and, when the run started, analyses its forces and appends the force
-/// checks to the simulation's checks, so [`Simulation::feasible`] is the whole verdict.
+/// Simulates `model` and, when the run started, analyses its forces: the verdict holds the
+/// force checks, so [`Simulation::feasible`] is the whole verdict.
 pub fn simulate_with_forces(
     model: &Model,
     params: &SimulationParams,
     config: &ForceConfig,
 ) -> Result<(Simulation, Option<ForceAnalysis>), ParamError> {
-    config.validate()?;
-    let mut sim = simulate(model, params)?;
-    if sim.outcome.status == Status::NotStarted {
+    run(
+        model,
+        params,
+        Some(config),
+        &RunOptions::default(),
+        &mut Workspace::default(),
+    )
+}
+
+/// The full run: the verdict (as [`evaluate_run`]), then the outputs: the motion of every
+/// cycle with samples and, with `forces`, the force analysis of the outputs (every model's
+/// needs, the forces at every sample, the energy table), whose checks are the verdict's.
+pub fn run(
+    model: &Model,
+    params: &SimulationParams,
+    forces: Option<&ForceConfig>,
+    options: &RunOptions,
+    ws: &mut Workspace,
+) -> Result<(Simulation, Option<ForceAnalysis>), ParamError> {
+    let (verdict, distinct) = evaluate_run(model, params, forces, options, ws)?;
+    let checks = verdict.checks();
+    let Some(distinct) = distinct else {
+        let mut motion = Motion::empty(model, params);
+        if let Some(c) = checks
+            .iter()
+            .find(|c| Some(c.kind) == verdict.not_started_by)
+        {
+            motion.outcome.reason = format!("static check `{}` failed: {}", c.name(), c.detail);
+        }
+        let sim = Simulation {
+            motion,
+            verdict,
+            checks,
+        };
         return Ok((sim, None));
-    }
-    let f = analyze_forces(&sim, config)?;
-    sim.checks.extend(f.checks.iter().cloned());
-    Ok((sim, Some(f)))
+    };
+    // The outputs: every cycle (the same closed forms, laid out over the K cycles) and its
+    // samples.
+    drop(distinct);
+    let motion = solve_with_samples(model, params);
+    let analysis = match forces {
+        Some(config) => {
+            let mut a = analyze_forces(&motion, config)?;
+            a.checks = verdict
+                .forces
+                .as_ref()
+                .map(force_checks)
+                .unwrap_or_default();
+            Some(a)
+        }
+        None => None,
+    };
+    Ok((
+        Simulation {
+            motion,
+            verdict,
+            checks,
+        },
+        analysis,
+    ))
 }

@@ -8,9 +8,10 @@ use super::kinematics::{Kinematics, fill_phase_two_state, kinematics_at, sample_
 use super::peaks::{CyclePeaks, Extreme, ModelNeeds, PhasePeaks, RunPeaks};
 use super::series::{ForceSample, ForceSeries};
 use super::solver::{ForceSolver, InstantForces, LegForce};
-use crate::analysis::checks::Check;
+use crate::analysis::check_kind::{Check, CheckKind, CheckStage, ForceMeasure, Measurements};
 use crate::analysis::energy::{self, EnergyTable};
 use crate::error::ParamError;
+use crate::motion::phase_two::PhaseTwoEnd;
 use crate::motion::run::{Mode, Motion};
 
 /// Everything the force analysis of one run produces.
@@ -39,26 +40,11 @@ pub struct ForceAnalysis {
     pub phase2_motion_consistent: bool,
 }
 
-/// Normal-force check name.
-pub const NORMAL_FORCE: &str = "normal_force";
-/// Friction check name.
-pub const FRICTION: &str = "friction";
-/// Actuator force limit check name.
-pub const ACTUATOR_FORCE_LIMIT: &str = "actuator_force_limit";
-/// Actuator speed limit check name.
-pub const ACTUATOR_SPEED_LIMIT: &str = "actuator_speed_limit";
-
-fn phase_name(mode: Mode) -> &'static str {
-    match mode {
-        Mode::PhaseOne => "Phase I",
-        Mode::PhaseTwo => "Phase II",
-    }
-}
-
-/// Runs the force analysis of `sim` under `config`: forces at every sample (for
-/// `forces.csv`), peaks per phase and cycle, the force checks, what every model would
-/// need, and the energy table. Pure; cost is linear in the samples and cycles.
-/// Analyses the forces of every started cycle of `sim` under `config`.
+/// Runs the force analysis of `sim` under `config` for the outputs: forces at every sample
+/// (for `forces.csv`), peaks per phase and cycle, the force checks, what every model would
+/// need, and the energy table. Pure; cost is linear in the samples and cycles. The verdict
+/// of a run takes its force checks from [`force_measure`], which evaluates the same
+/// instants under the deciding model only.
 pub fn analyze_forces(sim: &Motion, config: &ForceConfig) -> Result<ForceAnalysis, ParamError> {
     config.validate()?;
     let n = sim.model.robot.legs as usize;
@@ -119,29 +105,10 @@ pub fn analyze_forces(sim: &Motion, config: &ForceConfig) -> Result<ForceAnalysi
                 if !row && t1 <= t0 {
                     continue;
                 }
-                match (mode, row, k - taus_from_samples.min(k)) {
-                    // Interior Phase II check points: uniform in beta, with the closed-form
-                    // time of each angle (no inversion), as the clearance checks do.
-                    (Mode::PhaseTwo, false, i) if i < pts => {
-                        let p2 = &span.phase_two;
-                        let (top, falling, u) = match p2.end {
-                            crate::motion::phase_two::PhaseTwoEnd::Touchdown { .. } => {
-                                (p2.beta_end, false, (i as f64 + 0.5) / pts as f64)
-                            }
-                            crate::motion::phase_two::PhaseTwoEnd::Stall { apex_beta, .. } => {
-                                let f = (i as f64 + 0.5) / pts as f64;
-                                if f < 0.5 {
-                                    (apex_beta, false, 2.0 * f)
-                                } else {
-                                    (apex_beta, true, 2.0 - 2.0 * f)
-                                }
-                            }
-                        };
-                        let beta = p2.beta_start + (top - p2.beta_start) * u;
-                        let (tau_b, st) = p2.state_at_beta(beta, falling);
-                        fill_phase_two_state(sim, c, span.t1e, tau_b, &st, &mut kin);
-                    }
-                    _ => kinematics_at(sim, mode, c, tau, &mut kin),
+                if row {
+                    kinematics_at(sim, mode, c, tau, &mut kin);
+                } else {
+                    fill_check_instant(sim, c, mode, k - taus_from_samples, &mut kin);
                 }
                 if row {
                     kin.t_s = sim.samples[first + k].t_s;
@@ -230,85 +197,24 @@ pub fn analyze_forces(sim: &Motion, config: &ForceConfig) -> Result<ForceAnalysi
         })
         .collect();
 
-    let mut checks = Vec::new();
-    if !sim.spans.is_empty() {
-        let nd = &models[chosen_idx];
-        let lifted = needs[chosen_idx].3;
-        let e = nd.min_normal_force_n;
-        let loc = |w: Option<(Mode, u32, u32)>| match w {
-            Some((mode, c, j)) => format!("contact {j} in {} of cycle {c}", phase_name(mode)),
-            None => "no contact".to_string(),
-        };
-        checks.push(Check {
-            name: NORMAL_FORCE.into(),
-            ok: nd.normal_ok,
-            margin: e.value,
-            unit: "N".into(),
-            detail: format!(
-                "least normal force {:.6} N at {} at t = {:.6} s ({} model); must be >= 0, else the leg lifts off (Phase I) or the robot hops (Phase II)",
-                e.value,
-                loc(where_min_normal),
-                e.time_s.unwrap_or(0.0),
-                chosen
-            ),
-            worst_time_s: e.time_s,
-        });
-        let mu = nd.max_mu_required;
-        let extra = if lifted > 0 {
-            format!(
-                "; {lifted} evaluated contact instants with normal force <= 0 are excluded (see normal_force)"
-            )
-        } else {
-            String::new()
-        };
-        checks.push(Check {
-            name: FRICTION.into(),
-            ok: nd.friction_ok,
-            margin: mu_avail - mu.value,
-            unit: "ratio".into(),
-            detail: format!(
-                "largest required friction ratio {:.6} at {} at t = {:.6} s ({} model) must be <= available {mu_avail}{extra}",
-                mu.value,
-                loc(where_max_mu),
-                mu.time_s.unwrap_or(0.0),
-                chosen
-            ),
-            worst_time_s: mu.time_s,
-        });
-        if let Some(limit) = config.max_actuator_force_n {
-            let e = run.all.max_actuator_force_n;
-            checks.push(Check {
-                name: ACTUATOR_FORCE_LIMIT.into(),
-                ok: e.value <= limit,
-                margin: limit - e.value,
-                unit: "N".into(),
-                detail: format!(
-                    "largest actuator force |F_m| = {:.6} N (leg {}) at t = {:.6} s ({} model) must be <= {limit} N",
-                    e.value,
-                    e.index.unwrap_or(0),
-                    e.time_s.unwrap_or(0.0),
-                    chosen
-                ),
-                worst_time_s: e.time_s,
-            });
-        }
-        if let Some(limit) = config.max_actuator_speed_mps {
-            let e = run.all.max_actuator_speed_mps;
-            checks.push(Check {
-                name: ACTUATOR_SPEED_LIMIT.into(),
-                ok: e.value <= limit,
-                margin: limit - e.value,
-                unit: "m/s".into(),
-                detail: format!(
-                    "largest actuator speed |p-dot| = {:.6} m/s (leg {}) at t = {:.6} s must be <= {limit} m/s",
-                    e.value,
-                    e.index.unwrap_or(0),
-                    e.time_s.unwrap_or(0.0)
-                ),
-                worst_time_s: e.time_s,
-            });
-        }
-    }
+    let measure = ForceMeasure {
+        model: chosen,
+        min_normal_force_n: needs[chosen_idx].0,
+        min_normal_at: where_min_normal,
+        max_mu_required: needs[chosen_idx].1,
+        max_mu_at: where_max_mu,
+        nonpositive_normal_instants: needs[chosen_idx].3,
+        mu_available: mu_avail,
+        max_actuator_force_n: run.all.max_actuator_force_n,
+        max_actuator_speed_mps: run.all.max_actuator_speed_mps,
+        force_limit_n: config.max_actuator_force_n,
+        speed_limit_mps: config.max_actuator_speed_mps,
+    };
+    let checks = if sim.spans.is_empty() {
+        Vec::new()
+    } else {
+        force_checks(&measure)
+    };
     let energy = energy::energy_table(sim, chosen);
     Ok(ForceAnalysis {
         config: config.clone(),
@@ -346,4 +252,165 @@ fn accumulate_needs(
         acc.2.up(l.axial_n.abs(), t, Some(k as u32 + 1));
     }
     (new_min, new_mu)
+}
+
+/// The force checks of `m`, in output order.
+pub fn force_checks(m: &ForceMeasure) -> Vec<Check> {
+    let all = Measurements {
+        statics: None,
+        clearance: None,
+        forces: Some(m),
+    };
+    CheckKind::ALL
+        .into_iter()
+        .filter(|k| k.stage() == CheckStage::Force)
+        .filter_map(|k| k.check(&all))
+        .collect()
+}
+
+/// Fills `kin` with check instant `i` of `mode` of cycle `c`: for `i < pts` the interior
+/// check points (Phase I uniform in time; Phase II uniform in beta, with the closed-form
+/// time of each angle, as the clearance checks), then the mode's start (`i == pts`) and end
+/// (`i == pts + 1`). Returns false for a mode of zero length (no instants).
+pub fn fill_check_instant(
+    sim: &Motion,
+    c: u32,
+    mode: Mode,
+    i: usize,
+    kin: &mut Kinematics,
+) -> bool {
+    let span = &sim.spans[c as usize];
+    let pts = sim.params.check_points_per_mode as usize;
+    let (t0, t1) = match mode {
+        Mode::PhaseOne => (span.t1s, span.t1e),
+        Mode::PhaseTwo => (span.t1e, span.t2e),
+    };
+    if t1 <= t0 {
+        return false;
+    }
+    if mode == Mode::PhaseTwo && i < pts {
+        let p2 = &span.phase_two;
+        let f = (i as f64 + 0.5) / pts as f64;
+        let (top, falling, u) = match p2.end {
+            PhaseTwoEnd::Touchdown { .. } => (p2.beta_end, false, f),
+            PhaseTwoEnd::Stall { apex_beta, .. } => {
+                if f < 0.5 {
+                    (apex_beta, false, 2.0 * f)
+                } else {
+                    (apex_beta, true, 2.0 - 2.0 * f)
+                }
+            }
+        };
+        let beta = p2.beta_start + (top - p2.beta_start) * u;
+        let (tau_b, st) = p2.state_at_beta(beta, falling);
+        fill_phase_two_state(sim, c, span.t1e, tau_b, &st, kin);
+        return true;
+    }
+    let tau = if i < pts {
+        (t1 - t0) * (i as f64 + 0.5) / pts as f64
+    } else if i == pts {
+        0.0
+    } else {
+        t1 - t0
+    };
+    kinematics_at(sim, mode, c, tau, kin);
+    true
+}
+
+/// Buffers of the force evaluation, owned by the caller (one per worker): the instant's
+/// kinematics, the solver and the leg forces.
+#[derive(Debug, Clone, Default)]
+pub struct ForceWorkspace {
+    kin: Option<Kinematics>,
+    solver: Option<ForceSolver>,
+    legs: Vec<LegForce>,
+}
+
+impl ForceWorkspace {
+    /// The instant-kinematics buffer, sized for `model`.
+    pub fn kinematics(&mut self, model: &crate::model::Model) -> &mut Kinematics {
+        let n = model.robot.legs as usize;
+        if self.kin.as_ref().is_none_or(|k| k.legs.len() != n) {
+            self.kin = Some(Kinematics::new(n));
+        }
+        self.kin.as_mut().expect("set above")
+    }
+
+    fn prepare(&mut self, model: &crate::model::Model) {
+        let n = model.robot.legs as usize;
+        if self.kin.as_ref().is_none_or(|k| k.legs.len() != n) {
+            self.kin = Some(Kinematics::new(n));
+        }
+        self.solver = Some(ForceSolver::new(model));
+        self.legs.clear();
+        self.legs.resize(n, LegForce::default());
+    }
+}
+
+/// The deciding model's force extremes over the check instants of every solved cycle of
+/// `sim`, in run times (see [`crate::motion::run::Repetition`]): what the force checks and
+/// the sweep row read. Only `config.model` is solved.
+pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace) -> ForceMeasure {
+    ws.prepare(&sim.model);
+    let ForceWorkspace { kin, solver, legs } = ws;
+    let (Some(kin), Some(solver)) = (kin.as_mut(), solver.as_mut()) else {
+        unreachable!("prepared above")
+    };
+    let n = sim.model.robot.legs as usize;
+    let chosen = config.model;
+    let rep = sim.repetition;
+    let pts = sim.params.check_points_per_mode as usize;
+    let mut acc = (Extreme::min(), Extreme::max(), Extreme::max(), 0u32);
+    let mut speed = Extreme::max();
+    let mut where_min_normal = None;
+    let mut where_max_mu = None;
+    for ci in 0..sim.spans.len() {
+        let c = ci as u32;
+        let run_c = rep.run_cycle(c);
+        let d = rep.shift(c) as usize;
+        for mode in [Mode::PhaseOne, Mode::PhaseTwo] {
+            for i in 0..pts + 2 {
+                if !fill_check_instant(sim, c, mode, i, kin) {
+                    break;
+                }
+                let t = rep.run_time(c, kin.t_s);
+                let f = solver.solve(kin, chosen, legs);
+                for (j, ct) in f.contacts.iter().enumerate() {
+                    let Some(ct) = ct else { continue };
+                    let idx = Some(j as u32 + 1);
+                    if acc.0.down(ct.normal_n, t, idx) {
+                        where_min_normal = Some((mode, run_c, j as u32 + 1));
+                    }
+                    if ct.normal_n > 0.0 {
+                        if acc.1.up(ct.mu_required, t, idx) {
+                            where_max_mu = Some((mode, run_c, j as u32 + 1));
+                        }
+                    } else {
+                        // The left-out cycles repeat the steady one: its instants count for
+                        // them too.
+                        acc.3 += rep.multiplicity(c);
+                    }
+                }
+                for (k, (l, m)) in legs.iter().zip(&kin.legs).enumerate() {
+                    let leg = Some(((k + d) % n) as u32 + 1);
+                    acc.2.up(l.axial_n.abs(), t, leg);
+                    speed.up(m.rate_mps.abs(), t, leg);
+                }
+            }
+        }
+    }
+    let lifted = acc.3;
+    ForceMeasure {
+        model: chosen,
+        min_normal_force_n: acc.0,
+        min_normal_at: where_min_normal,
+        max_mu_required: acc.1,
+        max_mu_at: where_max_mu,
+        nonpositive_normal_instants: lifted,
+        mu_available: sim.model.robot.friction_coefficient,
+        max_actuator_force_n: acc.2,
+        max_actuator_speed_mps: speed,
+        force_limit_n: config.max_actuator_force_n,
+        speed_limit_mps: config.max_actuator_speed_mps,
+    }
 }

@@ -66,6 +66,11 @@ impl Extreme {
             self.down(o.value, t, o.index);
         }
     }
+    /// This extreme with the value of an empty one set to 0.
+    pub fn finalized(mut self) -> Self {
+        self.finalize();
+        self
+    }
     pub(crate) fn finalize(&mut self) {
         if self.time_s.is_none() {
             self.value = 0.0;
