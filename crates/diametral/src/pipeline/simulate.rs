@@ -100,11 +100,15 @@ pub fn run(
     let analysis = match forces {
         Some(config) => {
             let mut a = analyze_forces(&motion, config)?;
+            // One source for what the verdict and the outputs share: the checks, and the
+            // run's cost of transport (the exact energy identity; the table's per-cycle
+            // quadrature agrees with it to ~1e-12 and stays its oracle).
             a.checks = verdict
                 .forces
                 .as_ref()
                 .map(force_checks)
                 .unwrap_or_default();
+            a.energy.cost_of_transport = verdict.cost_of_transport;
             Some(a)
         }
         None => None,
