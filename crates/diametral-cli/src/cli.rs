@@ -80,6 +80,10 @@ pub struct SimulateArgs {
     /// particle, min-norm or min-friction.
     #[arg(long, value_name = "MODEL", value_parser = parse_force_model)]
     pub forces: Option<ForceModel>,
+    /// Refuse a run with more samples (rows of each CSV file) than N; the size is
+    /// estimated before the run, and runs above 100000 samples are announced on stderr.
+    #[arg(long, value_name = "N", default_value_t = crate::budget::DEFAULT_MAX_SAMPLES)]
+    pub max_samples: u64,
 }
 
 fn parse_force_model(s: &str) -> Result<ForceModel, String> {

@@ -3,11 +3,13 @@
 
 use anyhow::{Context, Result};
 
+use crate::budget::Budget;
 use crate::cli::{Command, ConfigSource, SimulateArgs};
 use crate::config::{self, LoadedConfig};
 use crate::error::InputError;
-use crate::output::OutputSet;
+use crate::output::OutputDir;
 use crate::presets::DEFAULT_PRESET;
+use crate::progress::Progress;
 use crate::summary::{self, Summary};
 use crate::tables::{self, FORCES_FILE, LEGS_FILE, TRAJECTORY_FILE};
 use crate::{console, report, show};
@@ -44,11 +46,26 @@ pub fn simulate(args: &SimulateArgs) -> Result<String> {
         loaded.override_force_model(m);
     }
     let valid = loaded.validate()?;
+    // The size of the run, before it runs: refused above --max-samples, announced if large.
+    let budget = Budget {
+        estimate: diametral::budget::estimate(&valid.model, &valid.params)
+            .map_err(|e| InputError::new(format!("{}: {e}", loaded.source)))?,
+        legs: valid.model.robot.legs,
+        cycles: valid.params.cycles,
+        sample_rate_hz: valid.params.sample_rate_hz,
+    };
+    budget.check(args.max_samples)?;
+    if budget.is_large() {
+        eprintln!("note: {}", budget.describe());
+    }
+    // Before any work: the output directory is usable (a new or empty directory, or a
+    // previous run's) and writable; an empty staging directory is made next to it.
+    let mut out = OutputDir::prepare(&args.out)?;
+    let progress = Progress::spinner(budget.is_large(), "simulating");
     // Forces of every started run; their checks join the verdict.
     let (sim, forces) = simulate_with_forces(&valid.model, &valid.params, &valid.forces)
         .map_err(|e| InputError::new(format!("{}: {e}", loaded.source)))?;
 
-    // Nothing touches the file system before this point.
     let mut files: Vec<String> = [summary::FILE_NAME, TRAJECTORY_FILE, LEGS_FILE, FORCES_FILE]
         .iter()
         .map(|s| s.to_string())
@@ -74,6 +91,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<String> {
         write(&mut b)?;
         Ok(b)
     };
+    progress.message("writing the outputs");
     let summary_b = bytes(&|w| summary.write(w))?;
     let trajectory_b = bytes(&|w| tables::write_trajectory(&sim, w))?;
     let legs_b = bytes(&|w| tables::write_legs(&sim, w))?;
@@ -81,21 +99,21 @@ pub fn simulate(args: &SimulateArgs) -> Result<String> {
     let run = report::RunData::from_bytes(&summary_b, &trajectory_b, &legs_b, Some(&forces_b))?;
     let html = report::render_html(&run)?;
     let figures = report::figure_files(&run)?;
-    let mut set = OutputSet::create(&args.out)?;
     for (name, data) in [
         (summary::FILE_NAME, &summary_b),
         (TRAJECTORY_FILE, &trajectory_b),
         (LEGS_FILE, &legs_b),
         (FORCES_FILE, &forces_b),
     ] {
-        set.stage(name, |w| Ok(w.write_all(data)?))?;
+        out.write(name, |w| Ok(w.write_all(data)?))?;
     }
-    set.stage(report::REPORT_FILE, |w| Ok(w.write_all(html.as_bytes())?))?;
+    out.write(report::REPORT_FILE, |w| Ok(w.write_all(html.as_bytes())?))?;
     for (name, svg) in &figures {
-        set.stage(name, |w| Ok(w.write_all(svg.as_bytes())?))?;
+        out.write(name, |w| Ok(w.write_all(svg.as_bytes())?))?;
     }
-    debug_assert_eq!(set.names(), files);
-    set.commit()
+    debug_assert_eq!(out.names(), files);
+    drop(progress);
+    out.commit()
         .with_context(|| format!("cannot write the outputs to `{}`", args.out.display()))?;
     Ok(console::simulation(
         &sim,
@@ -132,14 +150,44 @@ pub fn rebuild_report(dir: &std::path::Path) -> Result<String> {
     // A directory that is not a run is invalid input (exit 2), not a write failure.
     let run = report::RunData::from_dir(dir)
         .map_err(|e| InputError::new(format!("{}: not a diametral run: {e:#}", dir.display())))?;
+    drop(run);
+    // The rebuilt directory replaces the old one whole; the run's other files are linked
+    // into it. The lock keeps a concurrent `simulate` into DIR out until the swap.
+    let mut out = OutputDir::prepare(dir)?;
+    out.hold_lock()?;
+    let run = report::RunData::from_dir(dir)
+        .map_err(|e| InputError::new(format!("{}: not a diametral run: {e:#}", dir.display())))?;
     let html = report::render_html(&run)?;
     let figures = report::figure_files(&run)?;
-    let mut set = OutputSet::create(dir)?;
-    set.stage(report::REPORT_FILE, |w| Ok(w.write_all(html.as_bytes())?))?;
-    for (name, svg) in &figures {
-        set.stage(name, |w| Ok(w.write_all(svg.as_bytes())?))?;
+    let listed: Vec<String> = run
+        .summary
+        .raw
+        .get("files")
+        .and_then(|f| f.as_array())
+        .map(|a| {
+            a.iter()
+                .filter_map(|v| v.as_str().map(str::to_string))
+                .collect()
+        })
+        .unwrap_or_default();
+    let rebuilt = |n: &str| n == report::REPORT_FILE || figures.iter().any(|(f, _)| *f == n);
+    let mut kept: Vec<String> = vec![summary::FILE_NAME.to_string()];
+    kept.extend(
+        listed
+            .into_iter()
+            .filter(|n| n != summary::FILE_NAME && !rebuilt(n)),
+    );
+    for name in &kept {
+        let src = dir.join(name);
+        if src.is_file() {
+            out.link(name, &src)?;
+        }
     }
-    set.commit()
+    out.write(report::REPORT_FILE, |w| Ok(w.write_all(html.as_bytes())?))?;
+    for (name, svg) in &figures {
+        out.write(name, |w| Ok(w.write_all(svg.as_bytes())?))?;
+    }
+    out.commit()
         .with_context(|| format!("cannot write the report to `{}`", dir.display()))?;
     Ok(format!(
         "wrote {}\n",

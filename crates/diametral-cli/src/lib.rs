@@ -13,10 +13,12 @@
 //! * `diametral sweep CONFIG|--preset NAME --vary KEY=START:STOP:STEP... [--out FILE.csv]
 //!   [--heatmap METRIC [--heatmap-out FILE.svg]] [--json]`
 //!
-//! Exit codes: 0 success, 1 failure while writing outputs, 2 invalid input.
+//! Exit codes: 0 success, 1 failure while writing outputs, 2 invalid input, 128 + N when
+//! ended by signal N (130 for SIGINT, 143 for SIGTERM; temporary outputs removed).
 //! The config format is documented in `docs/config.md`, the outputs in `docs/output.md`.
 #![warn(missing_docs)]
 
+pub mod budget;
 pub mod cli;
 pub mod commands;
 pub mod config;
@@ -24,8 +26,10 @@ pub mod console;
 pub mod design;
 pub mod error;
 pub mod heatmap;
+pub mod interrupt;
 pub mod output;
 pub mod presets;
+pub mod progress;
 pub mod report;
 pub mod schema;
 pub mod show;
@@ -43,6 +47,10 @@ use crate::error::{EXIT_FAILURE, EXIT_OK, InputError, exit_code};
 /// and returns the exit code.
 pub fn main_exit_code() -> u8 {
     let cli = cli::Cli::parse();
+    // SIGINT/SIGTERM/SIGHUP remove this run's temporary outputs, then exit 128 + signal.
+    if let Err(e) = interrupt::install() {
+        eprintln!("warning: cannot install the signal handler: {e}");
+    }
     match commands::run(&cli.command) {
         Ok(text) => {
             let mut stdout = std::io::stdout().lock();

@@ -135,27 +135,40 @@ fn bad_cycles_flag_is_invalid_input_and_writes_nothing() {
 }
 
 #[test]
-fn write_failures_exit_1() {
+fn an_out_that_is_a_file_is_invalid_input() {
     let tmp = tempfile::tempdir().unwrap();
     fs::write(tmp.path().join("taken"), "a file, not a directory").unwrap();
     diametral()
         .args(["simulate", "--out", "taken"])
         .current_dir(tmp.path())
         .assert()
-        .code(1)
+        .code(2)
         .stderr(predicate::str::contains(
-            "cannot create output directory `taken`",
+            "invalid --out `taken`: it exists and is not a directory",
         ));
     assert_eq!(
         fs::read_to_string(tmp.path().join("taken")).unwrap(),
         "a file, not a directory"
     );
     diametral()
-        .args(["simulate", "--out", "taken/sub"])
+        .args(["simulate", "--out", "taken/sub/deeper"])
         .current_dir(tmp.path())
         .assert()
-        .code(1);
+        .code(2)
+        .stderr(predicate::str::contains("`taken` is not a directory"));
     assert_eq!(listing(tmp.path()), ["taken"]);
+}
+
+#[test]
+fn write_failures_exit_1_before_the_run() {
+    // A directory nobody may create (even root): the failure comes before any work.
+    diametral()
+        .args(["simulate", "--out", "/sys/diametral-test/out"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains(
+            "cannot create directory `/sys/diametral-test`",
+        ));
 }
 
 #[test]

@@ -7,6 +7,7 @@
 //! [`PhaseTwo`], and two reset maps, [`braking`] and [`touchdown`].
 #![warn(missing_docs)]
 
+pub mod budget;
 pub mod checks;
 pub mod design;
 pub mod elliptic;
