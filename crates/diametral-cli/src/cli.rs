@@ -53,10 +53,12 @@ pub struct ReportArgs {
     pub dir: PathBuf,
 }
 
-/// Where the config comes from: a file or a preset, exactly one.
+/// Where the config comes from: a file or a preset, at most one; with neither, every
+/// command uses the `paper-sim1` preset.
 #[derive(Debug, Args)]
 pub struct ConfigSource {
-    /// TOML config file (see docs/config.md).
+    /// TOML config file (see docs/config.md); with neither CONFIG nor --preset, the
+    /// `paper-sim1` preset.
     #[arg(value_name = "CONFIG", conflicts_with = "preset")]
     pub config: Option<PathBuf>,
     /// Use the built-in preset NAME instead of a file (see `diametral presets`).
@@ -90,7 +92,7 @@ fn parse_force_model(s: &str) -> Result<ForceModel, String> {
     s.parse::<ForceModel>().map_err(|e| e.to_string())
 }
 
-/// Arguments of the commands that need a config (exactly one of CONFIG and --preset).
+/// Arguments of the commands that take a config (CONFIG, --preset, or neither: `paper-sim1`).
 #[derive(Debug, Args)]
 pub struct ConfigArgs {
     /// The config.

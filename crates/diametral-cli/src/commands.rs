@@ -125,16 +125,27 @@ pub fn simulate(args: &SimulateArgs) -> Result<String> {
     ))
 }
 
-/// `check`: validate and report geometry and static checks.
+/// `check`: validate, then report the geometry, the static checks and every check of the
+/// run: the summary evaluation of `simulate` (the same cycles, check points and force
+/// model; no samples, no files), so `check` and `simulate` give the same verdict.
 pub fn check(source: &ConfigSource) -> Result<String> {
     let loaded = load(source, None)?;
     let valid = loaded.validate()?;
-    let checks = diametral::checks::static_checks(&valid.model);
+    let statics = diametral::checks::static_checks(&valid.model);
+    // The verdict does not depend on the output sample rate (the checks have their own
+    // points); with rate 0 the run keeps only its event instants.
+    let params = diametral::SimulationParams {
+        sample_rate_hz: 0.0,
+        ..valid.params.clone()
+    };
+    let (sim, _) = simulate_with_forces(&valid.model, &params, &valid.forces)
+        .map_err(|e| InputError::new(format!("{}: {e}", loaded.source)))?;
     Ok(console::check(
         &valid.model,
         &loaded.config,
         &loaded.source,
-        &checks,
+        &statics,
+        &sim,
     ))
 }
 

@@ -132,8 +132,9 @@ impl LoadedConfig {
     }
 }
 
-/// Loads the config named on the command line: a file, a preset, or (with neither) the
-/// default preset if there is one. Giving both is an error.
+/// Loads the config named on the command line: a file, a preset, or (with neither)
+/// `default_preset`, else [`presets::DEFAULT_PRESET`]: every command accepts the same
+/// default. Giving both is an error.
 pub fn load(
     file: Option<&Path>,
     preset: Option<&str>,
@@ -154,9 +155,9 @@ pub fn load(
                 p.config(),
             ))
         }
-        (None, None) => Err(InputError::new(
-            "no config given: pass a CONFIG file or --preset NAME (see `diametral presets`)",
-        )),
+        // One rule for every command: with neither a file nor a preset, the default preset
+        // (`paper-sim1`, the paper's Simulation 1).
+        (None, None) => load(None, Some(presets::DEFAULT_PRESET), None),
     }
 }
 

@@ -214,8 +214,15 @@ pub fn simulation(
     out
 }
 
-/// The report of `check`: geometry and static checks, no simulation.
-pub fn check(model: &Model, config: &Config, source: &Source, checks: &[Check]) -> String {
+/// The report of `check`: geometry, static checks, then every check of the run `sim` (the
+/// summary evaluation) and the verdict.
+pub fn check(
+    model: &Model,
+    config: &Config,
+    source: &Source,
+    checks: &[Check],
+    sim: &Simulation,
+) -> String {
     let mut out = String::new();
     let g = &model.geometry;
     let _ = writeln!(
@@ -261,7 +268,7 @@ pub fn check(model: &Model, config: &Config, source: &Source, checks: &[Check]) 
         let line = format!("  {k:<34} {v} {u}");
         let _ = writeln!(out, "{}", line.trim_end());
     }
-    let _ = writeln!(out, "static checks (no simulation run):");
+    let _ = writeln!(out, "static checks (closed form, before any run):");
     for c in checks {
         check_line(&mut out, c);
     }
@@ -281,6 +288,61 @@ pub fn check(model: &Model, config: &Config, source: &Source, checks: &[Check]) 
             failed.join(", ")
         );
     }
+    let o = &sim.outcome;
+    let run_checks: Vec<&Check> = sim
+        .checks
+        .iter()
+        .filter(|c| !checks.iter().any(|s| s.name == c.name))
+        .collect();
+    if o.status == Status::NotStarted {
+        let _ = writeln!(
+            out,
+            "checks of the run: none, the run does not start ({})",
+            o.reason
+        );
+    } else {
+        let _ = writeln!(
+            out,
+            "checks of the run ({} cycles, the evaluation `simulate` makes; force checks by the {} model):",
+            sim.params.cycles, config.forces.model
+        );
+        for c in &run_checks {
+            check_line(&mut out, c);
+        }
+    }
+    let _ = writeln!(
+        out,
+        "outcome: {} ({} of {} cycles completed): {}",
+        status_name(o.status),
+        o.cycles_completed,
+        sim.params.cycles,
+        o.reason
+    );
+    let all_failed: Vec<&str> = sim
+        .checks
+        .iter()
+        .filter(|c| !c.ok)
+        .map(|c| c.name.as_str())
+        .collect();
+    let _ = writeln!(
+        out,
+        "verdict: {}{}",
+        if sim.feasible() {
+            "feasible"
+        } else {
+            "infeasible"
+        },
+        if all_failed.is_empty() {
+            format!(" (all {} checks pass)", sim.checks.len())
+        } else {
+            format!(
+                " ({} of {} checks fail: {})",
+                all_failed.len(),
+                sim.checks.len(),
+                all_failed.join(", ")
+            )
+        }
+    );
     out
 }
 

@@ -38,28 +38,98 @@ fn check_reports_geometry_and_static_checks_without_files() {
         out.contains("result: 1 of 5 static checks fail: leg_travel"),
         "{out}"
     );
-    // Static only: no dynamic checks, no run, no files.
+    // The run does not start: no checks of a run, the verdict says so; no files.
     assert!(!out.contains("free_end_clearance"), "{out}");
+    assert!(
+        out.contains("checks of the run: none, the run does not start"),
+        "{out}"
+    );
+    assert!(
+        out.contains("verdict: infeasible (1 of 5 checks fail: leg_travel)"),
+        "{out}"
+    );
     assert_eq!(listing(tmp.path()), Vec::<String>::new());
 }
 
 #[test]
-fn check_on_a_passing_design() {
-    diametral()
+fn check_reports_the_force_checks_and_agrees_with_simulate() {
+    // four-legs passes every static check but fails the normal-force check of the run.
+    let tmp = tempfile::tempdir().unwrap();
+    let out = diametral()
         .args(["check", "--preset", "four-legs"])
+        .current_dir(tmp.path())
         .assert()
         .success()
-        .stdout(predicate::str::contains("result: all 5 static checks pass"))
-        .stdout(predicate::str::contains("FAIL").not());
+        .get_output()
+        .stdout
+        .clone();
+    let out = String::from_utf8(out).unwrap();
+    assert!(out.contains("result: all 5 static checks pass"), "{out}");
+    assert!(
+        out.lines()
+            .any(|l| l.contains("FAIL") && l.contains("normal_force") && l.contains("-42.3366")),
+        "{out}"
+    );
+    assert!(
+        out.contains("verdict: infeasible (1 of 9 checks fail: normal_force)"),
+        "{out}"
+    );
+    assert_eq!(listing(tmp.path()), Vec::<String>::new());
+    // The same checks, each passing or failing as in simulate's summary.json.
+    diametral()
+        .args(["simulate", "--preset", "four-legs", "--out", "o"])
+        .current_dir(tmp.path())
+        .assert()
+        .success();
+    let s = read_json(&tmp.path().join("o/summary.json"));
+    let checks = s["checks"].as_array().unwrap();
+    assert_eq!(checks.len(), 9);
+    for c in checks {
+        let name = c["name"].as_str().unwrap();
+        let line = out
+            .lines()
+            .find(|l| l.split_whitespace().nth(1) == Some(name))
+            .unwrap_or_else(|| panic!("check {name} not reported: {out}"));
+        let ok = c["ok"].as_bool().unwrap();
+        assert_eq!(line.trim_start().starts_with("ok"), ok, "{line}");
+    }
 }
 
 #[test]
-fn check_needs_a_config() {
+fn every_command_defaults_to_paper_sim1() {
+    let tmp = tempfile::tempdir().unwrap();
+    for args in [
+        vec!["check"],
+        vec!["show-config"],
+        vec!["design", "limits", "--json"],
+        vec!["design", "periodic", "--json"],
+    ] {
+        let with = diametral()
+            .args(&args)
+            .args(["--preset", "paper-sim1"])
+            .current_dir(tmp.path())
+            .output()
+            .unwrap();
+        let without = diametral()
+            .args(&args)
+            .current_dir(tmp.path())
+            .output()
+            .unwrap();
+        assert!(with.status.success(), "{args:?}");
+        assert_eq!(with.stdout, without.stdout, "{args:?}");
+    }
     diametral()
-        .arg("check")
+        .args([
+            "sweep",
+            "--vary",
+            "gait.theta0_deg=70:71:1",
+            "--out",
+            "s.csv",
+        ])
+        .current_dir(tmp.path())
         .assert()
-        .code(2)
-        .stderr(predicate::str::contains("no config given"));
+        .success()
+        .stdout(predicate::str::contains("preset `paper-sim1`"));
 }
 
 #[test]

@@ -553,16 +553,11 @@ fn bad_design_and_sweep_flags_are_rejected_without_files() {
             strs(&["design", "limits", "--preset", "four-legs", "--scan", "0:1"]),
             "0 < LO < HI",
         ),
-        (strs(&["design", "limits"]), "no config given"),
         (
             strs(&["design", "periodic", "--preset", "nope"]),
             "unknown preset `nope`",
         ),
         (sweep(&[]), "give at least one --vary"),
-        (
-            strs(&["sweep", "--vary", "gait.theta0_deg=70:80:5"]),
-            "no config given",
-        ),
         (
             sweep(&v("robot.wheels=1:2:1")),
             "unknown key `robot.wheels`",
