@@ -12,7 +12,8 @@ use diametral::forces::ForceModel;
     version,
     about,
     long_about = None,
-    after_help = "Exit codes: 0 success, 1 failure while writing outputs, 2 invalid input.\n\
+    after_help = "Exit codes: 0 success, 1 failure while writing outputs, 2 invalid input,\n\
+                  128 + N after signal N (130: Ctrl-C; temporary outputs removed).\n\
                   Config format: docs/config.md. Outputs: docs/output.md."
 )]
 pub struct Cli {
@@ -29,9 +30,12 @@ pub enum Command {
     ///
     /// With neither CONFIG nor --preset, runs the `paper-sim1` preset.
     Simulate(SimulateArgs),
-    /// Validate a config and print its geometry and static checks (no run, no files).
+    /// Validate a config and print its geometry, the static checks and every check of the
+    /// run (the summary evaluation `simulate` makes, force checks included) with the
+    /// verdict; writes no files.
     ///
-    /// Exits 0 even when a check fails (it is a report); 2 on invalid input.
+    /// Exits 0 even when a check fails (it is a report); 2 on invalid input. With neither
+    /// CONFIG nor --preset, checks the `paper-sim1` preset.
     Check(ConfigArgs),
     /// List the built-in presets, one per line.
     Presets,

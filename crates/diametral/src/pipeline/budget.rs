@@ -28,7 +28,8 @@ pub struct RunEstimate {
 /// Number of `k / rate` (k a non-negative integer) with `t0 < k / rate < t1`, exactly as
 /// the sampler enumerates them (the same floating-point arithmetic).
 pub fn samples_between(t0: f64, t1: f64, rate: f64) -> u64 {
-    if !(rate > 0.0) || !(t1 > t0) || !t0.is_finite() || !t1.is_finite() {
+    let usable = rate > 0.0 && t1 > t0 && t0.is_finite() && t1.is_finite();
+    if !usable {
         return 0;
     }
     if t1 * rate > 1e15 {
