@@ -228,7 +228,7 @@ pub fn probe(config: &Config) -> Probe {
                     .checks
                     .iter()
                     .map(|c| CheckMargin {
-                        name: c.name.clone(),
+                        name: c.name().to_string(),
                         margin: c.margin,
                         ok: c.ok,
                     })
