@@ -25,7 +25,7 @@ fn fingerprint(c: &Config) -> String {
     let checks: Vec<String> = sim
         .checks
         .iter()
-        .map(|k| format!("{} {} {:e}", k.name, k.ok, k.margin))
+        .map(|k| format!("{} {} {:e}", k.name(), k.ok, k.margin))
         .collect();
     format!("{summary:?} {checks:?}")
 }
