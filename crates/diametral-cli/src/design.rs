@@ -9,12 +9,12 @@ use std::io::IsTerminal;
 
 use anyhow::Result;
 use clap::{Args, Subcommand};
+use diametral::Profile;
 use diametral::design::{Scheme, SchemeSolution, solve};
 use diametral::limits::{
     LimitsSearch, find_limits, parameter_of, parameter_value, probe, with_parameter,
 };
 use diametral::periodic::periodic_report;
-use diametral::Profile;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -518,8 +518,7 @@ fn limits(args: &LimitsArgs) -> Result<String> {
 // Periodic gaits
 
 pub use diametral::periodic::{
-    CONFIRM_CYCLES, ConfirmationRecord, EnergyRecord, FixedPointRecord, PeriodicReport,
-    REPEAT_TOL,
+    CONFIRM_CYCLES, ConfirmationRecord, EnergyRecord, FixedPointRecord, PeriodicReport, REPEAT_TOL,
 };
 
 /// The `--json` object of `design periodic`: the library's report with its source and the

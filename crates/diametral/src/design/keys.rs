@@ -82,7 +82,10 @@ fn check_finite(model: &Model) -> Result<(), ParamError> {
         ("the largest extension [m]", g.max_extension_m),
         ("the Phase I duration [s]", p1.duration_s()),
         ("the speed of C before braking [m/s]", end.velocity.norm()),
-        ("the acceleration of C before braking [m/s^2]", end.acceleration.norm()),
+        (
+            "the acceleration of C before braking [m/s^2]",
+            end.acceleration.norm(),
+        ),
         (
             "the required Phase II rate [rad/s]",
             model.required_beta_rate(),
