@@ -66,7 +66,7 @@ fn leg_inertia(model: &Model) -> f64 {
 
 /// Each leg's centre relative to C and its velocity: the leg centre is at
 /// (p_k + r - L/2) u_k, and it slides along u_k while turning with the core.
-fn leg_centres<'a>(
+pub(crate) fn leg_centres<'a>(
     model: &'a Model,
     kin: &'a Kinematics,
 ) -> impl Iterator<Item = (Vec2, Vec2)> + 'a {

@@ -1,0 +1,817 @@
+//! Phase II with leg mass: the core turns about the pivot contact Q while every leg slides
+//! along its diameter by its planned motion (the pivot leg locked with its contact end on Q,
+//! the free legs on their scheduled rest-to-rest quintics). One degree of freedom, beta.
+//!
+//! # Equation of motion (Lagrange; derivation in docs/model.md, "Phase II with leg mass")
+//!
+//! In the frame that turns with the core, with Q at the origin and the pivot end along +z,
+//! the centre is at a = (-rho, 0) and leg k's centre at w_k = a + d_k(t) v_k, where
+//! v_k = (cos, sin)(alpha_k), alpha_k = (k - j_p) phi (j_p the pivot end, 0-based),
+//! d_k = p_k + r - L/2 and p_k the planned protrusion of leg k's reference end. The frame
+//! turns at Omega = psi-dot = -beta-dot. With x = Q + Rot(-beta) w:
+//!
+//! T = 1/2 J(t) beta-dot^2 - h(t) beta-dot + 1/2 M_r sum d_k-dot^2,
+//! V = g (-sin beta S_z(t) + cos beta S_y(t)),
+//!
+//! J = I_c + N J_r + M_d rho^2 + M_r sum |w_k|^2 (J_r = M_r L^2/12),
+//! h = M_r sum d_k-dot (a x v_k), S = M_d a + M_r sum w_k (first mass moment about Q).
+//!
+//! The actuators and the bearings are ideal rheonomic constraints (no virtual work at fixed
+//! t) and Q does not move, so Lagrange's equation has no generalised force:
+//!
+//! J beta-ddot + J-dot beta-dot - h-dot - g (cos beta S_z + sin beta S_y) = 0,
+//!
+//! J-dot = 2 M_r sum d_k-dot (a . v_k + d_k), h-dot = M_r sum d_k-ddot (a x v_k). With
+//! M_r = 0 this is Eq. (19). The sliding rates enter through J-dot beta-dot (a Coriolis
+//! term) and h-dot (the reaction to accelerating a leg off the pivot's radius).
+//!
+//! There is no energy first integral: the actuators do work at the rate
+//! P = sum_k F_k d_k-dot, F_k = M_r (x_k-ddot - g) . u_k (Newton on each free leg), which is
+//! integrated with the motion. E(t) - E(0) - W(t) = 0 is the energy balance.
+//!
+//! # Integration and events
+//!
+//! The state (beta, beta-dot, W) is integrated by Verner's 9(8) pair with its interpolant
+//! (`rkv988e` of the `differential-equations` crate: adaptive, with events and dense output
+//! through its `Solout` hook), at relative tolerance [`RTOL`]. (Its DOP853 was the first
+//! choice; its dense output in v0.7.0 evaluates the higher-order terms of Hairer's
+//! interpolant with the factors s and 1 - s swapped, an interior error of ~3e-8 where the
+//! steps are accurate to 1e-13, too coarse for event times within 1e-9 s.) Events are
+//! located on the dense output by bracketed Illinois false position to 1e-13 s: touchdown
+//! (beta = 180 deg - theta0, upward), the stall apex (beta-dot = 0, downward), the fall back
+//! after a stall (beta = theta0, downward) and the first ground contact of the core or of
+//! any non-pivot leg end (height below -1e-12 m). Every accepted step is kept as a
+//! Hermite interpolant of degree 9 of beta, beta-dot and W (values and derivatives at the
+//! step's ends and three interior points of the dense output), for evaluation at any
+//! instant afterwards.
+
+use differential_equations::control::ControlFlag;
+use differential_equations::interpolate::Interpolation;
+use differential_equations::methods::ExplicitRungeKutta;
+use differential_equations::ode::{ODE, solve_ode};
+use differential_equations::solout::Solout;
+use differential_equations::solution::Solution;
+use serde::{Deserialize, Serialize};
+
+use crate::forces::{ContactPoint, Kinematics, LegMotion, free_leg_motion};
+use crate::model::Model;
+use crate::phase_two::{PhaseTwoEnd, PhaseTwoState};
+use crate::schedule::{LegSchedule, Segment};
+use crate::simulation::Mode;
+use crate::vec2::Vec2;
+
+/// Relative tolerance of the Phase II integration (absolute: [`ATOL`]).
+pub const RTOL: f64 = 1e-12;
+/// Absolute tolerance of the Phase II integration.
+pub const ATOL: f64 = 1e-13;
+/// Event times are located to this many seconds on the dense output.
+pub const EVENT_TOL_S: f64 = 1e-13;
+/// A ground contact is an end (or the core) below this height [m] (negative: rounding at
+/// the lifting and landing instants, where an end is exactly on the ground, is not one).
+pub const GROUND_TOL_M: f64 = -1e-12;
+/// Longest Phase II the integration follows [s] (a stall that balances almost exactly on
+/// the upright can take arbitrarily long).
+pub const MAX_DURATION_S: f64 = 60.0;
+
+/// Mass and geometry of core and legs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LegBody {
+    /// Core mass M_d [kg].
+    pub core_mass_kg: f64,
+    /// Core inertia about C, I_c [kg m^2].
+    pub core_inertia_kgm2: f64,
+    /// Mass of each leg M_r [kg].
+    pub leg_mass_kg: f64,
+    /// Inertia of each leg about its centre, J_r = M_r L^2 / 12 [kg m^2].
+    pub leg_inertia_kgm2: f64,
+    /// Core radius r [m].
+    pub core_radius_m: f64,
+    /// Leg length L [m].
+    pub leg_length_m: f64,
+    /// g [m/s^2].
+    pub gravity_mps2: f64,
+    /// Number of legs N.
+    pub legs: usize,
+    /// phi = 180/N [rad].
+    pub phi_rad: f64,
+}
+
+impl LegBody {
+    /// The body of `model`'s robot.
+    pub fn from_model(model: &Model) -> Self {
+        let r = &model.robot;
+        Self {
+            core_mass_kg: model.mass.mass_kg,
+            core_inertia_kgm2: model.mass.inertia_kgm2,
+            leg_mass_kg: r.leg_mass_kg,
+            leg_inertia_kgm2: r.leg_mass_kg * r.leg_length_m * r.leg_length_m / 12.0,
+            core_radius_m: r.core_radius_m,
+            leg_length_m: r.leg_length_m,
+            gravity_mps2: r.gravity_mps2,
+            legs: r.legs as usize,
+            phi_rad: model.geometry.phi_rad,
+        }
+    }
+
+    /// Total mass M_d + N M_r [kg].
+    pub fn total_mass_kg(&self) -> f64 {
+        self.core_mass_kg + self.legs as f64 * self.leg_mass_kg
+    }
+
+    /// Sum of the protrusions of one leg's two ends, L - 2r [m].
+    pub fn travel_m(&self) -> f64 {
+        self.leg_length_m - 2.0 * self.core_radius_m
+    }
+}
+
+/// Everything one Phase II needs: the body, the pivot, the start and each leg's plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LegPhaseTwoSetup {
+    /// Mass and geometry.
+    pub body: LegBody,
+    /// Pivot distance rho = |CQ| = r + r_{1,0} [m].
+    pub pivot_radius_m: f64,
+    /// theta0 [rad]: beta at the start; touchdown at 180 deg - theta0.
+    pub theta0_rad: f64,
+    /// Pivot end j_p, 0-based modulo 2N (end j points along psi + j phi).
+    pub pivot_end: usize,
+    /// Cycle index (positions: Q is at z = (cycle + 1) a).
+    pub cycle: u32,
+    /// Step length a [m].
+    pub step_length_m: f64,
+    /// Absolute time of the braking instant, the clock of the plans [s].
+    pub t_start_s: f64,
+    /// beta-dot just after braking [rad/s].
+    pub beta_rate_start: f64,
+    /// Protrusion plan of each leg's reference end (`legs` entries, absolute times): a
+    /// `Hold` or a `Move` (a rest-to-rest quintic, held at its end values outside its span).
+    /// The pivot leg's entry must hold its contact protrusion.
+    pub plans: Vec<Segment>,
+}
+
+impl LegPhaseTwoSetup {
+    /// The setup of cycle `cycle`'s Phase II in `model`, braking at absolute time `t_start_s`
+    /// with post-braking rate `beta_rate_start`, the free legs on `schedule` (each leg's
+    /// segment active just after braking; the pivot leg locked at r_{1,0}).
+    pub fn for_cycle(
+        model: &Model,
+        schedule: &LegSchedule,
+        cycle: u32,
+        t_start_s: f64,
+        beta_rate_start: f64,
+    ) -> Self {
+        let n = model.robot.legs as usize;
+        let g = &model.geometry;
+        let pivot_end = (cycle as usize + 1) % (2 * n);
+        let travel = model.leg_travel_m();
+        let plans = (0..n)
+            .map(|k| {
+                if k == pivot_end % n {
+                    let p = if pivot_end < n {
+                        g.min_extension_m
+                    } else {
+                        travel - g.min_extension_m
+                    };
+                    Segment::Hold {
+                        t0: t_start_s,
+                        t1: t_start_s,
+                        p,
+                    }
+                } else if schedule.legs.len() == n {
+                    *schedule.segment(k, t_start_s)
+                } else {
+                    Segment::Hold {
+                        t0: t_start_s,
+                        t1: t_start_s,
+                        p: 0.5 * travel,
+                    }
+                }
+            })
+            .collect();
+        Self {
+            body: LegBody::from_model(model),
+            pivot_radius_m: g.pivot_radius_m,
+            theta0_rad: g.theta0_rad,
+            pivot_end,
+            cycle,
+            step_length_m: g.step_length_m,
+            t_start_s,
+            beta_rate_start,
+            plans,
+        }
+    }
+}
+
+/// A leg end or the core touching the ground during Phase II.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GroundContact {
+    /// Time since the start of Phase II [s].
+    pub time_s: f64,
+    /// The end (0-based, modulo 2N), or `None` for the core.
+    pub end: Option<u32>,
+}
+
+/// Precomputed per-leg constants of one Phase II.
+#[derive(Debug, Clone, Copy)]
+struct LegConst {
+    /// v_k = (cos, sin)(alpha_k).
+    v: Vec2,
+    /// a . v_k = -rho v_z.
+    a_dot_v: f64,
+    /// a x v_k = -rho v_y.
+    a_cross_v: f64,
+}
+
+/// The Phase II system with leg mass (the ODE right-hand side and its helpers).
+#[derive(Debug, Clone)]
+pub struct LegSystem {
+    setup: LegPhaseTwoSetup,
+    consts: Vec<LegConst>,
+    offset: f64,
+    travel: f64,
+    j0: f64,
+}
+
+impl LegSystem {
+    /// Prepares `setup`.
+    pub fn new(setup: LegPhaseTwoSetup) -> Self {
+        let b = &setup.body;
+        let rho = setup.pivot_radius_m;
+        let consts = (0..b.legs)
+            .map(|k| {
+                let v = Vec2::polar((k as f64 - setup.pivot_end as f64) * b.phi_rad);
+                LegConst {
+                    v,
+                    a_dot_v: -rho * v.z,
+                    a_cross_v: -rho * v.y,
+                }
+            })
+            .collect();
+        Self {
+            offset: b.core_radius_m - 0.5 * b.leg_length_m,
+            travel: b.travel_m(),
+            j0: b.core_inertia_kgm2
+                + b.legs as f64 * b.leg_inertia_kgm2
+                + b.core_mass_kg * rho * rho,
+            consts,
+            setup,
+        }
+    }
+
+    /// The setup.
+    pub fn setup(&self) -> &LegPhaseTwoSetup {
+        &self.setup
+    }
+
+    /// Planned motion of leg `k`'s reference end at local time `tau`.
+    pub fn leg_motion(&self, k: usize, tau: f64) -> LegMotion {
+        let t = self.setup.t_start_s + tau;
+        free_leg_motion(
+            std::slice::from_ref(&self.setup.plans[k]),
+            t,
+            self.travel,
+            0.0,
+        )
+    }
+
+    /// beta-ddot and the actuator power at local time `tau` and state (beta, beta-dot).
+    pub fn accel_power(&self, tau: f64, beta: f64, rate: f64) -> (f64, f64) {
+        let b = &self.setup.body;
+        let rho = self.setup.pivot_radius_m;
+        let mr = b.leg_mass_kg;
+        let g = b.gravity_mps2;
+        let (sb, cb) = beta.sin_cos();
+        if mr == 0.0 {
+            // Eq. (19) exactly.
+            let j = self.j0;
+            return (-g * b.core_mass_kg * rho * cb / j, 0.0);
+        }
+        let (mut jl, mut jdot, mut hdot, mut sz, mut sy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for (k, c) in self.consts.iter().enumerate() {
+            let lm = self.leg_motion(k, tau);
+            let d = lm.protrusion_m + self.offset;
+            jl += rho * rho + 2.0 * d * c.a_dot_v + d * d;
+            jdot += lm.rate_mps * (c.a_dot_v + d);
+            hdot += lm.accel_mps2 * c.a_cross_v;
+            sz += -rho + d * c.v.z;
+            sy += d * c.v.y;
+        }
+        let j = self.j0 + mr * jl;
+        let sz = -b.core_mass_kg * rho + mr * sz;
+        let sy = mr * sy;
+        let acc = (mr * hdot - 2.0 * mr * jdot * rate + g * (cb * sz + sb * sy)) / j;
+        // Actuator power, from Newton's law on each leg along its axis.
+        let c_acc = Vec2::new(sb, cb) * (rho * acc) + Vec2::new(cb, -sb) * (rho * rate * rate);
+        let mut p = 0.0;
+        for (k, c) in self.consts.iter().enumerate() {
+            let lm = self.leg_motion(k, tau);
+            if lm.rate_mps == 0.0 {
+                continue;
+            }
+            let d = lm.protrusion_m + self.offset;
+            // u_k = Rot(-beta) v_k.
+            let u = Vec2::new(c.v.z * cb + c.v.y * sb, c.v.y * cb - c.v.z * sb);
+            let axial = c_acc.dot(u) + lm.accel_mps2 - d * rate * rate + g * u.y;
+            p += mr * axial * lm.rate_mps;
+        }
+        (acc, p)
+    }
+
+    /// Mechanical energy (kinetic, potential) at local time `tau` and state (beta, beta-dot),
+    /// potential zero at ground level [J].
+    pub fn energy(&self, tau: f64, beta: f64, rate: f64) -> (f64, f64) {
+        let b = &self.setup.body;
+        let rho = self.setup.pivot_radius_m;
+        let mr = b.leg_mass_kg;
+        let (sb, cb) = beta.sin_cos();
+        let (mut jl, mut h, mut slide, mut sz, mut sy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for (k, c) in self.consts.iter().enumerate() {
+            let lm = self.leg_motion(k, tau);
+            let d = lm.protrusion_m + self.offset;
+            jl += rho * rho + 2.0 * d * c.a_dot_v + d * d;
+            h += lm.rate_mps * c.a_cross_v;
+            slide += lm.rate_mps * lm.rate_mps;
+            sz += -rho + d * c.v.z;
+            sy += d * c.v.y;
+        }
+        let j = self.j0 + mr * jl;
+        let kinetic = 0.5 * j * rate * rate - mr * h * rate + 0.5 * mr * slide;
+        let sz = -b.core_mass_kg * rho + mr * sz;
+        let potential = b.gravity_mps2 * (-sb * sz + cb * mr * sy);
+        (kinetic, potential)
+    }
+
+    /// Lowest height over the core's bottom and every non-pivot leg end, and which it is
+    /// (`None`: the core) [m].
+    pub fn lowest_point(&self, tau: f64, beta: f64) -> (f64, Option<u32>) {
+        let b = &self.setup.body;
+        let rho = self.setup.pivot_radius_m;
+        let n = b.legs;
+        let (sb, cb) = beta.sin_cos();
+        let yc = rho * sb;
+        let mut best = (yc - b.core_radius_m, None);
+        for (k, c) in self.consts.iter().enumerate() {
+            let p = self.leg_motion(k, tau).protrusion_m;
+            // u_k . y = sin(alpha_k - beta).
+            let uy = c.v.y * cb - c.v.z * sb;
+            for (end, prot, sy) in [(k, p, uy), (k + n, self.travel - p, -uy)] {
+                if end == self.setup.pivot_end {
+                    continue;
+                }
+                let y = yc + (b.core_radius_m + prot) * sy;
+                if y < best.0 {
+                    best = (y, Some(end as u32));
+                }
+            }
+        }
+        best
+    }
+
+    /// Fills `out` with the full kinematic state at local time `tau` for the pendulum state
+    /// `st` (positions in the run's frame: Q at z = (cycle + 1) a).
+    pub fn fill_kinematics(&self, tau: f64, st: &PhaseTwoState, out: &mut Kinematics) {
+        let s = &self.setup;
+        let n = s.body.legs;
+        let rho = s.pivot_radius_m;
+        let (sb, cb) = st.beta.sin_cos();
+        let q = Vec2::new((f64::from(s.cycle) + 1.0) * s.step_length_m, 0.0);
+        out.t_s = s.t_start_s + tau;
+        out.mode = Mode::PhaseTwo;
+        out.cycle = s.cycle;
+        out.center = q + Vec2::new(-cb, sb) * rho;
+        out.velocity = Vec2::new(sb, cb) * (rho * st.beta_rate);
+        out.acceleration = Vec2::new(sb, cb) * (rho * st.beta_accel)
+            + Vec2::new(cb, -sb) * (rho * st.beta_rate * st.beta_rate);
+        out.angle_rad = 2.0 * std::f64::consts::PI - st.beta - s.pivot_end as f64 * s.body.phi_rad;
+        out.spin = -st.beta_rate;
+        out.spin_accel = -st.beta_accel;
+        out.contacts = [
+            None,
+            Some(ContactPoint {
+                end: s.pivot_end,
+                leg: s.pivot_end % n,
+                reference_end: s.pivot_end < n,
+                lever: Vec2::new(cb, -sb) * rho,
+            }),
+        ];
+        out.legs.resize(n, LegMotion::default());
+        for (k, lm) in out.legs.iter_mut().enumerate() {
+            *lm = self.leg_motion(k, tau);
+        }
+    }
+}
+
+/// The ODE in the crate's form: y = (beta, beta-dot, W).
+struct Rhs<'a>(&'a LegSystem);
+
+impl ODE<f64, [f64; 3]> for Rhs<'_> {
+    fn diff(&self, t: f64, y: &[f64; 3], dydt: &mut [f64; 3]) {
+        let (acc, p) = self.0.accel_power(t, y[0], y[1]);
+        *dydt = [y[1], acc, p];
+    }
+}
+
+/// Interior nodes per step of the stored interpolant (plus both ends).
+const INNER: usize = 3;
+/// Nodes of a step, s = (t - t0)/h.
+const S_NODES: [f64; INNER + 2] = [0.0, 0.25, 0.5, 0.75, 1.0];
+/// Hermite coefficients per component (values and derivatives at every node).
+const NC: usize = 2 * (INNER + 2);
+
+/// One accepted step as a Hermite interpolant of degree 9 (Newton form in s = (t - t0)/h,
+/// each node doubled: value and derivative) of beta, beta-dot and W, through the step's
+/// ends and three interior points of the solver's dense output.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Step {
+    t0: f64,
+    h: f64,
+    coef: [[f64; NC]; 3],
+}
+
+impl Step {
+    fn new(t0: f64, t1: f64, y: &[[f64; 3]; INNER + 2], f: &[[f64; 3]; INNER + 2]) -> Self {
+        let h = t1 - t0;
+        let z: [f64; NC] = std::array::from_fn(|i| S_NODES[i / 2]);
+        let mut coef = [[0.0; NC]; 3];
+        for (c, out) in coef.iter_mut().enumerate() {
+            // Divided differences with repeated nodes (derivatives scaled by h).
+            let mut q: [f64; NC] = std::array::from_fn(|i| y[i / 2][c]);
+            out[0] = q[0];
+            for i in 0..NC - 1 {
+                q[i] = if z[i + 1] == z[i] {
+                    f[i / 2][c] * h
+                } else {
+                    (q[i + 1] - q[i]) / (z[i + 1] - z[i])
+                };
+            }
+            out[1] = q[0];
+            for order in 2..NC {
+                for i in 0..NC - order {
+                    q[i] = (q[i + 1] - q[i]) / (z[i + order] - z[i]);
+                }
+                out[order] = q[0];
+            }
+        }
+        Self { t0, h, coef }
+    }
+
+    fn eval(&self, t: f64, c: usize) -> f64 {
+        let s = (t - self.t0) / self.h;
+        let k = &self.coef[c];
+        let mut v = k[NC - 1];
+        for i in (0..NC - 1).rev() {
+            v = k[i] + (s - S_NODES[i / 2]) * v;
+        }
+        v
+    }
+}
+
+/// The solved Phase II with leg mass.
+#[derive(Debug, Clone)]
+pub struct LegPhaseTwo {
+    system: LegSystem,
+    steps: Vec<Step>,
+    /// How the phase ends (touchdown, or the apex of a stall).
+    pub end: PhaseTwoEnd,
+    /// Duration until the mode ends [s]: touchdown, or the fall back to beta = theta0
+    /// after a stall (or [`MAX_DURATION_S`] if neither happens).
+    pub duration_s: f64,
+    /// State at the end of the mode.
+    pub end_state: PhaseTwoState,
+    /// The first ground contact of the core or a non-pivot end, if any.
+    pub ground_contact: Option<GroundContact>,
+    /// Actuator work over the mode [J].
+    pub work_j: f64,
+    /// Accepted integration steps.
+    pub accepted_steps: usize,
+    /// Right-hand side evaluations.
+    pub evaluations: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Found {
+    Touchdown,
+    FallBack,
+}
+
+struct Recorder<'a> {
+    sys: &'a LegSystem,
+    beta_end: f64,
+    beta_start: f64,
+    steps: Vec<Step>,
+    apex: Option<(f64, [f64; 3])>,
+    ground: Option<GroundContact>,
+    done: Option<(Found, f64, [f64; 3])>,
+    evals: usize,
+    last_f: Option<(f64, [f64; 3])>,
+}
+
+impl Recorder<'_> {
+    fn deriv(&mut self, t: f64, y: &[f64; 3]) -> [f64; 3] {
+        self.evals += 1;
+        let (a, p) = self.sys.accel_power(t, y[0], y[1]);
+        [y[1], a, p]
+    }
+}
+
+/// Root of g on [a, b] with g(a) > 0 >= g(b) (or the reverse), by Illinois false position.
+fn locate(mut a: f64, mut b: f64, mut fa: f64, mut fb: f64, g: &mut impl FnMut(f64) -> f64) -> f64 {
+    if fb == 0.0 {
+        return b;
+    }
+    let mut side = 0i8;
+    for _ in 0..200 {
+        if (b - a).abs() <= EVENT_TOL_S {
+            break;
+        }
+        let mut c = (a * fb - b * fa) / (fb - fa);
+        if !(c > a.min(b) && c < a.max(b)) {
+            c = 0.5 * (a + b);
+        }
+        let fc = g(c);
+        if fc == 0.0 {
+            return c;
+        }
+        if (fc > 0.0) == (fa > 0.0) {
+            a = c;
+            fa = fc;
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        } else {
+            b = c;
+            fb = fc;
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    b
+}
+
+impl Solout<f64, [f64; 3]> for Recorder<'_> {
+    fn solout<I>(
+        &mut self,
+        t_curr: f64,
+        t_prev: f64,
+        y_curr: &[f64; 3],
+        y_prev: &[f64; 3],
+        interp: &mut I,
+        _solution: &mut Solution<f64, [f64; 3]>,
+    ) -> ControlFlag<f64, [f64; 3]>
+    where
+        I: Interpolation<f64, [f64; 3]> + ?Sized,
+    {
+        if t_curr <= t_prev {
+            return ControlFlag::Continue;
+        }
+        let h = t_curr - t_prev;
+        let mut ys = [*y_prev; INNER + 2];
+        let mut fs = [[0.0; 3]; INNER + 2];
+        fs[0] = match self.last_f {
+            Some((t, f)) if t == t_prev => f,
+            _ => self.deriv(t_prev, y_prev),
+        };
+        for i in 1..=INNER {
+            let t = t_prev + S_NODES[i] * h;
+            ys[i] = interp.interpolate(t).unwrap_or(*y_curr);
+            fs[i] = self.deriv(t, &ys[i]);
+        }
+        ys[INNER + 1] = *y_curr;
+        fs[INNER + 1] = self.deriv(t_curr, y_curr);
+        self.last_f = Some((t_curr, fs[INNER + 1]));
+        self.steps.push(Step::new(t_prev, t_curr, &ys, &fs));
+        let mut at = |t: f64| interp.interpolate(t).unwrap_or(*y_curr);
+        // Ground contact (recorded, not terminal).
+        if self.ground.is_none() {
+            let sys = self.sys;
+            let low = |t: f64, y: &[f64; 3]| sys.lowest_point(t, y[0]);
+            let (g0, _) = low(t_prev, y_prev);
+            let (g1, _) = low(t_curr, y_curr);
+            if g0 - GROUND_TOL_M > 0.0 && g1 - GROUND_TOL_M <= 0.0 {
+                let mut g = |t: f64| low(t, &at(t)).0 - GROUND_TOL_M;
+                let tg = locate(t_prev, t_curr, g0 - GROUND_TOL_M, g1 - GROUND_TOL_M, &mut g);
+                let end = low(tg, &at(tg)).1;
+                self.ground = Some(GroundContact { time_s: tg, end });
+            }
+        }
+        // Stall apex: beta-dot falls through zero before touchdown.
+        let mut from = (t_prev, *y_prev);
+        if self.apex.is_none() && y_prev[1] > 0.0 && y_curr[1] <= 0.0 {
+            let mut g = |t: f64| at(t)[1];
+            let ta = locate(t_prev, t_curr, y_prev[1], y_curr[1], &mut g);
+            let ya = at(ta);
+            // Unless touchdown comes first in this step.
+            if ya[0] < self.beta_end {
+                self.apex = Some((ta, ya));
+                from = (ta, ya);
+            }
+        }
+        // Touchdown: beta rises through 180 - theta0.
+        let (t_a, y_a) = from;
+        if y_a[0] < self.beta_end && y_curr[0] >= self.beta_end {
+            let mut g = |t: f64| at(t)[0] - self.beta_end;
+            let td = locate(
+                t_a,
+                t_curr,
+                y_a[0] - self.beta_end,
+                y_curr[0] - self.beta_end,
+                &mut g,
+            );
+            let mut y = at(td);
+            y[0] = self.beta_end;
+            self.done = Some((Found::Touchdown, td, y));
+            return ControlFlag::Terminate;
+        }
+        // Fall back after a stall: beta returns to theta0.
+        if self.apex.is_some() && y_a[0] > self.beta_start && y_curr[0] <= self.beta_start {
+            let mut g = |t: f64| at(t)[0] - self.beta_start;
+            let tf = locate(
+                t_a,
+                t_curr,
+                y_a[0] - self.beta_start,
+                y_curr[0] - self.beta_start,
+                &mut g,
+            );
+            let mut y = at(tf);
+            y[0] = self.beta_start;
+            self.done = Some((Found::FallBack, tf, y));
+            return ControlFlag::Terminate;
+        }
+        ControlFlag::Continue
+    }
+}
+
+impl LegPhaseTwo {
+    /// Integrates Phase II of `setup` to its touchdown, or through its stall apex to the fall
+    /// back.
+    pub fn solve(setup: LegPhaseTwoSetup) -> Self {
+        Self::solve_with_tolerance(setup, RTOL, ATOL)
+    }
+
+    /// [`LegPhaseTwo::solve`] at relative tolerance `rtol` and absolute tolerance `atol`.
+    pub fn solve_with_tolerance(setup: LegPhaseTwoSetup, rtol: f64, atol: f64) -> Self {
+        let system = LegSystem::new(setup);
+        let s = system.setup();
+        let beta_start = s.theta0_rad;
+        let beta_end = std::f64::consts::PI - s.theta0_rad;
+        let w0 = s.beta_rate_start;
+        let y0 = [beta_start, w0, 0.0];
+        let mut rec = Recorder {
+            sys: &system,
+            beta_end,
+            beta_start,
+            steps: Vec::with_capacity(64),
+            apex: None,
+            ground: None,
+            done: None,
+            evals: 0,
+            last_f: None,
+        };
+        let mut evaluations = 0;
+        let mut accepted = 0;
+        if beta_end > beta_start {
+            let (acc0, _) = system.accel_power(0.0, beta_start, w0);
+            if w0 < 0.0 || (w0 == 0.0 && acc0 <= 0.0) {
+                // At rest and pulled back (or already falling): the start is the apex and
+                // the robot falls back at once.
+                rec.apex = Some((0.0, y0));
+                rec.done = Some((Found::FallBack, 0.0, y0));
+            } else {
+                let mut method = ExplicitRungeKutta::rkv988e()
+                    .rtol(rtol)
+                    .atol(atol)
+                    .max_steps(1_000_000);
+                let rhs = Rhs(&system);
+                if let Ok(sol) = solve_ode(&mut method, &rhs, 0.0, MAX_DURATION_S, &y0, &mut rec) {
+                    evaluations = sol.evals.function;
+                    accepted = sol.steps.accepted;
+                }
+            }
+        } else {
+            rec.done = Some((Found::Touchdown, 0.0, y0));
+        }
+        evaluations += rec.evals;
+        let (found, t_end, y_end) = rec.done.unwrap_or_else(|| {
+            let last = rec.steps.last().map_or((0.0, y0), |st| {
+                let t = st.t0 + st.h;
+                (t, [st.eval(t, 0), st.eval(t, 1), st.eval(t, 2)])
+            });
+            (Found::FallBack, last.0, last.1)
+        });
+        let (acc_end, _) = system.accel_power(t_end, y_end[0], y_end[1]);
+        let end = match (found, rec.apex) {
+            (Found::Touchdown, _) => PhaseTwoEnd::Touchdown {
+                duration_s: t_end,
+                beta_rate: y_end[1],
+            },
+            (Found::FallBack, Some((ta, ya))) => PhaseTwoEnd::Stall {
+                apex_beta: ya[0],
+                apex_time_s: ta,
+            },
+            (Found::FallBack, None) => PhaseTwoEnd::Stall {
+                apex_beta: y_end[0],
+                apex_time_s: f64::INFINITY,
+            },
+        };
+        let ground = rec.ground.filter(|g| g.time_s < t_end);
+        let steps = rec.steps;
+        Self {
+            steps,
+            end,
+            duration_s: t_end,
+            end_state: PhaseTwoState {
+                beta: y_end[0],
+                beta_rate: y_end[1],
+                beta_accel: acc_end,
+            },
+            ground_contact: ground,
+            work_j: y_end[2],
+            accepted_steps: accepted,
+            evaluations,
+            system,
+        }
+    }
+
+    /// The system (EOM, energy, leg plans).
+    pub fn system(&self) -> &LegSystem {
+        &self.system
+    }
+
+    /// Whether the phase reaches its touchdown.
+    pub fn completes(&self) -> bool {
+        matches!(self.end, PhaseTwoEnd::Touchdown { .. })
+    }
+
+    fn step_at(&self, tau: f64) -> Option<&Step> {
+        if self.steps.is_empty() {
+            return None;
+        }
+        let i = self.steps.partition_point(|s| s.t0 + s.h < tau);
+        Some(&self.steps[i.min(self.steps.len() - 1)])
+    }
+
+    /// State at local time `tau` (clamped to [0, duration]).
+    pub fn state(&self, tau: f64) -> PhaseTwoState {
+        let s = self.system.setup();
+        if tau >= self.duration_s {
+            return self.end_state;
+        }
+        let tau = tau.max(0.0);
+        let (beta, rate) = match self.step_at(tau) {
+            Some(st) if tau > 0.0 => (st.eval(tau, 0), st.eval(tau, 1)),
+            _ => (s.theta0_rad, s.beta_rate_start),
+        };
+        let (acc, _) = self.system.accel_power(tau, beta, rate);
+        PhaseTwoState {
+            beta,
+            beta_rate: rate,
+            beta_accel: acc,
+        }
+    }
+
+    /// Actuator work from the start to local time `tau` [J].
+    pub fn work_until(&self, tau: f64) -> f64 {
+        if tau >= self.duration_s {
+            return self.work_j;
+        }
+        match self.step_at(tau) {
+            Some(st) if tau > 0.0 => st.eval(tau, 2),
+            _ => 0.0,
+        }
+    }
+
+    /// Mechanical energy (kinetic + potential) at local time `tau` [J].
+    pub fn energy(&self, tau: f64) -> f64 {
+        let st = self.state(tau);
+        let (k, p) = self
+            .system
+            .energy(tau.clamp(0.0, self.duration_s), st.beta, st.beta_rate);
+        k + p
+    }
+
+    /// Apex time (the stall's) or, over the top, the time of beta = 90 deg [s].
+    pub fn apex_time_s(&self) -> Option<f64> {
+        match self.end {
+            PhaseTwoEnd::Stall { apex_time_s, .. } => {
+                apex_time_s.is_finite().then_some(apex_time_s)
+            }
+            PhaseTwoEnd::Touchdown { .. } => {
+                let target = std::f64::consts::FRAC_PI_2;
+                let s = self.system.setup();
+                if s.theta0_rad >= target {
+                    return Some(0.0);
+                }
+                let i = self
+                    .steps
+                    .partition_point(|st| st.eval(st.t0 + st.h, 0) < target);
+                let st = self.steps.get(i)?;
+                let mut g = |t: f64| st.eval(t, 0) - target;
+                let (a, b) = (st.t0, st.t0 + st.h);
+                Some(locate(a, b, g(a), g(b), &mut g))
+            }
+        }
+    }
+}
