@@ -8,7 +8,7 @@ mod common;
 use common::*;
 use diametral::energy::mechanical_energy;
 use diametral::forces::Kinematics;
-use diametral::phase_two_legs::{LegPhaseTwo, LegPhaseTwoSetup, LegSystem};
+use diametral::motion::phase_two_legs::{LegPhaseTwo, LegPhaseTwoSetup, LegSystem};
 use diametral::schedule::Segment;
 use diametral::*;
 
@@ -143,7 +143,7 @@ fn held_legs_are_a_rigid_pendulum_about_the_pivot() {
         r.legs = n;
         let model = Model::new(&r, &gait(70.0, 0.3)).unwrap();
         let mut setup = cycle_one_setup(&Model::new(&robot(0.0), &gait(70.0, 0.3)).unwrap(), 1.0);
-        setup.body = diametral::phase_two_legs::LegBody::from_model(&model);
+        setup.body = diametral::motion::phase_two_legs::LegBody::from_model(&model);
         let pivot_leg = setup.pivot_end % 3;
         let travel = r.leg_travel_m();
         let pivot_p = if setup.pivot_end < 3 {
@@ -449,7 +449,7 @@ mod impacts {
     use super::*;
     use diametral::energy::momentum;
     use diametral::forces::kinematics_at;
-    use diametral::impact_legs::{
+    use diametral::motion::impact_legs::{
         braking_with_legs, combine, phase_one_unit, phase_two_basis, touchdown_with_legs,
     };
     use diametral::simulation::Mode;
