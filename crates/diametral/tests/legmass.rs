@@ -570,3 +570,75 @@ mod impacts {
         }
     }
 }
+
+mod runs {
+    use super::*;
+    use diametral::motion::run::{build_schedule, solve};
+    use diametral::motion::run_legs::solve_with_legs;
+
+    fn params() -> SimulationParams {
+        SimulationParams {
+            cycles: 3,
+            sample_rate_hz: 0.0,
+            ..SimulationParams::default()
+        }
+    }
+
+    #[test]
+    fn massless_legs_give_the_massless_run() {
+        for rate in [0.25, 0.3] {
+            let model = Model::new(&robot(0.0), &gait(70.0, rate)).unwrap();
+            let a = solve(&model, &params());
+            let b = solve_with_legs(&model, &params());
+            assert!(b.consistent);
+            assert_eq!(a.outcome.status, b.motion.outcome.status);
+            assert_eq!(a.spans.len(), b.motion.spans.len());
+            for (x, y) in a.spans.iter().zip(&b.motion.spans) {
+                assert!((x.t2e - y.t2e).abs() < 1e-10, "{} vs {}", x.t2e, y.t2e);
+                assert_eq!(x.completed, y.completed);
+            }
+            for (x, y) in a.cycles.iter().zip(&b.motion.cycles) {
+                assert!((x.phase2_apex_deg - y.phase2_apex_deg).abs() < 1e-8);
+                assert!((x.braking_loss_j - y.braking_loss_j).abs() < 1e-12);
+                if let (Some(p), Some(q)) = (x.touchdown_loss_j, y.touchdown_loss_j) {
+                    assert!((p - q).abs() < 1e-10);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_run_is_integrated_on_the_schedule_its_events_give() {
+        for mr in [0.5, 2.0] {
+            let model = Model::new(&robot(mr), &gait(70.0, 0.3)).unwrap();
+            let run = solve_with_legs(&model, &params());
+            assert!(
+                run.consistent,
+                "M_r {mr}: change {}",
+                run.fixed_point_change_s
+            );
+            assert_eq!(run.motion.outcome.status, Status::Completed);
+            // The schedule rebuilt from the run's own events is the one it reports ...
+            assert_eq!(build_schedule(&run.motion), run.motion.schedule);
+            // ... and solving every cycle again on it gives back every duration.
+            for (c, span) in run.motion.spans.iter().enumerate() {
+                let cyc = &run.cycles[c];
+                let setup = LegPhaseTwoSetup::for_cycle(
+                    &model,
+                    &run.motion.schedule,
+                    c as u32,
+                    span.t1e,
+                    cyc.braking.rate_after,
+                );
+                let again = LegPhaseTwo::solve(setup);
+                assert!(
+                    (again.duration_s - (span.t2e - span.t1e)).abs() < 1e-10,
+                    "M_r {mr} cycle {c}"
+                );
+            }
+            // Cycles differ with leg mass (the first holds a leg that has not landed yet).
+            let d: Vec<f64> = run.motion.spans.iter().map(|s| s.t2e - s.t1e).collect();
+            assert!((d[0] - d[2]).abs() > 1e-6, "{d:?}");
+        }
+    }
+}

@@ -7,7 +7,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::math::vec2::Vec2;
 use crate::model::Model;
-use crate::motion::schedule::{Segment, quintic_blend};
+use crate::motion::phase_one::PhaseOneState;
+use crate::motion::schedule::{LegSchedule, Segment, quintic_blend};
 
 /// Phase of a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -184,4 +185,65 @@ pub fn leg_centres<'a>(
             kin.velocity + u * lm.rate_mps + u.perp() * (d * kin.spin),
         )
     })
+}
+
+/// Fills `out` with the Phase I state `s` of cycle `cycle`, which started at `t1s`, at local
+/// time `tau`, the free legs on `schedule`. `s` may be any Phase I state (e.g. the one a
+/// touchdown impact leaves).
+#[allow(clippy::too_many_arguments)]
+pub fn fill_phase_one_with(
+    model: &Model,
+    schedule: &LegSchedule,
+    cycle: u32,
+    t1s: f64,
+    tau: f64,
+    s: &PhaseOneState,
+    out: &mut Kinematics,
+) {
+    let g = &model.geometry;
+    let n = model.robot.legs as usize;
+    let n_ends = 2 * n;
+    let travel = model.leg_travel_m();
+    let cf = f64::from(cycle);
+    let t = t1s + tau;
+    out.t_s = t;
+    out.mode = Mode::PhaseOne;
+    out.cycle = cycle;
+    out.center = Vec2::new(cf * g.step_length_m, 0.0) + s.center;
+    out.velocity = s.velocity;
+    out.acceleration = s.acceleration;
+    out.angle_rad = std::f64::consts::PI + s.theta - cf * g.phi_rad;
+    out.spin = s.theta_rate;
+    out.spin_accel = s.theta_accel;
+    let rear = cycle as usize % n_ends;
+    let front = (cycle as usize + 1) % n_ends;
+    let cp = |end: usize, lever: Vec2| ContactPoint {
+        end,
+        leg: end % n,
+        reference_end: end < n,
+        lever,
+    };
+    out.contacts = [
+        Some(cp(rear, -s.center)),
+        Some(cp(front, Vec2::new(g.step_length_m, 0.0) - s.center)),
+    ];
+    for (leg, lm) in out.legs.iter_mut().enumerate() {
+        *lm = if leg == rear % n {
+            let e = LegMotion {
+                protrusion_m: s.r1,
+                rate_mps: s.r1_rate,
+                accel_mps2: s.r1_accel,
+            };
+            reference(e, rear < n, travel)
+        } else if leg == front % n {
+            let e = LegMotion {
+                protrusion_m: s.r2,
+                rate_mps: s.r2_rate,
+                accel_mps2: s.r2_accel,
+            };
+            reference(e, front < n, travel)
+        } else {
+            free_leg_motion(&schedule.legs[leg], t, travel, g.max_extension_m)
+        };
+    }
 }

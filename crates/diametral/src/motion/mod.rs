@@ -8,5 +8,6 @@ pub mod phase_one;
 pub mod phase_two;
 pub mod phase_two_legs;
 pub mod run;
+pub mod run_legs;
 pub mod schedule;
 pub mod transition;

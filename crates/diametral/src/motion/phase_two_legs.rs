@@ -59,10 +59,11 @@ use crate::motion::body::{ContactPoint, Kinematics, LegMotion, Mode, free_leg_mo
 use crate::motion::phase_two::{PhaseTwoEnd, PhaseTwoState};
 use crate::motion::schedule::{LegSchedule, Segment};
 
-/// Relative tolerance of the Phase II integration (absolute: [`ATOL`]).
-pub const RTOL: f64 = 1e-12;
+/// Relative tolerance of the Phase II integration (absolute: [`ATOL`]): event times to
+/// ~1e-11 s and the energy balance to ~1e-10 relative (tested against 1e-9 s and 1e-8).
+pub const RTOL: f64 = 1e-11;
 /// Absolute tolerance of the Phase II integration.
-pub const ATOL: f64 = 1e-13;
+pub const ATOL: f64 = 1e-12;
 /// Event times are located to this many seconds on the dense output.
 pub const EVENT_TOL_S: f64 = 1e-13;
 /// A ground contact is an end (or the core) below this height [m] (negative: rounding at

@@ -3,7 +3,9 @@
 
 use crate::math::vec2::Vec2;
 use crate::motion::body::reference;
-pub use crate::motion::body::{ContactPoint, Kinematics, LegMotion, free_leg_motion};
+pub use crate::motion::body::{
+    ContactPoint, Kinematics, LegMotion, fill_phase_one_with, free_leg_motion,
+};
 use crate::motion::phase_one::PhaseOneState;
 use crate::motion::phase_two::{PhaseTwo, PhaseTwoState};
 use crate::motion::run::{Mode, Motion};
@@ -18,53 +20,7 @@ pub fn fill_phase_one(
     s: &PhaseOneState,
     out: &mut Kinematics,
 ) {
-    let model = &sim.model;
-    let g = &model.geometry;
-    let n = model.robot.legs as usize;
-    let n_ends = 2 * n;
-    let travel = model.leg_travel_m();
-    let cf = f64::from(cycle);
-    let t = t1s + tau;
-    out.t_s = t;
-    out.mode = Mode::PhaseOne;
-    out.cycle = cycle;
-    out.center = Vec2::new(cf * g.step_length_m, 0.0) + s.center;
-    out.velocity = s.velocity;
-    out.acceleration = s.acceleration;
-    out.angle_rad = std::f64::consts::PI + s.theta - cf * g.phi_rad;
-    out.spin = s.theta_rate;
-    out.spin_accel = s.theta_accel;
-    let rear = cycle as usize % n_ends;
-    let front = (cycle as usize + 1) % n_ends;
-    let cp = |end: usize, lever: Vec2| ContactPoint {
-        end,
-        leg: end % n,
-        reference_end: end < n,
-        lever,
-    };
-    out.contacts = [
-        Some(cp(rear, -s.center)),
-        Some(cp(front, Vec2::new(g.step_length_m, 0.0) - s.center)),
-    ];
-    for (leg, lm) in out.legs.iter_mut().enumerate() {
-        *lm = if leg == rear % n {
-            let e = LegMotion {
-                protrusion_m: s.r1,
-                rate_mps: s.r1_rate,
-                accel_mps2: s.r1_accel,
-            };
-            reference(e, rear < n, travel)
-        } else if leg == front % n {
-            let e = LegMotion {
-                protrusion_m: s.r2,
-                rate_mps: s.r2_rate,
-                accel_mps2: s.r2_accel,
-            };
-            reference(e, front < n, travel)
-        } else {
-            free_leg_motion(&sim.schedule.legs[leg], t, travel, g.max_extension_m)
-        };
-    }
+    fill_phase_one_with(&sim.model, &sim.schedule, cycle, t1s, tau, s, out);
 }
 
 /// Fills `out` with the Phase II state of cycle `cycle` (solution `p2`, started at `t1e`)
