@@ -79,9 +79,9 @@ fn check_line(out: &mut String, c: &Check) {
         out,
         "  {:<4}  {:<22} {:>12} {:<6} {}",
         if c.ok { "ok" } else { "FAIL" },
-        c.name,
+        c.name(),
         signed(c.margin),
-        c.unit,
+        c.unit(),
         c.detail
     );
 }
@@ -132,9 +132,9 @@ pub fn simulation(
             let _ = writeln!(
                 out,
                 "  {}: margin {} {}: {}",
-                c.name,
+                c.name(),
                 signed(c.margin),
-                c.unit,
+                c.unit(),
                 c.detail
             );
         }
@@ -214,8 +214,15 @@ pub fn simulation(
     out
 }
 
-/// The report of `check`: geometry and static checks, no simulation.
-pub fn check(model: &Model, config: &Config, source: &Source, checks: &[Check]) -> String {
+/// The report of `check`: geometry, static checks, then every check of the run `sim` (the
+/// summary evaluation) and the verdict.
+pub fn check(
+    model: &Model,
+    config: &Config,
+    source: &Source,
+    checks: &[Check],
+    sim: &Simulation,
+) -> String {
     let mut out = String::new();
     let g = &model.geometry;
     let _ = writeln!(
@@ -261,15 +268,11 @@ pub fn check(model: &Model, config: &Config, source: &Source, checks: &[Check]) 
         let line = format!("  {k:<34} {v} {u}");
         let _ = writeln!(out, "{}", line.trim_end());
     }
-    let _ = writeln!(out, "static checks (no simulation run):");
+    let _ = writeln!(out, "static checks (closed form, before any run):");
     for c in checks {
         check_line(&mut out, c);
     }
-    let failed: Vec<_> = checks
-        .iter()
-        .filter(|c| !c.ok)
-        .map(|c| c.name.as_str())
-        .collect();
+    let failed: Vec<_> = checks.iter().filter(|c| !c.ok).map(|c| c.name()).collect();
     if failed.is_empty() {
         let _ = writeln!(out, "result: all {} static checks pass", checks.len());
     } else {
@@ -281,6 +284,61 @@ pub fn check(model: &Model, config: &Config, source: &Source, checks: &[Check]) 
             failed.join(", ")
         );
     }
+    let o = &sim.outcome;
+    let run_checks: Vec<&Check> = sim
+        .checks
+        .iter()
+        .filter(|c| !checks.iter().any(|s| s.name == c.name))
+        .collect();
+    if o.status == Status::NotStarted {
+        let _ = writeln!(
+            out,
+            "checks of the run: none, the run does not start ({})",
+            o.reason
+        );
+    } else {
+        let _ = writeln!(
+            out,
+            "checks of the run ({} cycles, the evaluation `simulate` makes; force checks by the {} model):",
+            sim.params.cycles, config.forces.model
+        );
+        for c in &run_checks {
+            check_line(&mut out, c);
+        }
+    }
+    let _ = writeln!(
+        out,
+        "outcome: {} ({} of {} cycles completed): {}",
+        status_name(o.status),
+        o.cycles_completed,
+        sim.params.cycles,
+        o.reason
+    );
+    let all_failed: Vec<&str> = sim
+        .checks
+        .iter()
+        .filter(|c| !c.ok)
+        .map(|c| c.name.as_str())
+        .collect();
+    let _ = writeln!(
+        out,
+        "verdict: {}{}",
+        if sim.feasible() {
+            "feasible"
+        } else {
+            "infeasible"
+        },
+        if all_failed.is_empty() {
+            format!(" (all {} checks pass)", sim.checks.len())
+        } else {
+            format!(
+                " ({} of {} checks fail: {})",
+                all_failed.len(),
+                sim.checks.len(),
+                all_failed.join(", ")
+            )
+        }
+    );
     out
 }
 
