@@ -6,7 +6,8 @@
 //! the run: the cycles' timing) and counts the samples by arithmetic, so a front end can
 //! refuse, or warn about, a run whose output would not fit before spending the time.
 
-use crate::analysis::checks::{self, PHASE2_ENERGY};
+use crate::analysis::check_kind::CheckKind;
+use crate::analysis::checks;
 use crate::error::ParamError;
 use crate::model::Model;
 use crate::motion::run::{Motion, SimulationParams, run_cycles};
@@ -65,7 +66,10 @@ pub fn samples_between(t0: f64, t1: f64, rate: f64) -> u64 {
 pub fn estimate(model: &Model, params: &SimulationParams) -> Result<RunEstimate, ParamError> {
     params.validate()?;
     let statics = checks::static_checks(model);
-    if statics.iter().any(|c| !c.ok && c.name != PHASE2_ENERGY) {
+    if statics
+        .iter()
+        .any(|c| !c.ok && c.kind != CheckKind::Phase2Energy)
+    {
         return Ok(RunEstimate {
             samples: 0,
             modes: 0,
