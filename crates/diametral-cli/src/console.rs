@@ -288,7 +288,7 @@ pub fn check(
     let run_checks: Vec<&Check> = sim
         .checks
         .iter()
-        .filter(|c| !checks.iter().any(|s| s.name == c.name))
+        .filter(|c| !checks.iter().any(|s| s.kind == c.kind))
         .collect();
     if o.status == Status::NotStarted {
         let _ = writeln!(
@@ -318,7 +318,7 @@ pub fn check(
         .checks
         .iter()
         .filter(|c| !c.ok)
-        .map(|c| c.name.as_str())
+        .map(|c| c.name())
         .collect();
     let _ = writeln!(
         out,
