@@ -436,6 +436,18 @@ impl Checker<'_> {
                     });
                 }
             }
+            ValueKind::FloatList => {
+                let ok = match value {
+                    DeValue::Array(items) => items.iter().all(|v| {
+                        let v = v.get_ref();
+                        v.is_float() || v.is_integer()
+                    }),
+                    _ => false,
+                };
+                if !ok {
+                    return Err(wrong("an array of numbers, e.g. [0.2, 0.25, 0.3]"));
+                }
+            }
             ValueKind::Choice(choices) => {
                 let Some(s) = value.as_str() else {
                     return Err(wrong("a string"));

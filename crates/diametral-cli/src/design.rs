@@ -45,6 +45,10 @@ pub enum DesignCommand {
     /// A smooth Phase I profile that starts at the speed the touchdown leaves and carries
     /// Phase II over its apex with a margin: a gait that repeats with no speed jump.
     Periodic(PeriodicArgs),
+    /// The best Phase I actuation (a spline of K knots) and optionally other numeric keys
+    /// under every check: maximise speed or robustness, minimise cost of transport or peak
+    /// actuator force; `--pareto` for a trade-off front.
+    Optimize(Box<crate::optimize::OptimizeArgs>),
 }
 
 /// Arguments of `design scheme1` and `design scheme2`.
@@ -105,6 +109,7 @@ pub fn run(args: &DesignArgs) -> Result<String> {
         DesignCommand::Scheme2(a) => scheme(2, a),
         DesignCommand::Limits(a) => limits(a),
         DesignCommand::Periodic(a) => periodic(a),
+        DesignCommand::Optimize(a) => crate::optimize::run(a),
     }
 }
 
@@ -329,6 +334,7 @@ fn profile_kind(p: &Profile) -> &'static str {
         Profile::ConstantRate { .. } => "constant_rate",
         Profile::ConstantAcceleration { .. } => "constant_acceleration",
         Profile::Smooth { .. } => "smooth",
+        Profile::Spline { .. } => "spline",
     }
 }
 
@@ -339,6 +345,7 @@ fn configured_parameter(p: &Profile) -> f64 {
             acceleration_mps2, ..
         } => acceleration_mps2,
         Profile::Smooth { end_rate_mps, .. } => end_rate_mps,
+        Profile::Spline { ref rates_mps } => rates_mps.iter().copied().fold(0.0, f64::max),
     }
 }
 
@@ -666,6 +673,14 @@ pub fn profile_toml(p: &Profile) -> String {
             acceleration_mps2,
         } => format!(
             "[gait.profile]\nkind = \"constant_acceleration\"\nstart_rate_mps = {start_rate_mps:?}\nacceleration_mps2 = {acceleration_mps2:?}\n"
+        ),
+        Profile::Spline { ref rates_mps } => format!(
+            "[gait.profile]\nkind = \"spline\"\nrates_mps = [{}]\n",
+            rates_mps
+                .iter()
+                .map(|v| format!("{v:?}"))
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
     }
 }

@@ -10,6 +10,9 @@
 //! * `diametral design scheme1|scheme2 [--legs N] [--json]`
 //! * `diametral design limits CONFIG|--preset NAME [--scan LO:HI] [--json]`
 //! * `diametral design periodic CONFIG|--preset NAME [--apex-margin X] [--json]`
+//! * `diametral design optimize CONFIG|--preset NAME [--objective NAME] [--knots K]
+//!   [--free KEY=LO:HI]... [--margin CHECK=VALUE]... [--periodic] [--out FILE.toml]
+//!   [--pareto[=A,B]] [--json]`
 //! * `diametral sweep CONFIG|--preset NAME --vary KEY=START:STOP:STEP... [--out FILE.csv]
 //!   [--heatmap METRIC [--heatmap-out FILE.svg]] [--json]`
 //!
@@ -24,6 +27,7 @@ pub mod console;
 pub mod design;
 pub mod error;
 pub mod heatmap;
+pub mod optimize;
 pub mod output;
 pub mod presets;
 pub mod report;

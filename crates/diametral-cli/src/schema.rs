@@ -14,6 +14,8 @@ pub enum ValueKind {
     Integer,
     /// A string from a fixed list.
     Choice(&'static [&'static str]),
+    /// An array of floats (TOML integers accepted), of a length given in the key's range.
+    FloatList,
 }
 
 /// One key of the config.
@@ -67,7 +69,7 @@ pub struct SectionSpec {
 }
 
 /// Profile kinds, as the library's `Profile` tags them.
-pub const PROFILE_KINDS: &[&str] = &["constant_rate", "constant_acceleration", "smooth"];
+pub const PROFILE_KINDS: &[&str] = &["constant_rate", "constant_acceleration", "smooth", "spline"];
 
 /// Force models, as the library's `ForceModel` names them.
 pub const FORCE_MODELS: &[&str] = &["particle", "min_norm", "min_friction"];
@@ -234,10 +236,10 @@ pub const KEYS: &[KeySpec] = &[
         kind: ValueKind::Choice(PROFILE_KINDS),
         required: true,
         profile_kinds: &[],
-        meaning: "Profile kind: `constant_rate` (r1-dot constant, the paper's), `constant_acceleration` (r1-ddot constant) or `smooth` (rate blended from start to end with zero r1-ddot at both ends of the blend)",
+        meaning: "Profile kind: `constant_rate` (r1-dot constant, the paper's), `constant_acceleration` (r1-ddot constant), `smooth` (rate blended from start to end with zero r1-ddot at both ends of the blend) or `spline` (rate through K knots equispaced in Phase I time, a monotone cubic: PCHIP)",
         unit: "-",
         default: "required",
-        range: "\"constant_rate\", \"constant_acceleration\" or \"smooth\"",
+        range: "\"constant_rate\", \"constant_acceleration\", \"smooth\" or \"spline\"",
     },
     KeySpec {
         path: "gait.profile.rate_mps",
@@ -288,6 +290,16 @@ pub const KEYS: &[KeySpec] = &[
         unit: "s",
         default: "absent: solved so the blend ends exactly when Phase I ends",
         range: "> 0, finite",
+    },
+    KeySpec {
+        path: "gait.profile.rates_mps",
+        kind: ValueKind::FloatList,
+        required: true,
+        profile_kinds: &["spline"],
+        meaning: "Knot rates of r1-dot at t = i T / (K - 1), i = 0..K-1, over the Phase I duration T; between knots a monotone cubic (PCHIP), so the rate stays between neighbouring knots and r1, r1-dot, r1-ddot are continuous; T = travel / mean rate (closed form); equal knots are exactly constant_rate",
+        unit: "m/s",
+        default: "required for kind = \"spline\"",
+        range: "1 to 12 numbers, each > 0 and finite",
     },
     // [simulation]
     KeySpec {

@@ -154,6 +154,7 @@ fn profile_kind(p: &Profile) -> &'static str {
         Profile::ConstantRate { .. } => "constant_rate",
         Profile::ConstantAcceleration { .. } => "constant_acceleration",
         Profile::Smooth { .. } => "smooth",
+        Profile::Spline { .. } => "spline",
     }
 }
 
@@ -161,7 +162,7 @@ fn profile_kind(p: &Profile) -> &'static str {
 fn numeric_keys(kind: &str) -> Vec<&'static str> {
     schema::KEYS
         .iter()
-        .filter(|k| !matches!(k.kind, ValueKind::Choice(_)))
+        .filter(|k| !matches!(k.kind, ValueKind::Choice(_) | ValueKind::FloatList))
         .filter(|k| k.applies_to_profile(kind))
         .map(|k| k.path)
         .collect()
@@ -181,9 +182,9 @@ pub fn parse_vary(text: &str, kind: &str) -> Result<Axis, InputError> {
             allowed()
         ))
     })?;
-    if matches!(spec.kind, ValueKind::Choice(_)) {
+    if matches!(spec.kind, ValueKind::Choice(_) | ValueKind::FloatList) {
         return Err(bad(format!(
-            "`{key}` is not numeric (it is one of {}); numeric keys are {}",
+            "`{key}` is not a single number (it is {}); numeric keys are {}",
             spec.range,
             allowed()
         )));

@@ -18,6 +18,7 @@ pub mod gait;
 pub mod geometry;
 pub mod limits;
 pub mod model;
+pub mod optimize;
 pub mod periodic;
 pub mod phase_one;
 pub mod phase_two;
@@ -25,6 +26,7 @@ pub mod profile;
 pub mod robot;
 pub mod schedule;
 pub mod simulation;
+pub mod spline;
 pub mod transition;
 pub mod vec2;
 

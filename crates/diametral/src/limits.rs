@@ -47,6 +47,8 @@ pub fn parameter_of(profile: &Profile) -> (&'static str, &'static str) {
         Profile::ConstantRate { .. } => ("gait.profile.rate_mps", "m/s"),
         Profile::ConstantAcceleration { .. } => ("gait.profile.acceleration_mps2", "m/s^2"),
         Profile::Smooth { .. } => ("gait.profile.end_rate_mps", "m/s"),
+        // The largest knot, the others scaled with it (the spline's shape kept).
+        Profile::Spline { .. } => ("gait.profile.rates_mps", "m/s"),
     }
 }
 
@@ -59,6 +61,12 @@ pub fn with_parameter(gait: &Gait, value: f64) -> Gait {
             acceleration_mps2, ..
         } => *acceleration_mps2 = value,
         Profile::Smooth { end_rate_mps, .. } => *end_rate_mps = value,
+        Profile::Spline { rates_mps } => {
+            let top = rates_mps.iter().copied().fold(0.0, f64::max);
+            for v in rates_mps.iter_mut() {
+                *v *= value / top;
+            }
+        }
     }
     g
 }

@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{ParamError, finite, non_negative, positive};
+use crate::spline::{MAX_KNOTS, RateSpline};
 
 /// How the rear leg's extension r1 is driven during Phase I.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -35,6 +36,15 @@ pub enum Profile {
         /// Blend duration T [s]; `None` solves T so the blend ends exactly when Phase I
         /// ends: T = 2 (r_end - r_{1,0}) / (v0 + v1).
         duration_s: Option<f64>,
+    },
+    /// The rate r1-dot as a monotone piecewise cubic (PCHIP) through K knots equispaced in
+    /// normalised Phase I time t / T (see [`crate::spline`]): r1, r1-dot and r1-ddot are
+    /// continuous and closed form, and T = travel / (mean rate) exactly. Equal knots are
+    /// exactly `constant_rate`.
+    Spline {
+        /// Knot rates [m/s], 1 to [`crate::spline::MAX_KNOTS`] values, each > 0; knot i sits
+        /// at t = i T / (K - 1).
+        rates_mps: Vec<f64>,
     },
 }
 
@@ -69,6 +79,7 @@ enum Kind {
     Rate { v: f64 },
     Accel { v0: f64, a: f64 },
     Smooth { v0: f64, v1: f64, t_blend: f64 },
+    Spline { s: RateSpline, t_total: f64 },
 }
 
 impl Profile {
@@ -102,6 +113,19 @@ impl Profile {
                 }
                 Ok(())
             }
+            Profile::Spline { ref rates_mps } => {
+                if rates_mps.is_empty() || rates_mps.len() > MAX_KNOTS {
+                    return Err(ParamError::new(
+                        "gait.profile.rates_mps",
+                        format!("{rates_mps:?}"),
+                        format!("must hold 1 to {MAX_KNOTS} knot rates"),
+                    ));
+                }
+                for (i, &v) in rates_mps.iter().enumerate() {
+                    positive(&format!("gait.profile.rates_mps[{i}]"), v)?;
+                }
+                Ok(())
+            }
         }
     }
 
@@ -111,6 +135,7 @@ impl Profile {
             Profile::ConstantRate { rate_mps } => rate_mps,
             Profile::ConstantAcceleration { start_rate_mps, .. }
             | Profile::Smooth { start_rate_mps, .. } => start_rate_mps,
+            Profile::Spline { ref rates_mps } => rates_mps.first().copied().unwrap_or(f64::NAN),
         }
     }
 
@@ -177,6 +202,12 @@ impl Profile {
                 };
                 (kind, t)
             }
+            Profile::Spline { ref rates_mps } => {
+                let s = RateSpline::new(rates_mps);
+                // r1 = r_{1,0} + T * integral_0^1 v reaches r_end at tau = 1 exactly.
+                let t_total = travel / s.mean_rate();
+                (Kind::Spline { s, t_total }, t_total)
+            }
         };
         if !(duration_s.is_finite() && duration_s >= 0.0) {
             return Err(ParamError::new(
@@ -233,6 +264,15 @@ fn eval_kind(kind: Kind, t: f64) -> Extension {
                     rate: v1,
                     accel: 0.0,
                 }
+            }
+        }
+        Kind::Spline { s, t_total } => {
+            // r1 - r_{1,0} = v_0 t + T * integral_0^tau (v - v_0): exactly v_0 t for equal knots.
+            let p = s.at(t / t_total);
+            Extension {
+                r: s.rates()[0] * t + t_total * p.excess,
+                rate: p.rate,
+                accel: p.slope / t_total,
             }
         }
     }
