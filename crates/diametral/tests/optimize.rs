@@ -1,0 +1,402 @@
+//! The gait optimiser against independent computations: the constant-rate family (one knot)
+//! against the bisected feasibility limit and a fine scan, full re-runs of every returned
+//! design, the periodic condition against the simulated touchdown, determinism across
+//! thread counts, and its errors.
+
+mod common;
+
+use diametral::forces::{ForceConfig, ForceModel, simulate_with_forces};
+use diametral::limits::actuation_limits;
+use diametral::optimize::{
+    self, Design, FreeKey, Margins, Objective, Optimum, Options, check_scale, evaluate,
+};
+use diametral::*;
+
+fn four_legs() -> Design {
+    Design {
+        robot: Robot {
+            legs: 4,
+            ..common::paper_robot()
+        },
+        gait: common::gait(75.0, 0.25),
+        simulation: SimulationParams::default(),
+        forces: ForceConfig {
+            model: ForceModel::Particle,
+            ..ForceConfig::default()
+        },
+    }
+}
+
+fn paper_min_friction() -> Design {
+    Design {
+        robot: common::paper_robot(),
+        gait: common::gait(70.0, 0.25),
+        simulation: SimulationParams::default(),
+        forces: ForceConfig {
+            model: ForceModel::MinFriction,
+            ..ForceConfig::default()
+        },
+    }
+}
+
+fn set_key(d: &mut Design, key: &str, v: f64) -> Result<(), String> {
+    match key {
+        "gait.theta0_deg" => d.gait.theta0_deg = v,
+        "gait.r10_m" => d.gait.r10_m = v,
+        "robot.friction_coefficient" => d.robot.friction_coefficient = v,
+        _ => return Err(format!("unknown key `{key}`")),
+    }
+    Ok(())
+}
+
+fn run(d: &Design, o: &Options) -> Optimum {
+    optimize::optimize(d, o, &set_key, &|_| {}).unwrap()
+}
+
+fn small(objective: Objective, knots: usize) -> Options {
+    Options {
+        objective,
+        knots,
+        starts: 3,
+        max_evaluations: 150,
+        ..Options::default()
+    }
+}
+
+/// A full run with output samples: feasible, and every required margin met.
+fn assert_passes_simulate(d: &Design, margins: &Margins) {
+    let model = Model::new(&d.robot, &d.gait).unwrap();
+    let (sim, _) = simulate_with_forces(&model, &d.simulation, &d.forces).unwrap();
+    assert!(sim.feasible(), "{:?}", sim.checks);
+    let e = evaluate(d, margins).unwrap();
+    assert!(e.feasible, "{:?}", e.checks);
+    for c in &sim.checks {
+        let m = e.checks.iter().find(|m| m.name == c.name).unwrap();
+        assert_eq!(
+            m.margin, c.margin,
+            "{}: the verdict depends on the sample rate",
+            c.name
+        );
+        assert!(c.margin >= m.required, "{}", c.name);
+    }
+}
+
+#[test]
+fn one_knot_recovers_the_bisected_speed_optimum() {
+    // With a constant rate the average speed rises with the rate (shorter Phase I, faster
+    // Phase II), so its optimum is the upper feasibility limit, found independently by
+    // bisection of the verdict.
+    let d = four_legs();
+    let r = run(&d, &small(Objective::AverageSpeed, 1));
+    assert!(r.feasible);
+    let limits = actuation_limits(&d.gait, 0.01, 3.0, 400, 1e-10, |g| {
+        let s = evaluate_design(&d.robot, g, &d.simulation, &d.forces).unwrap();
+        if s.feasible {
+            Ok(())
+        } else {
+            Err(s.first_failed_check.unwrap_or("?").to_string())
+        }
+    })
+    .unwrap();
+    let rate = r.best.variables[0].value;
+    assert!(
+        (rate - limits.upper.value).abs() < 1e-6 * limits.upper.value,
+        "{rate} vs limit {}",
+        limits.upper.value
+    );
+    // And a fine scan of the feasible band finds nothing faster.
+    let (lo, hi) = (limits.lower.value, limits.upper.value);
+    let best_scan = (0..=2000)
+        .map(|i| lo + (hi - lo) * i as f64 / 2000.0)
+        .filter_map(|v| {
+            let s = evaluate_design(&d.robot, &common::gait(75.0, v), &d.simulation, &d.forces)
+                .unwrap();
+            s.feasible.then_some(s.average_speed_mps.unwrap())
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    let v = r.best.value.unwrap();
+    assert!(
+        (v - best_scan).abs() < 1e-6 * best_scan,
+        "{v} vs scan {best_scan}"
+    );
+    assert_eq!(r.improvement, Some(0.0));
+    assert_passes_simulate(&r.best.design, &Margins::default());
+}
+
+#[test]
+fn one_knot_cost_of_transport_matches_a_fine_scan() {
+    let d = paper_min_friction();
+    let r = run(&d, &small(Objective::CostOfTransport, 1));
+    assert!(r.feasible);
+    // Scan the feasible band on a fine geometric grid.
+    let scan: Vec<(f64, f64)> = (0..=3000)
+        .map(|i| 0.2 * (0.8f64 / 0.2).powf(i as f64 / 3000.0))
+        .filter_map(|v| {
+            let s = evaluate_design(&d.robot, &common::gait(70.0, v), &d.simulation, &d.forces)
+                .unwrap();
+            s.feasible.then(|| (v, s.cost_of_transport.unwrap()))
+        })
+        .collect();
+    assert!(scan.len() > 10);
+    let (best_rate, best) = scan
+        .iter()
+        .copied()
+        .fold((0.0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+    let v = r.best.value.unwrap();
+    let rate = r.best.variables[0].value;
+    assert!(
+        v <= best * (1.0 + 1e-6),
+        "{v} (rate {rate}) > scan {best} (rate {best_rate})"
+    );
+    // The scan's best is its lowest feasible rate: the minimum sits on the lower
+    // feasibility limit (the Phase II energy), found independently by bisection.
+    assert_eq!(best_rate, scan[0].0);
+    let limits = actuation_limits(&d.gait, 0.01, 3.0, 400, 1e-10, |g| {
+        let s = evaluate_design(&d.robot, g, &d.simulation, &d.forces).unwrap();
+        if s.feasible {
+            Ok(())
+        } else {
+            Err(s.first_failed_check.unwrap_or("?").to_string())
+        }
+    })
+    .unwrap();
+    assert_eq!(limits.lower.check, "phase2_energy");
+    assert!(
+        (rate - limits.lower.value).abs() < 1e-6 * rate,
+        "{rate} vs {}",
+        limits.lower.value
+    );
+    assert_passes_simulate(&r.best.design, &Margins::default());
+}
+
+#[test]
+fn splines_beat_or_match_the_best_constant_rate_and_pass_simulate() {
+    for (d, objective) in [
+        (four_legs(), Objective::AverageSpeed),
+        (paper_min_friction(), Objective::AverageSpeed),
+        (paper_min_friction(), Objective::Robustness),
+        (four_legs(), Objective::PeakActuatorForce),
+    ] {
+        let r = run(&d, &small(objective, 3));
+        assert!(r.feasible, "{objective:?}");
+        let constant = r.constant_rate.as_ref().unwrap();
+        let (b, c) = (r.best.value.unwrap(), constant.value.unwrap());
+        assert!(
+            !objective.better(c, b),
+            "{objective:?}: {b} worse than constant {c}"
+        );
+        assert!(r.improvement.unwrap() >= 0.0);
+        // The constant-rate design is a real design with all knots equal.
+        assert_passes_simulate(&constant.design, &Margins::default());
+        assert_passes_simulate(&r.best.design, &Margins::default());
+        // The reported value is the design's.
+        let e = evaluate(&r.best.design, &Margins::default()).unwrap();
+        assert_eq!(objective.of(&e), r.best.value);
+    }
+}
+
+#[test]
+fn extra_margins_are_kept_and_free_keys_stay_in_bounds() {
+    let d = paper_min_friction();
+    let margins = Margins {
+        checks: vec![("normal_force".into(), 2.0), ("friction".into(), 0.05)],
+        apex_margin: Some(0.1),
+    };
+    let o = Options {
+        margins: margins.clone(),
+        free: vec![FreeKey {
+            key: "gait.theta0_deg".into(),
+            lower: 68.0,
+            upper: 74.0,
+            start: Some(70.0),
+        }],
+        ..small(Objective::AverageSpeed, 3)
+    };
+    let r = run(&d, &o);
+    assert!(r.feasible);
+    assert_passes_simulate(&r.best.design, &margins);
+    let theta0 = r.best.design.gait.theta0_deg;
+    assert!((68.0..=74.0).contains(&theta0));
+    let e = evaluate(&r.best.design, &margins).unwrap();
+    let get = |n: &str| e.checks.iter().find(|c| c.name == n).unwrap().clone();
+    assert!(get("normal_force").margin >= 2.0);
+    assert!(get("friction").margin >= 0.05);
+    // Apex margin X: kinetic energy after braking >= (1 + X) barrier, as a speed margin.
+    let p2 = get(PHASE2_ENERGY_NAME);
+    assert!((p2.required - p2.scale * (1.1f64.sqrt() - 1.0)).abs() < 1e-12);
+    assert!(p2.margin >= p2.required);
+}
+
+const PHASE2_ENERGY_NAME: &str = diametral::checks::PHASE2_ENERGY;
+
+#[test]
+fn periodic_optimum_starts_at_the_rate_the_touchdown_leaves() {
+    let d = four_legs();
+    let o = Options {
+        periodic: true,
+        ..small(Objective::AverageSpeed, 3)
+    };
+    let r = run(&d, &o);
+    assert!(r.feasible);
+    assert_passes_simulate(&r.best.design, &Margins::default());
+    let Profile::Spline { rates_mps } = &r.best.design.gait.profile else {
+        panic!("not a spline");
+    };
+    // The touchdown of the simulated run, as an extension rate (as periodic::return_map).
+    let model = Model::new(&d.robot, &r.best.design.gait).unwrap();
+    let params = SimulationParams {
+        cycles: 1,
+        sample_rate_hz: 0.0,
+        ..SimulationParams::default()
+    };
+    let sim = simulate(&model, &params).unwrap();
+    let v_after = sim.cycles[0].speed_after_touchdown_mps.unwrap();
+    let p1 = &model.phase_one;
+    let theta0 = model.geometry.theta0_rad;
+    let leaves = v_after / p1.center_tangent(theta0).norm() * p1.extension_per_theta(theta0).abs();
+    assert!(
+        (leaves - rates_mps[0]).abs() < 1e-9 * rates_mps[0],
+        "{leaves} vs {}",
+        rates_mps[0]
+    );
+    assert!(r.best.variables[0].lower.is_none());
+}
+
+#[test]
+fn deterministic_whatever_the_thread_count() {
+    let d = four_legs();
+    let o = small(Objective::AverageSpeed, 3);
+    let pool = |n| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+    };
+    let a = pool(1).install(|| run(&d, &o));
+    let b = pool(2).install(|| run(&d, &o));
+    let c = pool(2).install(|| run(&d, &o));
+    assert_eq!(format!("{a:?}"), format!("{b:?}"));
+    assert_eq!(format!("{b:?}"), format!("{c:?}"));
+}
+
+#[test]
+fn no_feasible_design_returns_the_least_infeasible_with_its_failing_checks() {
+    // The paper's Simulation 2 cannot start: the rear leg would protrude more than it can,
+    // whatever the rate.
+    let mut d = paper_min_friction();
+    d.gait.theta0_deg = 80.0;
+    let r = run(&d, &small(Objective::AverageSpeed, 2));
+    assert!(!r.feasible);
+    assert!(r.improvement.is_none() && r.constant_rate.is_none());
+    let failing: Vec<_> = r
+        .best
+        .evaluation
+        .failing()
+        .map(|c| c.name.clone())
+        .collect();
+    assert!(failing.contains(&"leg_travel".to_string()), "{failing:?}");
+}
+
+#[test]
+fn bad_options_are_one_clear_error() {
+    let d = four_legs();
+    let err = |o: Options| optimize::optimize(&d, &o, &set_key, &|_| {}).unwrap_err();
+    let base = small(Objective::AverageSpeed, 2);
+    let free = |key: &str, lower, upper| Options {
+        free: vec![FreeKey {
+            key: key.into(),
+            lower,
+            upper,
+            start: None,
+        }],
+        ..base.clone()
+    };
+    assert_eq!(
+        err(free("robot.nonsense", 1.0, 2.0)).field,
+        "free.robot.nonsense"
+    );
+    let e = err(free("gait.theta0_deg", 75.0, 75.0));
+    assert!(e.allowed.contains("LO < HI"), "{e}");
+    let e = err(free("gait.theta0_deg", 70.0, 95.0));
+    assert!(e.to_string().contains("gait.theta0_deg"), "{e}");
+    assert_eq!(
+        err(Options {
+            knots: 13,
+            ..base.clone()
+        })
+        .field,
+        "knots"
+    );
+    assert_eq!(
+        err(Options {
+            periodic: true,
+            knots: 1,
+            ..base.clone()
+        })
+        .field,
+        "knots"
+    );
+    assert_eq!(
+        err(Options {
+            rate_bounds: (0.3, 0.2),
+            ..base.clone()
+        })
+        .field,
+        "rate_bounds"
+    );
+    let e = err(Options {
+        margins: Margins {
+            checks: vec![("speed".into(), 1.0)],
+            apex_margin: None,
+        },
+        ..base.clone()
+    });
+    assert_eq!(e.field, "margin");
+    let e = err(Options {
+        margins: Margins {
+            checks: vec![("actuator_force_limit".into(), 1.0)],
+            apex_margin: None,
+        },
+        ..base.clone()
+    });
+    assert!(
+        e.allowed.contains("not part of this config's verdict"),
+        "{e}"
+    );
+    assert!("fastest".parse::<Objective>().is_err());
+    assert_eq!(
+        "cost-of-transport".parse::<Objective>().unwrap(),
+        Objective::CostOfTransport
+    );
+}
+
+#[test]
+fn check_scales_are_the_documented_ones() {
+    let d = paper_min_friction();
+    let model = Model::new(&d.robot, &d.gait).unwrap();
+    let f = &d.forces;
+    assert_eq!(check_scale("normal_force", &model, f, 1.0), 5.0 * 9.81);
+    assert_eq!(check_scale("friction", &model, f, 1.0), 0.8);
+    assert_eq!(check_scale("theta0_range", &model, f, 1.0), 30.0);
+    assert_eq!(check_scale("leg_travel", &model, f, 1.0), 0.3);
+    assert_eq!(check_scale("core_ground_clearance", &model, f, 1.0), 0.15);
+    assert_eq!(check_scale("phase2_energy", &model, f, 0.7), 0.7);
+    // The phase2_energy scale is the need: margin / scale + 1 = speed / need.
+    let e = evaluate(&d, &Margins::default()).unwrap();
+    let p2 = e.checks.iter().find(|c| c.name == "phase2_energy").unwrap();
+    let need = p2.scale;
+    let sim = simulate(&model, &SimulationParams::default()).unwrap();
+    let speed = sim.cycles[0].speed_before_braking_mps;
+    assert!(
+        (speed - need - p2.margin).abs() < 1e-12,
+        "{speed} {need} {}",
+        p2.margin
+    );
+    assert_eq!(
+        e.robustness,
+        e.checks
+            .iter()
+            .map(|c| c.normalised)
+            .fold(f64::INFINITY, f64::min)
+    );
+}
