@@ -1,6 +1,6 @@
 //! `diametral design optimize`: the best Phase I actuation (a `spline` profile) and optionally
 //! other numeric keys of a config, under every check of the verdict
-//! ([`diametral::optimize`]); with `--pareto`, the trade-off front of two objectives.
+//! ([`diametral::design::optimize`]); with `--pareto`, the trade-off front of two objectives.
 //!
 //! Outputs: a text summary (or `--json`: one object, layout in docs/output.md), the optimum
 //! as a ready config (`--out FILE.toml`, commented like `show-config`), and for `--pareto` a
@@ -15,7 +15,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow};
 use clap::Args;
-use diametral::optimize::{
+use diametral::design::optimize::{
     self as opt, Candidate, Design, FreeKey, Margins, Objective, Optimum, ParetoFront,
 };
 use plotters::prelude::*;
@@ -303,7 +303,7 @@ pub fn plan(args: &OptimizeArgs) -> Result<Plan, InputError> {
         "--knots",
         &args.knots,
         1,
-        diametral::spline::MAX_KNOTS as u64,
+        diametral::model::spline::MAX_KNOTS as u64,
     )? as usize;
     let free = args
         .free

@@ -8,8 +8,8 @@
 
 use std::time::Instant;
 
+use diametral::design::optimize::{self, Design, FreeKey, Margins, Options};
 use diametral::forces::{ForceConfig, ForceModel};
-use diametral::optimize::{self, Design, FreeKey, Margins, Options};
 use diametral::{Gait, ImpactModel, Profile, Robot, SimulationParams};
 
 fn main() {

@@ -5,11 +5,11 @@
 
 mod common;
 
-use diametral::forces::{ForceConfig, ForceModel, simulate_with_forces};
-use diametral::limits::actuation_limits;
-use diametral::optimize::{
+use diametral::design::optimize::{
     self, Design, FreeKey, Margins, Objective, Optimum, Options, check_scale, evaluate,
 };
+use diametral::forces::{ForceConfig, ForceModel, simulate_with_forces};
+use diametral::limits::actuation_limits;
 use diametral::*;
 
 fn four_legs() -> Design {

@@ -5,7 +5,7 @@
 mod common;
 
 use diametral::forces::{ForceConfig, simulate_with_forces};
-use diametral::spline::MAX_KNOTS;
+use diametral::model::spline::MAX_KNOTS;
 use diametral::*;
 
 fn spline_gait(theta0: f64, rates: &[f64]) -> Gait {
