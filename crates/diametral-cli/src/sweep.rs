@@ -184,7 +184,7 @@ pub fn parse_vary(text: &str, kind: &str) -> Result<Axis, InputError> {
     })?;
     if matches!(spec.kind, ValueKind::Choice(_) | ValueKind::FloatList) {
         return Err(bad(format!(
-            "`{key}` is not a single number (it is {}); numeric keys are {}",
+            "`{key}` is not numeric (it is {}); numeric keys are {}",
             spec.range,
             allowed()
         )));
