@@ -12,7 +12,8 @@ use diametral::forces::ForceModel;
     version,
     about,
     long_about = None,
-    after_help = "Exit codes: 0 success, 1 failure while writing outputs, 2 invalid input.\n\
+    after_help = "Exit codes: 0 success, 1 failure while writing outputs, 2 invalid input,\n\
+                  128 + N after signal N (130: Ctrl-C; temporary outputs removed).\n\
                   Config format: docs/config.md. Outputs: docs/output.md."
 )]
 pub struct Cli {
@@ -29,9 +30,12 @@ pub enum Command {
     ///
     /// With neither CONFIG nor --preset, runs the `paper-sim1` preset.
     Simulate(SimulateArgs),
-    /// Validate a config and print its geometry and static checks (no run, no files).
+    /// Validate a config and print its geometry, the static checks and every check of the
+    /// run (the summary evaluation `simulate` makes, force checks included) with the
+    /// verdict; writes no files.
     ///
-    /// Exits 0 even when a check fails (it is a report); 2 on invalid input.
+    /// Exits 0 even when a check fails (it is a report); 2 on invalid input. With neither
+    /// CONFIG nor --preset, checks the `paper-sim1` preset.
     Check(ConfigArgs),
     /// List the built-in presets, one per line.
     Presets,
@@ -53,10 +57,12 @@ pub struct ReportArgs {
     pub dir: PathBuf,
 }
 
-/// Where the config comes from: a file or a preset, exactly one.
+/// Where the config comes from: a file or a preset, at most one; with neither, every
+/// command uses the `paper-sim1` preset.
 #[derive(Debug, Args)]
 pub struct ConfigSource {
-    /// TOML config file (see docs/config.md).
+    /// TOML config file (see docs/config.md); with neither CONFIG nor --preset, the
+    /// `paper-sim1` preset.
     #[arg(value_name = "CONFIG", conflicts_with = "preset")]
     pub config: Option<PathBuf>,
     /// Use the built-in preset NAME instead of a file (see `diametral presets`).
@@ -80,13 +86,17 @@ pub struct SimulateArgs {
     /// particle, min-norm or min-friction.
     #[arg(long, value_name = "MODEL", value_parser = parse_force_model)]
     pub forces: Option<ForceModel>,
+    /// Refuse a run with more samples (rows of each CSV file) than N; the size is
+    /// estimated before the run, and runs above 100000 samples are announced on stderr.
+    #[arg(long, value_name = "N", default_value_t = crate::budget::DEFAULT_MAX_SAMPLES)]
+    pub max_samples: u64,
 }
 
 fn parse_force_model(s: &str) -> Result<ForceModel, String> {
     s.parse::<ForceModel>().map_err(|e| e.to_string())
 }
 
-/// Arguments of the commands that need a config (exactly one of CONFIG and --preset).
+/// Arguments of the commands that take a config (CONFIG, --preset, or neither: `paper-sim1`).
 #[derive(Debug, Args)]
 pub struct ConfigArgs {
     /// The config.

@@ -15,6 +15,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow};
 use clap::Args;
+use diametral::analysis::check_kind::CheckKind;
 use diametral::design::optimize::{
     self as opt, Candidate, Design, FreeKey, Margins, Objective, Optimum, ParetoFront,
 };
@@ -214,26 +215,26 @@ fn current_value(c: &Config, key: &str) -> Option<f64> {
 }
 
 /// Parses one `--margin CHECK=VALUE`.
-pub fn parse_margin(text: &str) -> Result<(String, f64), InputError> {
+pub fn parse_margin(text: &str) -> Result<(CheckKind, f64), InputError> {
     let (name, value) = text
         .split_once('=')
         .ok_or_else(|| bad("--margin", text, "must be CHECK=VALUE"))?;
     let name = name.trim();
-    if !opt::CHECK_NAMES.contains(&name) {
-        return Err(bad(
+    let kind = name.parse::<CheckKind>().map_err(|_| {
+        bad(
             "--margin",
             text,
             format!(
                 "unknown check `{name}`; checks are {}",
-                opt::CHECK_NAMES.join(", ")
+                CheckKind::ALL.map(CheckKind::name).join(", ")
             ),
-        ));
-    }
+        )
+    })?;
     let v = parse_num("--margin", value)?;
     if v < 0.0 {
         return Err(bad("--margin", text, "must be >= 0 (in the check's unit)"));
     }
-    Ok((name.to_string(), v))
+    Ok((kind, v))
 }
 
 /// The config of a design, with the base's source settings.
@@ -469,7 +470,7 @@ fn failing_text(c: &Candidate) -> String {
         .map(|m| {
             format!(
                 "{} (margin {} {}, needs >= {})",
-                m.name,
+                m.kind.name(),
                 num(m.margin),
                 m.unit,
                 num(m.required)
@@ -723,7 +724,7 @@ fn summary_text(plan: &Plan, r: &Optimum, rec: &OptimizeRecord) -> String {
         let _ = writeln!(
             out,
             "    {:<22} {} {} ({}{})",
-            c.name,
+            c.kind.name(),
             num(c.margin),
             c.unit,
             num(c.normalised),

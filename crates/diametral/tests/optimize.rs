@@ -5,6 +5,7 @@
 
 mod common;
 
+use diametral::analysis::check_kind::CheckKind;
 use diametral::design::optimize::{
     self, Design, FreeKey, Margins, Objective, Optimum, Options, check_scale, evaluate,
 };
@@ -71,13 +72,14 @@ fn assert_passes_simulate(d: &Design, margins: &Margins) {
     let e = evaluate(d, margins).unwrap();
     assert!(e.feasible, "{:?}", e.checks);
     for c in &sim.checks {
-        let m = e.checks.iter().find(|m| m.name == c.name).unwrap();
+        let m = e.checks.iter().find(|m| m.kind == c.kind).unwrap();
         assert_eq!(
-            m.margin, c.margin,
+            m.margin,
+            c.margin,
             "{}: the verdict depends on the sample rate",
-            c.name
+            c.name()
         );
-        assert!(c.margin >= m.required, "{}", c.name);
+        assert!(c.margin >= m.required, "{}", c.name());
     }
 }
 
@@ -199,7 +201,7 @@ fn splines_beat_or_match_the_best_constant_rate_and_pass_simulate() {
 fn extra_margins_are_kept_and_free_keys_stay_in_bounds() {
     let d = paper_min_friction();
     let margins = Margins {
-        checks: vec![("normal_force".into(), 2.0), ("friction".into(), 0.05)],
+        checks: vec![(CheckKind::NormalForce, 2.0), (CheckKind::Friction, 0.05)],
         apex_margin: Some(0.1),
     };
     let o = Options {
@@ -218,16 +220,14 @@ fn extra_margins_are_kept_and_free_keys_stay_in_bounds() {
     let theta0 = r.best.design.gait.theta0_deg;
     assert!((68.0..=74.0).contains(&theta0));
     let e = evaluate(&r.best.design, &margins).unwrap();
-    let get = |n: &str| e.checks.iter().find(|c| c.name == n).unwrap().clone();
-    assert!(get("normal_force").margin >= 2.0);
-    assert!(get("friction").margin >= 0.05);
+    let get = |k: CheckKind| e.checks.iter().find(|c| c.kind == k).unwrap().clone();
+    assert!(get(CheckKind::NormalForce).margin >= 2.0);
+    assert!(get(CheckKind::Friction).margin >= 0.05);
     // Apex margin X: kinetic energy after braking >= (1 + X) barrier, as a speed margin.
-    let p2 = get(PHASE2_ENERGY_NAME);
+    let p2 = get(CheckKind::Phase2Energy);
     assert!((p2.required - p2.scale * (1.1f64.sqrt() - 1.0)).abs() < 1e-12);
     assert!(p2.margin >= p2.required);
 }
-
-const PHASE2_ENERGY_NAME: &str = diametral::checks::PHASE2_ENERGY;
 
 #[test]
 fn periodic_optimum_starts_at_the_rate_the_touchdown_leaves() {
@@ -288,13 +288,8 @@ fn no_feasible_design_returns_the_least_infeasible_with_its_failing_checks() {
     let r = run(&d, &small(Objective::AverageSpeed, 2));
     assert!(!r.feasible);
     assert!(r.improvement.is_none() && r.constant_rate.is_none());
-    let failing: Vec<_> = r
-        .best
-        .evaluation
-        .failing()
-        .map(|c| c.name.clone())
-        .collect();
-    assert!(failing.contains(&"leg_travel".to_string()), "{failing:?}");
+    let failing: Vec<_> = r.best.evaluation.failing().map(|c| c.kind).collect();
+    assert!(failing.contains(&CheckKind::LegTravel), "{failing:?}");
 }
 
 #[test]
@@ -346,15 +341,16 @@ fn bad_options_are_one_clear_error() {
     );
     let e = err(Options {
         margins: Margins {
-            checks: vec![("speed".into(), 1.0)],
+            checks: vec![(CheckKind::Friction, -1.0)],
             apex_margin: None,
         },
         ..base.clone()
     });
-    assert_eq!(e.field, "margin");
+    assert_eq!(e.field, "margin.friction");
+    assert!("speed".parse::<CheckKind>().is_err());
     let e = err(Options {
         margins: Margins {
-            checks: vec![("actuator_force_limit".into(), 1.0)],
+            checks: vec![(CheckKind::ActuatorForceLimit, 1.0)],
             apex_margin: None,
         },
         ..base.clone()
@@ -375,15 +371,25 @@ fn check_scales_are_the_documented_ones() {
     let d = paper_min_friction();
     let model = Model::new(&d.robot, &d.gait).unwrap();
     let f = &d.forces;
-    assert_eq!(check_scale("normal_force", &model, f, 1.0), 5.0 * 9.81);
-    assert_eq!(check_scale("friction", &model, f, 1.0), 0.8);
-    assert_eq!(check_scale("theta0_range", &model, f, 1.0), 30.0);
-    assert_eq!(check_scale("leg_travel", &model, f, 1.0), 0.3);
-    assert_eq!(check_scale("core_ground_clearance", &model, f, 1.0), 0.15);
-    assert_eq!(check_scale("phase2_energy", &model, f, 0.7), 0.7);
+    assert_eq!(
+        check_scale(CheckKind::NormalForce, &model, f, 1.0),
+        5.0 * 9.81
+    );
+    assert_eq!(check_scale(CheckKind::Friction, &model, f, 1.0), 0.8);
+    assert_eq!(check_scale(CheckKind::Theta0Range, &model, f, 1.0), 30.0);
+    assert_eq!(check_scale(CheckKind::LegTravel, &model, f, 1.0), 0.3);
+    assert_eq!(
+        check_scale(CheckKind::CoreGroundClearance, &model, f, 1.0),
+        0.15
+    );
+    assert_eq!(check_scale(CheckKind::Phase2Energy, &model, f, 0.7), 0.7);
     // The phase2_energy scale is the need: margin / scale + 1 = speed / need.
     let e = evaluate(&d, &Margins::default()).unwrap();
-    let p2 = e.checks.iter().find(|c| c.name == "phase2_energy").unwrap();
+    let p2 = e
+        .checks
+        .iter()
+        .find(|c| c.kind == CheckKind::Phase2Energy)
+        .unwrap();
     let need = p2.scale;
     let sim = simulate(&model, &SimulationParams::default()).unwrap();
     let speed = sim.cycles[0].speed_before_braking_mps;

@@ -20,7 +20,7 @@
 //! COBYLA (the `cobyla` crate: NLopt's COBYLA in pure Rust, no dependencies; derivative-free,
 //! each inequality constraint handled on its own, which suits a simulation whose margins have
 //! kinks where the worst instant moves). Every design evaluation is one summary run with
-//! forces ([`crate::forces::simulate_with_forces`] without output samples).
+//! forces (the pipeline's summary evaluation, [`crate::pipeline::evaluate::evaluate_run`]).
 //!
 //! 1. The constant-rate family: a scan of [`CONSTANT_SCAN_POINTS`] rates, geometric over the
 //!    rate bounds, at the base values of the free keys; then COBYLA over (rate, free keys)
@@ -42,8 +42,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::analysis::checks::PHASE2_ENERGY;
-use crate::analysis::forces::{self, ForceConfig};
+use crate::analysis::check_kind::CheckKind;
+use crate::analysis::forces::config::ForceConfig;
 use crate::error::ParamError;
 use crate::model::Model;
 use crate::model::gait::Gait;
@@ -52,27 +52,10 @@ use crate::model::robot::Robot;
 use crate::model::spline::MAX_KNOTS;
 use crate::motion::run::{SimulationParams, Status};
 use crate::motion::transition::{braking, touchdown};
-use crate::pipeline::evaluate::DesignSummary;
-use crate::pipeline::simulate::simulate_with_forces;
+use crate::pipeline::evaluate::{DesignSummary, RunOptions, Workspace, evaluate_run};
 
 /// Rates of the constant-rate scan (stage 1).
 pub const CONSTANT_SCAN_POINTS: usize = 48;
-
-/// Every check of the verdict, in verdict order (static, dynamic, force checks); the force
-/// limits take part only when the config sets them.
-pub const CHECK_NAMES: [&str; 11] = [
-    "theta0_range",
-    "initial_extension",
-    "core_ground_clearance",
-    "leg_travel",
-    PHASE2_ENERGY,
-    "free_end_clearance",
-    "swing_end_clearance",
-    forces::NORMAL_FORCE,
-    forces::FRICTION,
-    forces::ACTUATOR_FORCE_LIMIT,
-    forces::ACTUATOR_SPEED_LIMIT,
-];
 
 /// One complete design: what a config holds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -176,8 +159,8 @@ impl FromStr for Objective {
 /// Extra margins beyond the verdict's own (each check passes at margin 0).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Margins {
-    /// (check name, least margin in the check's unit), e.g. ("normal_force", 2.0) N.
-    pub checks: Vec<(String, f64)>,
+    /// (check, least margin in the check's unit), e.g. (normal_force, 2.0) N.
+    pub checks: Vec<(CheckKind, f64)>,
     /// Phase II apex margin X: the kinetic energy after braking at least (1 + X) times the
     /// barrier of the upright, i.e. a `phase2_energy` speed margin of need (sqrt(1 + X) - 1).
     pub apex_margin: Option<f64>,
@@ -186,17 +169,10 @@ pub struct Margins {
 impl Margins {
     /// Validates names and values.
     pub fn validate(&self) -> Result<(), ParamError> {
-        for (name, v) in &self.checks {
-            if !CHECK_NAMES.contains(&name.as_str()) {
-                return Err(ParamError::new(
-                    "margin",
-                    name,
-                    format!("must name a check: {}", CHECK_NAMES.join(", ")),
-                ));
-            }
+        for (kind, v) in &self.checks {
             if !(v.is_finite() && *v >= 0.0) {
                 return Err(ParamError::new(
-                    &format!("margin.{name}"),
+                    &format!("margin.{}", kind.name()),
                     v,
                     "must be a finite number >= 0 (in the check's unit)",
                 ));
@@ -214,15 +190,15 @@ impl Margins {
         Ok(())
     }
 
-    /// The least margin of check `name` [its unit]; `need` is the Phase II speed need.
-    pub fn required(&self, name: &str, need_speed: f64) -> f64 {
+    /// The least margin of check `kind` [its unit]; `need_speed` is the Phase II speed need.
+    pub fn required(&self, kind: CheckKind, need_speed: f64) -> f64 {
         let mut r = self
             .checks
             .iter()
-            .filter(|(n, _)| n == name)
+            .filter(|(k, _)| *k == kind)
             .map(|(_, v)| *v)
             .fold(0.0, f64::max);
-        if name == PHASE2_ENERGY
+        if kind == CheckKind::Phase2Energy
             && let Some(x) = self.apex_margin
         {
             r = r.max(need_speed * ((1.0 + x).sqrt() - 1.0));
@@ -243,32 +219,24 @@ impl Margins {
 /// | `normal_force` [N] | the robot's weight (M_d + N M_r) g |
 /// | `friction` [ratio] | the available friction coefficient |
 /// | `actuator_force_limit`, `actuator_speed_limit` | the limit |
-pub fn check_scale(name: &str, model: &Model, forces: &ForceConfig, need_speed: f64) -> f64 {
+pub fn check_scale(kind: CheckKind, model: &Model, forces: &ForceConfig, need_speed: f64) -> f64 {
     let r = &model.robot;
-    let s = match name {
-        "theta0_range" => 90.0 / f64::from(r.legs),
-        "initial_extension" | "leg_travel" => r.leg_length_m - 2.0 * r.core_radius_m,
-        "core_ground_clearance" | "free_end_clearance" => r.core_radius_m,
-        PHASE2_ENERGY => need_speed,
-        forces::NORMAL_FORCE => {
+    let s = match kind {
+        CheckKind::Theta0Range => 90.0 / f64::from(r.legs),
+        CheckKind::InitialExtension | CheckKind::LegTravel => {
+            r.leg_length_m - 2.0 * r.core_radius_m
+        }
+        CheckKind::CoreGroundClearance | CheckKind::FreeEndClearance => r.core_radius_m,
+        CheckKind::SwingEndClearance => 1.0,
+        CheckKind::Phase2Energy => need_speed,
+        CheckKind::NormalForce => {
             (r.core_mass_kg + f64::from(r.legs) * r.leg_mass_kg) * r.gravity_mps2
         }
-        forces::FRICTION => r.friction_coefficient,
-        forces::ACTUATOR_FORCE_LIMIT => forces.max_actuator_force_n.unwrap_or(1.0),
-        forces::ACTUATOR_SPEED_LIMIT => forces.max_actuator_speed_mps.unwrap_or(1.0),
-        _ => 1.0,
+        CheckKind::Friction => r.friction_coefficient,
+        CheckKind::ActuatorForceLimit => forces.max_actuator_force_n.unwrap_or(1.0),
+        CheckKind::ActuatorSpeedLimit => forces.max_actuator_speed_mps.unwrap_or(1.0),
     };
     if s.is_finite() && s > 0.0 { s } else { 1.0 }
-}
-
-/// The speed of C before braking that Phase II needs (the `phase2_energy` threshold) [m/s].
-fn need_speed(model: &Model) -> f64 {
-    let p1 = &model.phase_one;
-    let g = &model.geometry;
-    let probe = p1.state_from_extension(g.max_extension_m, 1.0, 0.0);
-    let gain =
-        braking(model.gait.impact_model, p1, &probe, model.mass).rate_after / probe.velocity.norm();
-    model.required_beta_rate() / gain
 }
 
 /// G with r1-dot(start of Phase I) = G r1-dot(end of Phase I) when the next Phase I starts
@@ -285,16 +253,17 @@ pub fn touchdown_rate_gain(model: &Model) -> f64 {
 }
 
 /// One check of an evaluated design.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CheckMargin {
-    /// Check name.
-    pub name: String,
+    /// The check (serialised as its name).
+    #[serde(rename = "name")]
+    pub kind: CheckKind,
     /// Whether the verdict's check passes.
     pub ok: bool,
     /// Signed margin [unit].
     pub margin: f64,
     /// Unit of the margin.
-    pub unit: String,
+    pub unit: &'static str,
     /// Least margin asked for (0 unless an extra margin applies) [unit].
     pub required: f64,
     /// Normalising scale [unit] ([`check_scale`]).
@@ -323,27 +292,38 @@ impl Evaluation {
     }
 }
 
-/// Evaluates `design` with every check and the extra `margins` (no output samples).
+/// Evaluates `design` with every check and the extra `margins` (the summary evaluation of
+/// the pipeline: no output samples).
 pub fn evaluate(design: &Design, margins: &Margins) -> Result<Evaluation, ParamError> {
+    evaluate_with(design, margins, &mut Workspace::default())
+}
+
+/// [`evaluate`] with a caller-owned workspace (one per worker).
+pub fn evaluate_with(
+    design: &Design,
+    margins: &Margins,
+    ws: &mut Workspace,
+) -> Result<Evaluation, ParamError> {
     let model = Model::new(&design.robot, &design.gait)?;
-    let params = SimulationParams {
-        sample_rate_hz: 0.0,
-        ..design.simulation.clone()
-    };
-    let (sim, analysis) = simulate_with_forces(&model, &params, &design.forces)?;
-    let summary = DesignSummary::of(&sim, analysis.as_ref());
-    let need = need_speed(&model);
-    let checks: Vec<CheckMargin> = sim
-        .checks
-        .iter()
+    let (verdict, _) = evaluate_run(
+        &model,
+        &design.simulation,
+        Some(&design.forces),
+        &RunOptions::default(),
+        ws,
+    )?;
+    let summary = DesignSummary::from_verdict(&verdict);
+    let need = verdict.statics.speed_needed_mps;
+    let checks: Vec<CheckMargin> = verdict
+        .values()
         .map(|c| {
-            let required = margins.required(&c.name, need);
-            let scale = check_scale(&c.name, &model, &design.forces, need);
+            let required = margins.required(c.kind, need);
+            let scale = check_scale(c.kind, &model, &design.forces, need);
             CheckMargin {
-                name: c.name.clone(),
+                kind: c.kind,
                 ok: c.ok,
                 margin: c.margin,
-                unit: c.unit.clone(),
+                unit: c.kind.unit(),
                 required,
                 scale,
                 normalised: (c.margin - required) / scale,
@@ -355,7 +335,7 @@ pub fn evaluate(design: &Design, margins: &Margins) -> Result<Evaluation, ParamE
         .map(|c| c.normalised)
         .filter(|v| !v.is_nan())
         .fold(f64::INFINITY, f64::min);
-    let feasible = sim.feasible() && checks.iter().all(|c| c.normalised >= 0.0);
+    let feasible = verdict.feasible() && checks.iter().all(|c| c.normalised >= 0.0);
     Ok(Evaluation {
         summary,
         checks,
@@ -532,10 +512,11 @@ pub fn validate(base: &Design, opts: &Options, set_key: &KeySetter) -> Result<()
         ));
     }
     opts.margins.validate()?;
-    for (name, _) in &opts.margins.checks {
-        let limit_missing = (name == forces::ACTUATOR_FORCE_LIMIT
+    for (kind, _) in &opts.margins.checks {
+        let name = kind.name();
+        let limit_missing = (*kind == CheckKind::ActuatorForceLimit
             && base.forces.max_actuator_force_n.is_none())
-            || (name == forces::ACTUATOR_SPEED_LIMIT
+            || (*kind == CheckKind::ActuatorSpeedLimit
                 && base.forces.max_actuator_speed_mps.is_none());
         if limit_missing {
             return Err(ParamError::new(
@@ -592,8 +573,8 @@ struct Problem<'a> {
     opts: &'a Options,
     knots: usize,
     set_key: &'a KeySetter<'a>,
-    /// Constraint names (the checks of the verdict).
-    names: Vec<&'static str>,
+    /// The constraints: the checks of the verdict.
+    names: Vec<CheckKind>,
     epigraph: bool,
     /// Objective normalisation.
     obj_scale: f64,
@@ -677,11 +658,11 @@ impl Problem<'_> {
         Ok((d, vars))
     }
 
-    fn evaluate(&self, z: &[f64]) -> Option<Candidate> {
+    fn evaluate(&self, z: &[f64], ws: &mut Workspace) -> Option<Candidate> {
         let n = self.counter.fetch_add(1, Ordering::Relaxed) + 1;
         (self.progress)(n);
         let (design, variables) = self.decode(z).ok()?;
-        let evaluation = evaluate(&design, &self.opts.margins).ok()?;
+        let evaluation = evaluate_with(&design, &self.opts.margins, ws).ok()?;
         let value = self.opts.objective.of(&evaluation);
         Some(Candidate {
             design,
@@ -721,7 +702,7 @@ impl Problem<'_> {
         let started = e.summary.status != Status::NotStarted;
         let worst = e.robustness.min(-1e-3);
         for name in &self.names {
-            let v = match e.checks.iter().find(|m| m.name == *name) {
+            let v = match e.checks.iter().find(|m| m.kind == *name) {
                 Some(m) if m.normalised.is_finite() => {
                     // A check that fails at margin 0 (strict) must be pushed past it.
                     if !m.ok && m.normalised >= 0.0 {
@@ -796,6 +777,7 @@ fn run_cobyla(
 ) -> (Tracker, String) {
     let n = p.dim();
     let tracker = RefCell::new(tracker);
+    let workspace = RefCell::new(Workspace::default());
     let eval_at = |z: &[f64]| -> (f64, Vec<f64>) {
         let key: Vec<u64> = z.iter().map(|v| v.to_bits()).collect();
         if let Some((k, f, c)) = &tracker.borrow().cache
@@ -808,7 +790,7 @@ fn run_cobyla(
         } else {
             0.0
         };
-        let cand = p.evaluate(z);
+        let cand = p.evaluate(z, &mut workspace.borrow_mut());
         let mut tr = tracker.borrow_mut();
         tr.evaluations += 1;
         if let Some(c) = &cand {
@@ -932,13 +914,14 @@ pub fn optimize(
 ) -> Result<Optimum, ParamError> {
     validate(base, opts, set_key)?;
     let counter = AtomicU64::new(0);
-    let mut names: Vec<&'static str> = CHECK_NAMES[..9].to_vec();
-    if base.forces.max_actuator_force_n.is_some() {
-        names.push(forces::ACTUATOR_FORCE_LIMIT);
-    }
-    if base.forces.max_actuator_speed_mps.is_some() {
-        names.push(forces::ACTUATOR_SPEED_LIMIT);
-    }
+    let names: Vec<CheckKind> = CheckKind::ALL
+        .into_iter()
+        .filter(|k| match k {
+            CheckKind::ActuatorForceLimit => base.forces.max_actuator_force_n.is_some(),
+            CheckKind::ActuatorSpeedLimit => base.forces.max_actuator_speed_mps.is_some(),
+            _ => true,
+        })
+        .collect();
     // Start of the free keys: their base values, inside the bounds.
     let mut start_design = base.clone();
     let mut free_z = Vec::with_capacity(opts.free.len());
@@ -975,13 +958,13 @@ pub fn optimize(
     let (lo, hi) = opts.rate_bounds;
     let scan: Vec<(Vec<f64>, Option<Candidate>)> = (0..CONSTANT_SCAN_POINTS)
         .into_par_iter()
-        .map(|i| {
+        .map_init(Workspace::default, |ws, i| {
             let mut z = vec![i as f64 / (CONSTANT_SCAN_POINTS - 1) as f64];
             z.extend_from_slice(&free_z);
             if stage1.epigraph {
                 z.push(1.0);
             }
-            let c = stage1.evaluate(&z);
+            let c = stage1.evaluate(&z, ws);
             (z, c)
         })
         .collect();
