@@ -36,6 +36,7 @@ use crate::analysis::forces::solver::{ForceSolver, LegForce};
 use crate::math::vec2::Vec2;
 use crate::model::Model;
 use crate::model::profile::Profile;
+use crate::motion::body::leg_centres;
 use crate::motion::phase_two::PhaseTwoEnd;
 use crate::motion::run::{Mode, Motion};
 use crate::motion::transition::touchdown;
@@ -64,25 +65,6 @@ pub struct Momentum {
 fn leg_inertia(model: &Model) -> f64 {
     let r = &model.robot;
     r.leg_mass_kg * r.leg_length_m * r.leg_length_m / 12.0
-}
-
-/// Each leg's centre relative to C and its velocity: the leg centre is at
-/// (p_k + r - L/2) u_k, and it slides along u_k while turning with the core.
-fn leg_centres<'a>(
-    model: &'a Model,
-    kin: &'a Kinematics,
-) -> impl Iterator<Item = (Vec2, Vec2)> + 'a {
-    let robot = &model.robot;
-    let off = robot.core_radius_m - 0.5 * robot.leg_length_m;
-    let phi = model.geometry.phi_rad;
-    kin.legs.iter().enumerate().map(move |(k, lm)| {
-        let u = Vec2::polar(kin.angle_rad + k as f64 * phi);
-        let d = lm.protrusion_m + off;
-        (
-            u * d,
-            kin.velocity + u * lm.rate_mps + u.perp() * (d * kin.spin),
-        )
-    })
 }
 
 /// Mechanical energy of `kin` (core and legs).
