@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{ParamError, non_negative};
 use crate::math::vec2::Vec2;
 use crate::model::Model;
+pub use crate::motion::body::Mode;
 use crate::motion::phase_two::{PhaseTwo, PhaseTwoEnd, PhaseTwoState};
 use crate::motion::schedule::{LegSchedule, Segment, quintic_blend};
 use crate::motion::transition::{Impact, braking, touchdown};
@@ -89,25 +90,6 @@ pub struct Outcome {
     pub reason: String,
     /// Cycles that reached their touchdown.
     pub cycles_completed: u32,
-}
-
-/// Phase of a sample.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Mode {
-    /// Two-point contact.
-    PhaseOne,
-    /// One-point contact.
-    PhaseTwo,
-}
-
-impl Mode {
-    /// 1 or 2.
-    pub fn number(self) -> u8 {
-        match self {
-            Mode::PhaseOne => 1,
-            Mode::PhaseTwo => 2,
-        }
-    }
 }
 
 /// An event of the hybrid run.
