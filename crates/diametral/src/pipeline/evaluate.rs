@@ -15,14 +15,13 @@ use crate::analysis::check_kind::{
 };
 use crate::analysis::checks::{ClearanceScratch, dynamic_extrema_with, static_measure};
 use crate::analysis::energy::{cycle_input_exact, energy_table};
-use crate::analysis::forces::analysis::{ForceAnalysis, ForceWorkspace, force_measure};
+use crate::analysis::forces::analysis::{ForceWorkspace, force_measure};
 use crate::analysis::forces::config::ForceConfig;
 use crate::error::ParamError;
 use crate::model::Model;
 use crate::model::gait::Gait;
 use crate::model::robot::Robot;
 use crate::motion::run::{Motion, SimulationParams, Status, solve_distinct};
-use crate::pipeline::simulate::Simulation;
 
 /// Name reported as the first failing check of a run that did not complete although every
 /// check passed (possible only within rounding of the `phase2_energy` boundary).
@@ -161,13 +160,6 @@ impl DesignSummary {
             max_mu_required: forces.and_then(|f| finite(f.max_mu_required.finalized().value)),
             cost_of_transport: v.cost_of_transport.and_then(finite),
         }
-    }
-
-    /// The summary of a full simulation: its verdict's (`_forces` is not needed: the
-    /// verdict of [`crate::pipeline::simulate::simulate_with_forces`] holds the force
-    /// checks; kept for the callers of the former signature).
-    pub fn of(sim: &Simulation, _forces: Option<&ForceAnalysis>) -> Self {
-        Self::from_verdict(&sim.verdict)
     }
 }
 

@@ -8,7 +8,7 @@ use crate::analysis::forces::config::ForceConfig;
 use crate::error::ParamError;
 use crate::model::Model;
 use crate::motion::run::{Motion, SimulationParams, solve_with_samples};
-use crate::pipeline::evaluate::{RunOptions, Verdict, Workspace, evaluate_run};
+use crate::pipeline::evaluate::{DesignSummary, RunOptions, Verdict, Workspace, evaluate_run};
 
 /// A checked run: the solved [`Motion`] of every cycle with its samples (its fields are
 /// reachable through `Deref`), its verdict and every check of it, built in one go.
@@ -121,4 +121,13 @@ pub fn run(
         },
         analysis,
     ))
+}
+
+impl DesignSummary {
+    /// The summary of a full simulation: its verdict's (`_forces` is not needed: the
+    /// verdict of [`crate::pipeline::simulate::simulate_with_forces`] holds the force
+    /// checks; kept for the callers of the former signature).
+    pub fn of(sim: &Simulation, _forces: Option<&ForceAnalysis>) -> Self {
+        Self::from_verdict(&sim.verdict)
+    }
 }
