@@ -1,7 +1,8 @@
 //! Design tools on top of the pipeline: the paper's Schemes 1 and 2, the actuation limits and
-//! the periodic (jump-free) gait.
+//! the periodic (jump-free) gait, and the gait optimiser.
 
 pub mod limits;
+pub mod optimize;
 pub mod periodic;
 pub mod schemes;
 

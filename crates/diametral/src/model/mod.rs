@@ -5,6 +5,7 @@ pub mod gait;
 pub mod impact;
 pub mod profile;
 pub mod robot;
+pub mod spline;
 pub mod static_model;
 
 pub use static_model::Model;
