@@ -109,6 +109,7 @@ pub fn profile_kind(profile: &Profile) -> &'static str {
         Profile::ConstantRate { .. } => "constant_rate",
         Profile::ConstantAcceleration { .. } => "constant_acceleration",
         Profile::Smooth { .. } => "smooth",
+        Profile::Spline { .. } => "spline",
     }
 }
 
@@ -121,6 +122,8 @@ pub enum ValueKind {
     Integer,
     /// A string from a fixed list.
     Choice(&'static [&'static str]),
+    /// An array of floats (integers accepted), of a length given in the key's rule.
+    FloatList,
 }
 
 /// What changing a key can change.
@@ -262,7 +265,7 @@ impl KeySpec {
 
     /// Whether the key holds a number (float or integer).
     pub fn numeric(&self) -> bool {
-        !matches!(self.kind, ValueKind::Choice(_))
+        !matches!(self.kind, ValueKind::Choice(_) | ValueKind::FloatList)
     }
 
     /// The allowed values in words: the bounds (or the choices) and the rules.
@@ -281,8 +284,12 @@ impl KeySpec {
                 fmt_num(if b.max_inclusive { b.max } else { b.max - 1.0 })
             ),
             (_, Some(b)) => b.describe(),
+            (ValueKind::FloatList, None) => String::new(),
             (_, None) => "any number".to_string(),
         };
+        if own.is_empty() {
+            return self.rule.to_string();
+        }
         match (self.rule.is_empty(), self.bounds.map(|b| b.reason)) {
             (true, Some(r)) if !r.is_empty() => format!("{own} ({r})"),
             (true, _) => own,
@@ -299,7 +306,7 @@ impl KeySpec {
 }
 
 /// Profile kinds, as [`Profile`] tags them.
-pub const PROFILE_KINDS: &[&str] = &["constant_rate", "constant_acceleration", "smooth"];
+pub const PROFILE_KINDS: &[&str] = &["constant_rate", "constant_acceleration", "smooth", "spline"];
 
 /// Force models, as [`crate::forces::ForceModel`] names them.
 pub const FORCE_MODELS: &[&str] = &["particle", "min_norm", "min_friction"];
@@ -586,7 +593,7 @@ pub const KEYS: &[KeySpec] = &[
         kind: ValueKind::Choice(PROFILE_KINDS),
         required: true,
         profile_kinds: &[],
-        meaning: "Profile kind: `constant_rate` (r1-dot constant, the paper's), `constant_acceleration` (r1-ddot constant) or `smooth` (rate blended from start to end with zero r1-ddot at both ends of the blend)",
+        meaning: "Profile kind: `constant_rate` (r1-dot constant, the paper's), `constant_acceleration` (r1-ddot constant), `smooth` (rate blended from start to end with zero r1-ddot at both ends of the blend) or `spline` (rate through K knots equispaced in Phase I time, a monotone cubic: PCHIP)",
         unit: "-",
         default: "required",
         bounds: None,
@@ -638,7 +645,7 @@ pub const KEYS: &[KeySpec] = &[
         get: |c| match c.gait.profile {
             Profile::ConstantAcceleration { start_rate_mps, .. }
             | Profile::Smooth { start_rate_mps, .. } => Some(start_rate_mps),
-            Profile::ConstantRate { .. } => None,
+            Profile::ConstantRate { .. } | Profile::Spline { .. } => None,
         },
         set: |c, v| match &mut c.gait.profile {
             Profile::ConstantAcceleration { start_rate_mps, .. }
@@ -646,7 +653,7 @@ pub const KEYS: &[KeySpec] = &[
                 *start_rate_mps = v;
                 true
             }
-            Profile::ConstantRate { .. } => false,
+            Profile::ConstantRate { .. } | Profile::Spline { .. } => false,
         },
     },
     KeySpec {
@@ -721,6 +728,20 @@ pub const KEYS: &[KeySpec] = &[
             }
             _ => false,
         },
+    },
+    KeySpec {
+        path: "gait.profile.rates_mps",
+        kind: ValueKind::FloatList,
+        required: true,
+        profile_kinds: &["spline"],
+        meaning: "Knot rates of r1-dot at t = i T / (K - 1), i = 0..K-1, over the Phase I duration T; between knots a monotone cubic (PCHIP), so the rate stays between neighbouring knots and r1, r1-dot, r1-ddot are continuous; T = travel / mean rate (closed form); equal knots are exactly constant_rate",
+        unit: "m/s",
+        default: "required for kind = \"spline\"",
+        bounds: None,
+        rule: "1 to 12 numbers, each > 0 and finite",
+        effect: Effect::Result,
+        get: |_| None,
+        set: |_, _| false,
     },
     // [simulation]
     KeySpec {

@@ -4,6 +4,7 @@
 
 pub mod keys;
 pub mod limits;
+pub mod optimize;
 pub mod periodic;
 pub mod schemes;
 pub mod sweep;
