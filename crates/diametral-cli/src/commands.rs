@@ -11,7 +11,9 @@ use crate::presets::DEFAULT_PRESET;
 use crate::summary::{self, Summary};
 use crate::tables::{self, FORCES_FILE, LEGS_FILE, TRAJECTORY_FILE};
 use crate::{console, report, show};
-use diametral::forces::simulate_with_forces;
+use diametral::Simulation;
+use diametral::forces::{ForceAnalysis, simulate_with_forces};
+use std::path::Path;
 
 /// Runs `command` and returns what it prints on stdout.
 pub fn run(command: &Command) -> Result<String> {
@@ -49,6 +51,21 @@ pub fn simulate(args: &SimulateArgs) -> Result<String> {
         .map_err(|e| InputError::new(format!("{}: {e}", loaded.source)))?;
 
     // Nothing touches the file system before this point.
+    let outputs = run_files(&sim, forces.as_ref(), &loaded)?;
+    write_run_files(&args.out, &outputs)?;
+    let files: Vec<String> = outputs.into_iter().map(|(name, _)| name).collect();
+    Ok(console::simulation(
+        &sim,
+        forces.as_ref(),
+        &loaded.config,
+        &loaded.source,
+        &args.out,
+        &files,
+    ))
+}
+
+/// Names of the files `simulate` writes for `sim`, in writing order.
+pub fn run_file_names(sim: &Simulation) -> Vec<String> {
     let mut files: Vec<String> = [summary::FILE_NAME, TRAJECTORY_FILE, LEGS_FILE, FORCES_FILE]
         .iter()
         .map(|s| s.to_string())
@@ -60,13 +77,35 @@ pub fn simulate(args: &SimulateArgs) -> Result<String> {
             .iter()
             .map(|s| s.to_string()),
     );
+    files
+}
+
+/// The bytes of `summary.json` of a run of `loaded`.
+pub fn summary_json(
+    sim: &Simulation,
+    forces: Option<&ForceAnalysis>,
+    loaded: &LoadedConfig,
+) -> Result<Vec<u8>> {
     let summary = Summary::new(
-        &sim,
-        forces.as_ref(),
+        sim,
+        forces,
         &loaded.config,
         &loaded.source,
-        files.clone(),
+        run_file_names(sim),
     );
+    let mut b = Vec::new();
+    summary.write(&mut b)?;
+    Ok(b)
+}
+
+/// Every file `simulate` writes for a run of `loaded`: name and contents, in writing order.
+/// Computed in memory; the Python package's `Run.save` writes the same list.
+pub fn run_files(
+    sim: &Simulation,
+    forces: Option<&ForceAnalysis>,
+    loaded: &LoadedConfig,
+) -> Result<Vec<(String, Vec<u8>)>> {
+    let files = run_file_names(sim);
     // The report is built from exactly the bytes written, so `diametral report DIR` rebuilds
     // the same file.
     let bytes = |write: &dyn Fn(&mut Vec<u8>) -> Result<()>| -> Result<Vec<u8>> {
@@ -74,37 +113,38 @@ pub fn simulate(args: &SimulateArgs) -> Result<String> {
         write(&mut b)?;
         Ok(b)
     };
-    let summary_b = bytes(&|w| summary.write(w))?;
-    let trajectory_b = bytes(&|w| tables::write_trajectory(&sim, w))?;
-    let legs_b = bytes(&|w| tables::write_legs(&sim, w))?;
-    let forces_b = bytes(&|w| tables::write_forces(forces.as_ref(), sim.model.robot.legs, w))?;
+    let summary_b = summary_json(sim, forces, loaded)?;
+    let trajectory_b = bytes(&|w| tables::write_trajectory(sim, w))?;
+    let legs_b = bytes(&|w| tables::write_legs(sim, w))?;
+    let forces_b = bytes(&|w| tables::write_forces(forces, sim.model.robot.legs, w))?;
     let run = report::RunData::from_bytes(&summary_b, &trajectory_b, &legs_b, Some(&forces_b))?;
     let html = report::render_html(&run)?;
     let figures = report::figure_files(&run)?;
-    let mut set = OutputSet::create(&args.out)?;
-    for (name, data) in [
-        (summary::FILE_NAME, &summary_b),
-        (TRAJECTORY_FILE, &trajectory_b),
-        (LEGS_FILE, &legs_b),
-        (FORCES_FILE, &forces_b),
-    ] {
+    let mut out: Vec<(String, Vec<u8>)> = vec![
+        (summary::FILE_NAME.to_string(), summary_b),
+        (TRAJECTORY_FILE.to_string(), trajectory_b),
+        (LEGS_FILE.to_string(), legs_b),
+        (FORCES_FILE.to_string(), forces_b),
+        (report::REPORT_FILE.to_string(), html.into_bytes()),
+    ];
+    out.extend(
+        figures
+            .into_iter()
+            .map(|(name, svg)| (name.to_string(), svg.into_bytes())),
+    );
+    debug_assert!(out.iter().map(|(n, _)| n).eq(files.iter()));
+    Ok(out)
+}
+
+/// Writes the files of a run (from [`run_files`]) into `dir` as one output set.
+pub fn write_run_files(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<()> {
+    let mut set = OutputSet::create(dir)?;
+    for (name, data) in files {
         set.stage(name, |w| Ok(w.write_all(data)?))?;
     }
-    set.stage(report::REPORT_FILE, |w| Ok(w.write_all(html.as_bytes())?))?;
-    for (name, svg) in &figures {
-        set.stage(name, |w| Ok(w.write_all(svg.as_bytes())?))?;
-    }
-    debug_assert_eq!(set.names(), files);
     set.commit()
-        .with_context(|| format!("cannot write the outputs to `{}`", args.out.display()))?;
-    Ok(console::simulation(
-        &sim,
-        forces.as_ref(),
-        &loaded.config,
-        &loaded.source,
-        &args.out,
-        &files,
-    ))
+        .with_context(|| format!("cannot write the outputs to `{}`", dir.display()))?;
+    Ok(())
 }
 
 /// `check`: validate and report geometry and static checks.

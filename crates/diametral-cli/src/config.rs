@@ -171,13 +171,21 @@ pub fn load_file(path: &Path) -> Result<LoadedConfig, InputError> {
             e.utf8_error().valid_up_to()
         ))
     })?;
-    let config = parse_str(&text, &source)?;
-    Ok(LoadedConfig {
-        source,
-        config,
-        text: Some(text),
-        overrides: Vec::new(),
-    })
+    LoadedConfig::from_text(source, text)
+}
+
+impl LoadedConfig {
+    /// Parses TOML `text` from `source` (syntax and structure, as [`load_file`] does); the
+    /// text is kept so that [`LoadedConfig::validate`] locates semantic errors in it.
+    pub fn from_text(source: Source, text: String) -> Result<Self, InputError> {
+        let config = parse_str(&text, &source)?;
+        Ok(LoadedConfig {
+            source,
+            config,
+            text: Some(text),
+            overrides: Vec::new(),
+        })
+    }
 }
 
 /// Parses TOML text into a config (syntax and structure; the library's semantic checks are
