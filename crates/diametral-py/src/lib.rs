@@ -344,7 +344,11 @@ impl NativeRun {
     fn trajectory<'py>(
         &self,
         py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyArray1<u8>>, Vec<&'static str>)> {
+    ) -> PyResult<(
+        Bound<'py, PyDict>,
+        Bound<'py, PyArray1<u8>>,
+        Vec<&'static str>,
+    )> {
         guard(|| {
             let samples = &self.sim.samples;
             let n = samples.len();
@@ -641,11 +645,7 @@ fn sweep<'py>(
     })?;
     guard(|| {
         let n = rows.len();
-        let mut numeric: Vec<String> = plan
-            .axes
-            .iter()
-            .map(|a| a.spec.path.to_string())
-            .collect();
+        let mut numeric: Vec<String> = plan.axes.iter().map(|a| a.spec.path.to_string()).collect();
         let mut cols: Vec<Vec<f64>> = vec![Vec::with_capacity(n); plan.axes.len()];
         for i in 0..n as u64 {
             for (c, v) in cols.iter_mut().zip(cli_sweep::values_of(&plan.axes, i)) {
@@ -734,9 +734,7 @@ fn limits(py: Python<'_>, config: &NativeConfig, scan: Option<(f64, f64)>) -> Py
         }
     }
     let loaded = config.loaded.clone();
-    py.detach(move || {
-        guard(|| json(&design::limits_record(&loaded, scan).map_err(config_error)?))
-    })
+    py.detach(move || guard(|| json(&design::limits_record(&loaded, scan).map_err(config_error)?)))
 }
 
 /// The periodic gait of `config` with apex margin `apex_margin`, as the CLI's JSON.
@@ -782,10 +780,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("InternalError", py.get_type::<InternalError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("DEFAULT_PRESET", diametral_cli::presets::DEFAULT_PRESET)?;
-    m.add(
-        "TRAJECTORY_COLUMNS",
-        tables::TRAJECTORY_COLUMNS.to_vec(),
-    )?;
+    m.add("TRAJECTORY_COLUMNS", tables::TRAJECTORY_COLUMNS.to_vec())?;
     m.add("SWEEP_RESULT_COLUMNS", cli_sweep::RESULT_COLUMNS.to_vec())?;
     m.add_class::<NativeConfig>()?;
     m.add_class::<NativeRun>()?;
