@@ -1,0 +1,882 @@
+//! Feasibility checks. Each has a pass/fail, a signed margin (positive = passes by that
+//! much, in the check's unit), a one-line reason and, where it varies in time, when it is
+//! worst.
+
+use serde::{Deserialize, Serialize};
+
+use crate::math::elliptic::carlson_rf;
+use crate::model::Model;
+use crate::motion::phase_two::{PhaseTwo, PhaseTwoEnd, g_over};
+use crate::motion::run::{Mode, Motion};
+use crate::motion::schedule::{Segment, quintic_blend};
+
+/// Name of the Phase II energy check (Eq. 5), the one static check that does not stop a run
+/// from starting.
+pub const PHASE2_ENERGY: &str = "phase2_energy";
+
+/// The verdict of one check.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Check {
+    /// Stable snake-case name.
+    pub name: String,
+    /// Whether it passes.
+    pub ok: bool,
+    /// Signed margin in `unit`: >= 0 passes (> 0 where the boundary itself fails).
+    pub margin: f64,
+    /// Unit of the margin.
+    pub unit: String,
+    /// One line: what was required and what the design has.
+    pub detail: String,
+    /// Time of the worst instant [s], for checks that vary in time.
+    pub worst_time_s: Option<f64>,
+}
+
+impl Check {
+    fn new(name: &str, ok: bool, margin: f64, unit: &str, detail: String) -> Self {
+        Self {
+            name: name.to_string(),
+            ok,
+            margin,
+            unit: unit.to_string(),
+            detail,
+            worst_time_s: None,
+        }
+    }
+}
+
+/// The numbers behind one check, without its detail text: what a design evaluation needs
+/// (the detail strings are built only by [`static_checks`] and [`dynamic_checks`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckValue {
+    /// Stable snake-case name (as in [`Check::name`]).
+    pub name: &'static str,
+    /// Whether it passes.
+    pub ok: bool,
+    /// Signed margin (as in [`Check::margin`]).
+    pub margin: f64,
+}
+
+/// Intermediate numbers of the static checks, shared by the numbers-only and the full form.
+struct StaticParts {
+    values: [CheckValue; 5],
+    lo: f64,
+    hi: f64,
+    speed: f64,
+    need: f64,
+}
+
+fn static_parts(model: &Model) -> StaticParts {
+    let g = &model.geometry;
+    let robot = &model.robot;
+    let theta0 = model.gait.theta0_deg;
+    let (lo, hi) = g.theta0_range_deg;
+    let m_theta = (theta0 - lo).min(hi - theta0);
+    let m_r10 = model.gait.r10_m - robot.min_protrusion_m;
+    // Lowest C over the gait is h (Phase I: y = R[cos phi - cos(phi + 2 theta)] is least at
+    // the ends of [beta0, theta0]; Phase II: y = rho sin beta >= rho sin theta0).
+    let m_core = g.transition_height_m - robot.core_radius_m;
+    // Contact ends span [r10, max_extension]; the opposite end of a leg protrudes
+    // L - 2r - p. Free legs move monotonically between such values.
+    let top = robot.max_protrusion_m();
+    let m_travel = top - g.max_extension_m;
+    // Eq. (5), corrected: 1/2 J beta-dot+^2 >= M_d g rho (1 - sin theta0) with beta-dot+ from
+    // the impact model, expressed as the least speed of C before braking.
+    let p1 = &model.phase_one;
+    let end = p1.state(p1.duration_s());
+    let speed = end.velocity.norm();
+    let probe = p1.state_from_extension(g.max_extension_m, 1.0, 0.0);
+    let gain = crate::motion::transition::braking(model.gait.impact_model, p1, &probe, model.mass)
+        .rate_after
+        / probe.velocity.norm();
+    let need = model.required_beta_rate() / gain;
+    let m_energy = speed - need;
+    let v = |name, ok, margin| CheckValue { name, ok, margin };
+    StaticParts {
+        values: [
+            v("theta0_range", theta0 > lo && theta0 <= hi, m_theta),
+            v("initial_extension", m_r10 >= 0.0, m_r10),
+            v("core_ground_clearance", m_core > 0.0, m_core),
+            v(
+                "leg_travel",
+                m_travel >= 0.0 && m_r10 >= 0.0,
+                m_travel.min(m_r10),
+            ),
+            v(PHASE2_ENERGY, m_energy > 0.0, m_energy),
+        ],
+        lo,
+        hi,
+        speed,
+        need,
+    }
+}
+
+/// The static checks as numbers only, in the order of [`static_checks`] (no allocation).
+pub fn static_values(model: &Model) -> [CheckValue; 5] {
+    static_parts(model).values
+}
+
+/// Checks that need no simulation: theta0 range, r_{1,0}, core clearance, leg travel and
+/// the Phase II energy condition (the corrected Eq. 5).
+pub fn static_checks(model: &Model) -> Vec<Check> {
+    let g = &model.geometry;
+    let robot = &model.robot;
+    let theta0 = model.gait.theta0_deg;
+    let StaticParts {
+        values,
+        lo,
+        hi,
+        speed,
+        need,
+    } = static_parts(model);
+    let details = [
+        format!(
+            "theta0 = {theta0} deg must lie in ({lo}, {hi}] for N = {}",
+            robot.legs
+        ),
+        format!(
+            "r10 = {} m must be >= least protrusion {} m",
+            model.gait.r10_m, robot.min_protrusion_m
+        ),
+        format!(
+            "lowest centre height h = {:.6} m must exceed core radius r = {} m",
+            g.transition_height_m, robot.core_radius_m
+        ),
+        format!(
+            "largest extension {:.6} m (2R sin theta0 - r) must be <= L - 2r - least protrusion = {:.6} m",
+            g.max_extension_m,
+            robot.max_protrusion_m()
+        ),
+        format!(
+            "speed before braking {speed:.6} m/s must exceed {need:.6} m/s for Phase II to pass its apex (Eq. 5 corrected, {} impacts)",
+            match model.gait.impact_model {
+                crate::model::impact::ImpactModel::Paper => "paper",
+                crate::model::impact::ImpactModel::RigidBody => "rigid_body",
+            }
+        ),
+    ];
+    let units = ["deg", "m", "m", "m", "m/s"];
+    values
+        .iter()
+        .zip(details)
+        .zip(units)
+        .map(|((v, detail), unit)| Check::new(v.name, v.ok, v.margin, unit, detail))
+        .collect()
+}
+
+/// Extremes of the dynamic clearance checks over the grid: `(value, time [s], end index
+/// from 0)` of the lowest free end (height [m]) and of the least swing-end ratio; `None` when
+/// the run has no such end (or did not start).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DynamicExtrema {
+    /// Lowest free leg end: height above the ground [m], time, end.
+    pub free: Option<(f64, f64, usize)>,
+    /// Least ratio of a lifting or landing end's clearance to a locked leg's, time, end.
+    pub swing: Option<(f64, f64, usize)>,
+}
+
+impl DynamicExtrema {
+    /// The dynamic checks as numbers only, in the order of [`dynamic_checks`].
+    pub fn values(&self) -> impl Iterator<Item = CheckValue> + use<> {
+        let free = self
+            .free
+            .filter(|f| f.0.is_finite())
+            .map(|(h, _, _)| CheckValue {
+                name: "free_end_clearance",
+                ok: h > 0.0,
+                margin: h,
+            });
+        let swing = self
+            .swing
+            .filter(|s| s.0.is_finite())
+            .map(|(q, _, _)| CheckValue {
+                name: "swing_end_clearance",
+                ok: q > 0.0,
+                margin: q,
+            });
+        free.into_iter().chain(swing)
+    }
+}
+
+/// One instant of the check grid, relative to its mode: time since the mode's start,
+/// centre height, sin/cos of the direction of the cycle's rear end (end c) from C, and the
+/// rear and front contact protrusions.
+#[derive(Debug, Clone, Copy, Default)]
+struct GridPoint {
+    tau: f64,
+    y: f64,
+    sin_b: f64,
+    cos_b: f64,
+    r1: f64,
+    r2: f64,
+}
+
+/// Reusable buffers of [`dynamic_extrema`] (one set per thread: no allocation per design).
+#[derive(Debug, Default)]
+struct Scratch {
+    p1: Vec<GridPoint>,
+    p2: Vec<GridPoint>,
+    rot: Vec<(f64, f64)>,
+    cursor: Vec<usize>,
+    plans: Vec<Plan>,
+    half: Vec<(f64, f64)>,
+    cache: Vec<(ScanKey, Option<(f64, usize)>)>,
+}
+
+/// What a cycle-independent end scan depends on: the mode (its grid), the end's offset from
+/// the rear end, its kind, which end of its leg it is, and the protrusion rule (constant
+/// `p_bits`, or the rear/front contact protrusion of the grid, flipped or not).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ScanKey {
+    mode: u8,
+    j: usize,
+    swing: bool,
+    flip: bool,
+    rule: u8,
+    p_bits: u64,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+}
+
+/// The Phase I grid, uniform in time: the same in every cycle (the profile restarts from
+/// the same state).
+fn phase_one_grid(model: &Model, pts: usize, out: &mut Vec<GridPoint>) {
+    let p1 = &model.phase_one;
+    let g = &p1.geometry;
+    let two_r = 2.0 * g.circle_radius_m;
+    let r = p1.core_radius_m;
+    let (sphi, cphi) = g.phi_rad.sin_cos();
+    let duration = p1.duration_s();
+    out.clear();
+    out.extend((0..pts).map(|i| {
+        let tau = duration * ((i as f64 + 0.5) / pts as f64);
+        // PhaseOne::state_from_extension, positions only: theta = pi - phi - asin(u) with
+        // u = (r + r1) / 2R, so sin(theta) = sin(phi) w + cos(phi) u and
+        // cos(theta) = sin(phi) u - cos(phi) w, w = sqrt(1 - u^2) (no inverse sine).
+        let r1 = p1.profile.at(tau).r;
+        let rho = r + r1;
+        let u = (rho / two_r).clamp(-1.0, 1.0);
+        let w = ((1.0 - u) * (1.0 + u)).sqrt();
+        let st = sphi * w + cphi * u;
+        let ct = sphi * u - cphi * w;
+        GridPoint {
+            tau,
+            y: st * rho,
+            // The rear end points along C - P reversed: angle pi + theta.
+            sin_b: -st,
+            cos_b: -ct,
+            r1,
+            r2: two_r * st - r,
+        }
+    }));
+}
+
+/// The Phase II grid, uniform in beta over the rise (and the fall back after a stall),
+/// with the closed-form time of each angle: the same in every cycle (the braking state is).
+fn phase_two_grid(
+    model: &Model,
+    p2: &PhaseTwo,
+    pts: usize,
+    out: &mut Vec<GridPoint>,
+    xs_first: &mut Vec<(f64, f64)>,
+) {
+    let g = &model.geometry;
+    let rho = g.pivot_radius_m;
+    let (sphi, cphi) = g.phi_rad.sin_cos();
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    out.clear();
+    let point = |sb: f64, cb: f64, tau: f64| GridPoint {
+        tau,
+        y: 0.0 + sb * rho,
+        // The rear end (end c) points at 2 pi - beta - phi.
+        sin_b: -(sb * cphi + cb * sphi),
+        cos_b: cb * cphi - sb * sphi,
+        r1: g.max_extension_m,
+        r2: g.min_extension_m,
+    };
+    match p2.end {
+        PhaseTwoEnd::Touchdown { duration_s, .. } => {
+            let a = p2.energy - 1.0;
+            let xs = 0.5 * (p2.beta_start - half_pi);
+            let clock = (2.0 / p2.k).sqrt();
+            let g_start = g_over(xs, a);
+            let span = p2.beta_end - p2.beta_start;
+            // With x = (beta - 90 deg) / 2: sin(beta) = cos 2x, cos(beta) = -sin 2x, and the
+            // time is clock (G(x) - G(xs)) with G(x) = sin x R_F(a cos^2 x, a + 2 sin^2 x, a)
+            // (see phase_two). The motion is symmetric about the upright: the instant
+            // mirrored about the middle of the grid is at -x, at time duration - tau.
+            xs_first.clear();
+            let half = pts.div_ceil(2);
+            for i in 0..half {
+                let beta = p2.beta_start + span * ((i as f64 + 0.5) / pts as f64);
+                let x = 0.5 * (beta - half_pi);
+                let (sx, cx) = x.sin_cos();
+                let tau = clock * (sx * carlson_rf(a * cx * cx, a + 2.0 * sx * sx, a) - g_start);
+                xs_first.push((sx, cx));
+                out.push(point((cx - sx) * (cx + sx), -2.0 * sx * cx, tau));
+            }
+            for i in half..pts {
+                let m = pts - 1 - i;
+                let (sx, cx) = xs_first[m];
+                let tau = duration_s - out[m].tau;
+                out.push(point((cx - sx) * (cx + sx), 2.0 * sx * cx, tau));
+            }
+        }
+        PhaseTwoEnd::Stall { apex_beta, .. } => {
+            for i in 0..pts {
+                let f = (i as f64 + 0.5) / pts as f64;
+                let (falling, u) = if f < 0.5 {
+                    (false, 2.0 * f)
+                } else {
+                    (true, 2.0 - 2.0 * f)
+                };
+                let beta = p2.beta_start + (apex_beta - p2.beta_start) * u;
+                let (sb, cb) = beta.sin_cos();
+                out.push(point(sb, cb, p2.time_at_beta(beta, falling)));
+            }
+        }
+    }
+}
+
+/// How a leg's protrusion follows the grid through one mode.
+#[derive(Debug, Clone, Copy)]
+enum Plan {
+    /// Constant protrusion.
+    Fixed(f64),
+    /// The rear (`rear`) or front contact protrusion of the grid point, of the reference
+    /// end (`flip` false) or of the other end (`flip` true).
+    Contact { rear: bool, flip: bool },
+    /// Rest-to-rest quintic.
+    Move {
+        t0: f64,
+        inv_dt: f64,
+        p0: f64,
+        dp: f64,
+    },
+    /// The segment changes inside the mode (only at rounding edges): look it up per instant.
+    Lookup,
+}
+
+/// The plan of one schedule segment in `mode` of cycle `c`.
+fn plan_of(
+    seg: &Segment,
+    mode: Mode,
+    c: u32,
+    g: &crate::motion::geometry::Geometry,
+    travel: f64,
+) -> Plan {
+    match *seg {
+        Segment::Hold { p, .. } => Plan::Fixed(p),
+        Segment::Move { t0, t1, p0, p1 } => {
+            let dt = t1 - t0;
+            if dt <= 0.0 {
+                Plan::Fixed(p1)
+            } else {
+                Plan::Move {
+                    t0,
+                    inv_dt: 1.0 / dt,
+                    p0,
+                    dp: p1 - p0,
+                }
+            }
+        }
+        Segment::Contact {
+            end, reference_end, ..
+        } => {
+            let flip = !reference_end;
+            let fixed = |ext: f64| Plan::Fixed(if flip { travel - ext } else { ext });
+            match mode {
+                Mode::PhaseOne if end == c => Plan::Contact { rear: true, flip },
+                Mode::PhaseOne if end == c + 1 => Plan::Contact { rear: false, flip },
+                Mode::PhaseTwo if end == c + 1 => fixed(g.min_extension_m),
+                // The instant an end lands it has its touchdown protrusion.
+                _ => fixed(g.max_extension_m),
+            }
+        }
+    }
+}
+
+#[inline]
+fn apply(plan: Plan, gp: &GridPoint, t: f64, travel: f64) -> f64 {
+    match plan {
+        Plan::Fixed(p) => p,
+        Plan::Contact { rear, flip } => {
+            let ext = if rear { gp.r1 } else { gp.r2 };
+            if flip { travel - ext } else { ext }
+        }
+        Plan::Move { t0, inv_dt, p0, dp } => {
+            let s = ((t - t0) * inv_dt).clamp(0.0, 1.0);
+            p0 + dp * quintic_blend(s).0
+        }
+        Plan::Lookup => f64::NAN,
+    }
+}
+
+/// Index of the segment of `segs` active at `t` (the last one starting at or before `t`, as
+/// [`crate::LegSchedule::segment`]), starting the search from the previous answer `hint`:
+/// the grid's times increase, so this is almost always `hint` or the next one.
+#[inline]
+fn segment_index(segs: &[Segment], hint: usize, t: f64) -> usize {
+    let mut i = hint.min(segs.len() - 1);
+    if i > 0 && segs[i].span().0 > t {
+        return segs.partition_point(|s| s.span().0 <= t).saturating_sub(1);
+    }
+    while i + 1 < segs.len() && segs[i + 1].span().0 <= t {
+        i += 1;
+    }
+    i
+}
+
+/// One leg end scanned over the instants of one mode.
+struct EndScan<'a> {
+    grid: &'a [GridPoint],
+    /// Start time of the mode [s].
+    t0: f64,
+    r: f64,
+    travel: f64,
+    /// Whether this is the leg's other end (protrusion L - 2r - p).
+    flip: bool,
+    /// sin/cos of the end's offset j phi from the rear end.
+    sin_j: f64,
+    cos_j: f64,
+    /// For a lifting or landing end: the extension of a locked leg, whose clearance the
+    /// end's is compared with.
+    locked_extension: Option<f64>,
+}
+
+impl EndScan<'_> {
+    /// The lowest height (free end) or clearance ratio (swing end) over the grid and the
+    /// index of its first instant, with `prot(point, t)` the protrusion of the leg's
+    /// reference end.
+    #[inline(always)]
+    fn scan(&self, prot: impl Fn(&GridPoint, f64) -> f64) -> Option<(f64, usize)> {
+        match (self.flip, self.locked_extension) {
+            (false, None) => self.scan_with::<false, false>(prot, 0.0),
+            (true, None) => self.scan_with::<true, false>(prot, 0.0),
+            (false, Some(x)) => self.scan_with::<false, true>(prot, x),
+            (true, Some(x)) => self.scan_with::<true, true>(prot, x),
+        }
+    }
+
+    /// [`Self::scan`] with the loop-invariant choices made at compile time.
+    #[inline(always)]
+    fn scan_with<const FLIP: bool, const SWING: bool>(
+        &self,
+        prot: impl Fn(&GridPoint, f64) -> f64,
+        locked_extension: f64,
+    ) -> Option<(f64, usize)> {
+        let mut best = f64::INFINITY;
+        let mut at = usize::MAX;
+        for (i, gp) in self.grid.iter().enumerate() {
+            let p_ref = prot(gp, self.t0 + gp.tau);
+            let p = if FLIP { self.travel - p_ref } else { p_ref };
+            // sin(direction of end c + j phi)
+            let sin_a = gp.sin_b * self.cos_j + gp.cos_b * self.sin_j;
+            let height = gp.y + (self.r + p) * sin_a;
+            let v = if SWING {
+                let locked = gp.y + (self.r + locked_extension) * sin_a;
+                if locked > 0.0 {
+                    height / locked
+                } else {
+                    height
+                }
+            } else {
+                height
+            };
+            if v < best {
+                best = v;
+                at = i;
+            }
+        }
+        (at < self.grid.len()).then_some((best, at))
+    }
+}
+
+/// The grid of the dynamic checks: `check_points_per_mode` interior instants of every mode,
+/// uniform in time in Phase I and uniform in beta in Phase II (the closed-form time of an
+/// angle needs no inversion), over the rise and the fall back after a stall. At each
+/// instant the height of every leg end that is not in contact is
+/// y_C + (r + p) sin(core angle + e phi), with p the end's scheduled protrusion.
+///
+/// This is the hot loop of a design evaluation. The motion of the core relative to its
+/// contacts is the same in every cycle (the prescribed profile restarts from the same state
+/// and every braking leaves the same rate), so the grid's kinematics are computed once per
+/// design, and each cycle adds only its leg schedule: each leg's schedule segment is found
+/// once per mode (a per-instant lookup only where a segment boundary falls inside a mode,
+/// which happens only at rounding edges), and each end is scanned over the mode's instants
+/// in a tight loop, its sine from the grid's sin/cos and a per-design table of sin/cos(j
+/// phi) for end c + j. The extremes are the first occurrences in time order, as a scan
+/// instant by instant would find them. Buffers are reused per thread. The results equal
+/// those of the direct evaluation (full samples, one `sin` per end) to rounding.
+pub fn dynamic_extrema(sim: &Motion) -> DynamicExtrema {
+    SCRATCH.with(|scratch| match scratch.try_borrow_mut() {
+        Ok(mut s) => extrema_with(sim, &mut s),
+        Err(_) => extrema_with(sim, &mut Scratch::default()),
+    })
+}
+
+fn extrema_with(sim: &Motion, scratch: &mut Scratch) -> DynamicExtrema {
+    let model = &sim.model;
+    let g = &model.geometry;
+    let n = model.robot.legs as usize;
+    let n_ends = 2 * n;
+    let r = model.robot.core_radius_m;
+    let travel = model.leg_travel_m();
+    let x_ref = g.max_extension_m;
+    let pts = sim.params.check_points_per_mode as usize;
+    let legs = &sim.schedule.legs;
+    let none = DynamicExtrema {
+        free: None,
+        swing: None,
+    };
+    let Some(first) = sim.spans.first() else {
+        return none;
+    };
+    if legs.len() < n || legs.iter().any(Vec::is_empty) {
+        return none;
+    }
+    let Scratch {
+        p1,
+        p2,
+        rot,
+        cursor,
+        plans,
+        half,
+        cache,
+    } = scratch;
+    cache.clear();
+    phase_one_grid(model, pts, p1);
+    let mut p2_of = first.phase_two;
+    phase_two_grid(model, &p2_of, pts, p2, half);
+    rot.clear();
+    rot.extend((0..n_ends).map(|j| (j as f64 * g.phi_rad).sin_cos()));
+    cursor.clear();
+    cursor.resize(n, 0);
+    plans.clear();
+    plans.resize(n, Plan::Lookup);
+    let mut free = (f64::INFINITY, 0.0, 0usize);
+    let mut swing = (f64::INFINITY, 0.0, 0usize);
+    let mut found = (false, false);
+    for (ci, span) in sim.spans.iter().enumerate() {
+        let c = ci as u32;
+        let rear = ci % n_ends;
+        if span.phase_two != p2_of {
+            p2_of = span.phase_two;
+            phase_two_grid(model, &p2_of, pts, p2, half);
+            cache.clear();
+        }
+        for mode in [Mode::PhaseOne, Mode::PhaseTwo] {
+            let (t0, t1, grid) = match mode {
+                Mode::PhaseOne => (span.t1s, span.t1e, &*p1),
+                Mode::PhaseTwo => (span.t1e, span.t2e, &*p2),
+            };
+            if t1 <= t0 {
+                continue;
+            }
+            // Contact and swing ends, as offsets j from the rear end c.
+            let contact: [usize; 2] = match mode {
+                Mode::PhaseOne => [0, 1],
+                Mode::PhaseTwo => [1, usize::MAX],
+            };
+            let swings: [usize; 2] = match mode {
+                Mode::PhaseOne => [usize::MAX; 2],
+                Mode::PhaseTwo if span.completed => [0, 2 % n_ends],
+                Mode::PhaseTwo => [0, usize::MAX],
+            };
+            // Each leg's plan for this mode: its segment at the first and the last instant
+            // (the grid's times increase through a mode), looked up per instant only if
+            // they differ.
+            let (Some(first_gp), Some(last_gp)) = (grid.first(), grid.last()) else {
+                continue;
+            };
+            for (leg, plan) in plans.iter_mut().enumerate() {
+                let segs = &legs[leg];
+                let k0 = segment_index(segs, cursor[leg], t0 + first_gp.tau);
+                let k1 = segment_index(segs, k0, t0 + last_gp.tau);
+                cursor[leg] = k0;
+                *plan = if k0 == k1 {
+                    plan_of(&segs[k0], mode, c, g, travel)
+                } else {
+                    Plan::Lookup
+                };
+            }
+            // End by end (offset j from the rear end c), each over every instant of the
+            // mode: the lowest value and its first instant. Ends are taken in order and a
+            // later one replaces the best only when strictly lower, or as low and earlier,
+            // so the result is the first occurrence in time (then end) order.
+            let mut e = rear;
+            for (j, &(sj, cj)) in rot.iter().enumerate() {
+                if j > 0 {
+                    e += 1;
+                    if e == n_ends {
+                        e = 0;
+                    }
+                }
+                if j == contact[0] || j == contact[1] {
+                    continue;
+                }
+                let (leg, flip) = if e < n { (e, false) } else { (e - n, true) };
+                let is_swing = j == swings[0] || j == swings[1];
+                let end = EndScan {
+                    grid,
+                    t0,
+                    r,
+                    travel,
+                    flip,
+                    sin_j: sj,
+                    cos_j: cj,
+                    locked_extension: is_swing.then_some(x_ref),
+                };
+                // A constant or contact protrusion does not depend on the cycle's times:
+                // its scan is the same in every cycle with the same plan, so it is cached.
+                let key = match plans[leg] {
+                    Plan::Fixed(p) => Some((0u8, p.to_bits())),
+                    Plan::Contact { rear, flip: f } => {
+                        Some((1 + u8::from(rear) + 2 * u8::from(f), 0))
+                    }
+                    _ => None,
+                }
+                .map(|(rule, p_bits)| ScanKey {
+                    mode: mode.number(),
+                    j,
+                    swing: is_swing,
+                    flip,
+                    rule,
+                    p_bits,
+                });
+                let cached = key.and_then(|k| cache.iter().find(|(ck, _)| *ck == k).map(|c| c.1));
+                let found_here = match (cached, plans[leg]) {
+                    (Some(hit), _) => hit,
+                    (None, Plan::Fixed(p)) => end.scan(|_, _| p),
+                    (
+                        None,
+                        Plan::Contact {
+                            rear: true,
+                            flip: f,
+                        },
+                    ) => end.scan(|gp, _| if f { travel - gp.r1 } else { gp.r1 }),
+                    (
+                        None,
+                        Plan::Contact {
+                            rear: false,
+                            flip: f,
+                        },
+                    ) => end.scan(|gp, _| if f { travel - gp.r2 } else { gp.r2 }),
+                    (None, plan @ Plan::Move { .. }) => {
+                        end.scan(|gp, t| apply(plan, gp, t, travel))
+                    }
+                    (None, Plan::Lookup) => {
+                        let segs = &legs[leg];
+                        let cur = std::cell::Cell::new(cursor[leg]);
+                        end.scan(|gp, t| {
+                            let k = segment_index(segs, cur.get(), t);
+                            cur.set(k);
+                            apply(plan_of(&segs[k], mode, c, g, travel), gp, t, travel)
+                        })
+                    }
+                };
+                if let (Some(k), None) = (key, cached) {
+                    cache.push((k, found_here));
+                }
+                let Some((v, i)) = found_here else { continue };
+                let t = t0 + grid[i].tau;
+                let best = if is_swing {
+                    (&mut swing, &mut found.1)
+                } else {
+                    (&mut free, &mut found.0)
+                };
+                if v < best.0.0 || (v == best.0.0 && t < best.0.1) {
+                    *best.0 = (v, t, e);
+                    *best.1 = true;
+                }
+            }
+        }
+    }
+    DynamicExtrema {
+        free: found.0.then_some(free),
+        swing: found.1.then_some(swing),
+    }
+}
+
+/// Checks that need the simulated run and the leg schedule: ground clearance of every free
+/// leg end, evaluated at `check_points_per_mode` interior instants of every mode (see
+/// [`dynamic_extrema`]).
+pub fn dynamic_checks(sim: &Motion) -> Vec<Check> {
+    let ext = dynamic_extrema(sim);
+    let free = ext
+        .free
+        .map_or((f64::INFINITY, None, 0), |(h, t, e)| (h, Some(t), e));
+    let swing = ext
+        .swing
+        .map_or((f64::INFINITY, None, 0), |(q, t, e)| (q, Some(t), e));
+    let mut out = Vec::new();
+    if free.0.is_finite() {
+        let mut c = Check::new(
+            "free_end_clearance",
+            free.0 > 0.0,
+            free.0,
+            "m",
+            format!(
+                "lowest free leg end (end {}) is {:.6} m above the ground at t = {:.6} s; must be > 0",
+                free.2 + 1,
+                free.0,
+                free.1.unwrap_or(0.0)
+            ),
+        );
+        c.worst_time_s = free.1;
+        out.push(c);
+    }
+    if swing.0.is_finite() {
+        let mut c = Check::new(
+            "swing_end_clearance",
+            swing.0 > 0.0,
+            swing.0,
+            "ratio",
+            format!(
+                "the lifting or landing end {} in Phase II keeps {:.4} of the clearance a locked leg would have at t = {:.6} s; must be > 0",
+                swing.2 + 1,
+                swing.0,
+                swing.1.unwrap_or(0.0)
+            ),
+        );
+        c.worst_time_s = swing.1;
+        out.push(c);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::motion::run::{Sample, core_state, leg_protrusion, phase_two_sample};
+    use crate::{Gait, Model, Profile, Robot, SimulationParams, simulate};
+
+    /// The straightforward form of the grid (full samples, schedule lookups, one `sin` per
+    /// end): the optimised loop must find the same extremes.
+    fn reference(sim: &Motion) -> [(f64, f64, usize); 2] {
+        let model = &sim.model;
+        let n = model.robot.legs as usize;
+        let n_ends = 2 * n;
+        let phi = model.geometry.phi_rad;
+        let r = model.robot.core_radius_m;
+        let travel = model.leg_travel_m();
+        let x_ref = model.geometry.max_extension_m;
+        let pts = sim.params.check_points_per_mode as usize;
+        let mut free = (f64::INFINITY, 0.0, 0usize);
+        let mut swing = (f64::INFINITY, 0.0, 0usize);
+        let grid = |mode, c: u32, duration: f64, f: f64| -> Sample {
+            match mode {
+                Mode::PhaseOne => core_state(sim, mode, c, duration * f),
+                Mode::PhaseTwo => {
+                    let p2 = &sim.spans[c as usize].phase_two;
+                    let (top, falling, u) = match p2.end {
+                        PhaseTwoEnd::Touchdown { .. } => (p2.beta_end, false, f),
+                        PhaseTwoEnd::Stall { apex_beta, .. } if f < 0.5 => {
+                            (apex_beta, false, 2.0 * f)
+                        }
+                        PhaseTwoEnd::Stall { apex_beta, .. } => (apex_beta, true, 2.0 - 2.0 * f),
+                    };
+                    let beta = p2.beta_start + (top - p2.beta_start) * u;
+                    let (tau, s) = p2.state_at_beta(beta, falling);
+                    phase_two_sample(sim, c, tau, &s)
+                }
+            }
+        };
+        for (ci, span) in sim.spans.iter().enumerate() {
+            let c = ci as u32;
+            for (mode, t0, t1) in [
+                (Mode::PhaseOne, span.t1s, span.t1e),
+                (Mode::PhaseTwo, span.t1e, span.t2e),
+            ] {
+                let contact = match mode {
+                    Mode::PhaseOne => [ci % n_ends, (ci + 1) % n_ends],
+                    Mode::PhaseTwo => [(ci + 1) % n_ends, usize::MAX],
+                };
+                let swings = match mode {
+                    Mode::PhaseOne => [usize::MAX; 2],
+                    Mode::PhaseTwo if span.completed => [ci % n_ends, (ci + 2) % n_ends],
+                    Mode::PhaseTwo => [ci % n_ends, usize::MAX],
+                };
+                if t1 <= t0 {
+                    continue;
+                }
+                for i in 0..pts {
+                    let s = grid(mode, c, t1 - t0, (i as f64 + 0.5) / pts as f64);
+                    let prot: Vec<f64> = (0..n).map(|l| leg_protrusion(sim, l, &s).0).collect();
+                    for e in (0..n_ends).filter(|e| !contact.contains(e)) {
+                        let p = if e < n { prot[e] } else { travel - prot[e - n] };
+                        let sin_a = (s.core_angle_rad + e as f64 * phi).sin();
+                        let height = s.center.y + (r + p) * sin_a;
+                        if swings.contains(&e) {
+                            let locked = s.center.y + (r + x_ref) * sin_a;
+                            let q = if locked > 0.0 {
+                                height / locked
+                            } else {
+                                height
+                            };
+                            if q < swing.0 {
+                                swing = (q, s.t_s, e);
+                            }
+                        } else if height < free.0 {
+                            free = (height, s.t_s, e);
+                        }
+                    }
+                }
+            }
+        }
+        [free, swing]
+    }
+
+    #[test]
+    fn optimised_grid_matches_the_straightforward_one() {
+        let mut n_cases = 0;
+        for legs in [2u32, 3, 4, 7] {
+            let (lo, hi) = crate::theta0_range_deg(legs);
+            for frac in [0.15, 0.5, 0.85] {
+                for rate in [0.1, 0.25, 2.0] {
+                    let robot = Robot {
+                        legs,
+                        leg_length_m: 1.2,
+                        ..Robot::default()
+                    };
+                    let gait = Gait {
+                        theta0_deg: lo + (hi - lo) * frac,
+                        profile: Profile::ConstantRate { rate_mps: rate },
+                        ..Gait::default()
+                    };
+                    let model = Model::new(&robot, &gait).unwrap();
+                    let params = SimulationParams {
+                        cycles: 5,
+                        sample_rate_hz: 0.0,
+                        check_points_per_mode: 16,
+                    };
+                    let sim = simulate(&model, &params).unwrap();
+                    if sim.spans.is_empty() {
+                        continue;
+                    }
+                    n_cases += 1;
+                    let fast = dynamic_extrema(&sim);
+                    let [free, swing] = reference(&sim);
+                    let (f, s) = (fast.free.unwrap(), fast.swing.unwrap());
+                    assert!(
+                        (f.0 - free.0).abs() < 1e-12,
+                        "{legs} {frac} {rate}: {f:?} {free:?}"
+                    );
+                    assert!(
+                        (s.0 - swing.0).abs() < 1e-12,
+                        "{legs} {frac} {rate}: {s:?} {swing:?}"
+                    );
+                    // Where two ends tie (to rounding) either may be reported; otherwise the
+                    // same end at the same instant.
+                    for (a, b) in [(f, free), (s, swing)] {
+                        if a.2 == b.2 {
+                            assert!((a.1 - b.1).abs() < 1e-12, "{a:?} {b:?}");
+                        }
+                    }
+                }
+            }
+        }
+        assert!(n_cases >= 20, "{n_cases}");
+    }
+}
