@@ -12,7 +12,7 @@
 //!   ([`motion::run::Motion`]).
 //! * [`analysis`]: the checks, the inverse dynamics and force checks, the energy table.
 //! * [`pipeline`]: the one run ([`simulate`], [`simulate_with_forces`]) and its summary-only
-//!   form ([`evaluate_design`]).
+//!   form ([`evaluate_design`]), and the size of a run before it runs ([`budget`]).
 //! * [`design`]: Schemes 1 and 2, actuation limits, periodic gaits.
 //!
 //! The modules of the former flat layout (`diametral::forces`, `diametral::simulation`, ...)
@@ -33,7 +33,7 @@ pub use design::{limits, periodic};
 pub use math::{elliptic, vec2};
 pub use model::{gait, profile, robot};
 pub use motion::{geometry, phase_one, phase_two, schedule, transition};
-pub use pipeline::evaluate;
+pub use pipeline::{budget, evaluate};
 
 /// Inverse dynamics (former path: now [`analysis::forces`], with
 /// [`pipeline::simulate::simulate_with_forces`]).
