@@ -79,9 +79,9 @@ fn check_line(out: &mut String, c: &Check) {
         out,
         "  {:<4}  {:<22} {:>12} {:<6} {}",
         if c.ok { "ok" } else { "FAIL" },
-        c.name,
+        c.name(),
         signed(c.margin),
-        c.unit,
+        c.unit(),
         c.detail
     );
 }
@@ -132,9 +132,9 @@ pub fn simulation(
             let _ = writeln!(
                 out,
                 "  {}: margin {} {}: {}",
-                c.name,
+                c.name(),
                 signed(c.margin),
-                c.unit,
+                c.unit(),
                 c.detail
             );
         }
@@ -272,11 +272,7 @@ pub fn check(
     for c in checks {
         check_line(&mut out, c);
     }
-    let failed: Vec<_> = checks
-        .iter()
-        .filter(|c| !c.ok)
-        .map(|c| c.name.as_str())
-        .collect();
+    let failed: Vec<_> = checks.iter().filter(|c| !c.ok).map(|c| c.name()).collect();
     if failed.is_empty() {
         let _ = writeln!(out, "result: all {} static checks pass", checks.len());
     } else {
@@ -292,7 +288,7 @@ pub fn check(
     let run_checks: Vec<&Check> = sim
         .checks
         .iter()
-        .filter(|c| !checks.iter().any(|s| s.name == c.name))
+        .filter(|c| !checks.iter().any(|s| s.kind == c.kind))
         .collect();
     if o.status == Status::NotStarted {
         let _ = writeln!(
@@ -322,7 +318,7 @@ pub fn check(
         .checks
         .iter()
         .filter(|c| !c.ok)
-        .map(|c| c.name.as_str())
+        .map(|c| c.name())
         .collect();
     let _ = writeln!(
         out,
