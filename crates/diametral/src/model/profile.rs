@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{ParamError, finite, non_negative, positive};
+use crate::model::spline::{MAX_KNOTS, RateSpline};
 
 /// How the rear leg's extension r1 is driven during Phase I.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -36,6 +37,15 @@ pub enum Profile {
         /// ends: T = 2 (r_end - r_{1,0}) / (v0 + v1).
         duration_s: Option<f64>,
     },
+    /// The rate r1-dot as a monotone piecewise cubic (PCHIP) through K knots equispaced in
+    /// normalised Phase I time t / T (see [`crate::model::spline`]): r1, r1-dot and r1-ddot are
+    /// continuous and closed form, and T = travel / (mean rate) exactly. Equal knots are
+    /// exactly `constant_rate`.
+    Spline {
+        /// Knot rates [m/s], 1 to [`crate::model::spline::MAX_KNOTS`] values, each > 0; knot i sits
+        /// at t = i T / (K - 1).
+        rates_mps: Vec<f64>,
+    },
 }
 
 impl Default for Profile {
@@ -64,11 +74,15 @@ pub struct BoundProfile {
     pub duration_s: f64,
 }
 
+// The spline variant holds its knots inline (a few hundred bytes) so a bound profile stays
+// `Copy`, like the modes that hold it; it is built once per design.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Kind {
     Rate { v: f64 },
     Accel { v0: f64, a: f64 },
     Smooth { v0: f64, v1: f64, t_blend: f64 },
+    Spline { s: RateSpline, t_total: f64 },
 }
 
 impl Profile {
@@ -102,6 +116,19 @@ impl Profile {
                 }
                 Ok(())
             }
+            Profile::Spline { ref rates_mps } => {
+                if rates_mps.is_empty() || rates_mps.len() > MAX_KNOTS {
+                    return Err(ParamError::new(
+                        "gait.profile.rates_mps",
+                        format!("{rates_mps:?}"),
+                        format!("must hold 1 to {MAX_KNOTS} knot rates"),
+                    ));
+                }
+                for (i, &v) in rates_mps.iter().enumerate() {
+                    positive(&format!("gait.profile.rates_mps[{i}]"), v)?;
+                }
+                Ok(())
+            }
         }
     }
 
@@ -111,6 +138,7 @@ impl Profile {
             Profile::ConstantRate { rate_mps } => rate_mps,
             Profile::ConstantAcceleration { start_rate_mps, .. }
             | Profile::Smooth { start_rate_mps, .. } => start_rate_mps,
+            Profile::Spline { ref rates_mps } => rates_mps.first().copied().unwrap_or(f64::NAN),
         }
     }
 
@@ -177,6 +205,12 @@ impl Profile {
                 };
                 (kind, t)
             }
+            Profile::Spline { ref rates_mps } => {
+                let s = RateSpline::new(rates_mps);
+                // r1 = r_{1,0} + T * integral_0^1 v reaches r_end at tau = 1 exactly.
+                let t_total = travel / s.mean_rate();
+                (Kind::Spline { s, t_total }, t_total)
+            }
         };
         if !(duration_s.is_finite() && duration_s >= 0.0) {
             return Err(ParamError::new(
@@ -233,6 +267,15 @@ fn eval_kind(kind: Kind, t: f64) -> Extension {
                     rate: v1,
                     accel: 0.0,
                 }
+            }
+        }
+        Kind::Spline { s, t_total } => {
+            // r1 - r_{1,0} = v_0 t + T * integral_0^tau (v - v_0): exactly v_0 t for equal knots.
+            let p = s.at(t / t_total);
+            Extension {
+                r: s.rates()[0] * t + t_total * p.excess,
+                rate: p.rate,
+                accel: p.slope / t_total,
             }
         }
     }
