@@ -274,6 +274,7 @@ impl ProfileKind for diametral::Gait {
             diametral::Profile::ConstantRate { .. } => "constant_rate",
             diametral::Profile::ConstantAcceleration { .. } => "constant_acceleration",
             diametral::Profile::Smooth { .. } => "smooth",
+            diametral::Profile::Spline { .. } => "spline",
         }
     }
 }
