@@ -13,7 +13,9 @@ use crate::progress::Progress;
 use crate::summary::{self, Summary};
 use crate::tables::{self, FORCES_FILE, LEGS_FILE, TRAJECTORY_FILE};
 use crate::{console, report, show};
-use diametral::forces::simulate_with_forces;
+use diametral::Simulation;
+use diametral::forces::{ForceAnalysis, simulate_with_forces};
+use std::path::Path;
 
 /// Runs `command` and returns what it prints on stdout.
 pub fn run(command: &Command) -> Result<String> {
@@ -66,51 +68,12 @@ pub fn simulate(args: &SimulateArgs) -> Result<String> {
     let (sim, forces) = simulate_with_forces(&valid.model, &valid.params, &valid.forces)
         .map_err(|e| InputError::new(format!("{}: {e}", loaded.source)))?;
 
-    let mut files: Vec<String> = [summary::FILE_NAME, TRAJECTORY_FILE, LEGS_FILE, FORCES_FILE]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    files.push(report::REPORT_FILE.to_string());
-    let has_motion = !sim.samples.is_empty();
-    files.extend(
-        report::figure_names(has_motion, has_motion)
-            .iter()
-            .map(|s| s.to_string()),
-    );
-    let summary = Summary::new(
-        &sim,
-        forces.as_ref(),
-        &loaded.config,
-        &loaded.source,
-        files.clone(),
-    );
-    // The report is built from exactly the bytes written, so `diametral report DIR` rebuilds
-    // the same file.
-    let bytes = |write: &dyn Fn(&mut Vec<u8>) -> Result<()>| -> Result<Vec<u8>> {
-        let mut b = Vec::new();
-        write(&mut b)?;
-        Ok(b)
-    };
     progress.message("writing the outputs");
-    let summary_b = bytes(&|w| summary.write(w))?;
-    let trajectory_b = bytes(&|w| tables::write_trajectory(&sim, w))?;
-    let legs_b = bytes(&|w| tables::write_legs(&sim, w))?;
-    let forces_b = bytes(&|w| tables::write_forces(forces.as_ref(), sim.model.robot.legs, w))?;
-    let run = report::RunData::from_bytes(&summary_b, &trajectory_b, &legs_b, Some(&forces_b))?;
-    let html = report::render_html(&run)?;
-    let figures = report::figure_files(&run)?;
-    for (name, data) in [
-        (summary::FILE_NAME, &summary_b),
-        (TRAJECTORY_FILE, &trajectory_b),
-        (LEGS_FILE, &legs_b),
-        (FORCES_FILE, &forces_b),
-    ] {
+    let outputs = run_files(&sim, forces.as_ref(), &loaded)?;
+    for (name, data) in &outputs {
         out.write(name, |w| Ok(w.write_all(data)?))?;
     }
-    out.write(report::REPORT_FILE, |w| Ok(w.write_all(html.as_bytes())?))?;
-    for (name, svg) in &figures {
-        out.write(name, |w| Ok(w.write_all(svg.as_bytes())?))?;
-    }
+    let files: Vec<String> = outputs.into_iter().map(|(name, _)| name).collect();
     debug_assert_eq!(out.names(), files);
     drop(progress);
     out.commit()
@@ -123,6 +86,90 @@ pub fn simulate(args: &SimulateArgs) -> Result<String> {
         &args.out,
         &files,
     ))
+}
+
+/// Names of the files `simulate` writes for `sim`, in writing order.
+pub fn run_file_names(sim: &Simulation) -> Vec<String> {
+    let mut files: Vec<String> = [summary::FILE_NAME, TRAJECTORY_FILE, LEGS_FILE, FORCES_FILE]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    files.push(report::REPORT_FILE.to_string());
+    let has_motion = !sim.samples.is_empty();
+    files.extend(
+        report::figure_names(has_motion, has_motion)
+            .iter()
+            .map(|s| s.to_string()),
+    );
+    files
+}
+
+/// The bytes of `summary.json` of a run of `loaded`.
+pub fn summary_json(
+    sim: &Simulation,
+    forces: Option<&ForceAnalysis>,
+    loaded: &LoadedConfig,
+) -> Result<Vec<u8>> {
+    let summary = Summary::new(
+        sim,
+        forces,
+        &loaded.config,
+        &loaded.source,
+        run_file_names(sim),
+    );
+    let mut b = Vec::new();
+    summary.write(&mut b)?;
+    Ok(b)
+}
+
+/// Every file `simulate` writes for a run of `loaded`: name and contents, in writing order.
+/// Computed in memory; the Python package's `Run.save` writes the same list.
+pub fn run_files(
+    sim: &Simulation,
+    forces: Option<&ForceAnalysis>,
+    loaded: &LoadedConfig,
+) -> Result<Vec<(String, Vec<u8>)>> {
+    let files = run_file_names(sim);
+    // The report is built from exactly the bytes written, so `diametral report DIR` rebuilds
+    // the same file.
+    let bytes = |write: &dyn Fn(&mut Vec<u8>) -> Result<()>| -> Result<Vec<u8>> {
+        let mut b = Vec::new();
+        write(&mut b)?;
+        Ok(b)
+    };
+    let summary_b = summary_json(sim, forces, loaded)?;
+    let trajectory_b = bytes(&|w| tables::write_trajectory(sim, w))?;
+    let legs_b = bytes(&|w| tables::write_legs(sim, w))?;
+    let forces_b = bytes(&|w| tables::write_forces(forces, sim.model.robot.legs, w))?;
+    let run = report::RunData::from_bytes(&summary_b, &trajectory_b, &legs_b, Some(&forces_b))?;
+    let html = report::render_html(&run)?;
+    let figures = report::figure_files(&run)?;
+    let mut out: Vec<(String, Vec<u8>)> = vec![
+        (summary::FILE_NAME.to_string(), summary_b),
+        (TRAJECTORY_FILE.to_string(), trajectory_b),
+        (LEGS_FILE.to_string(), legs_b),
+        (FORCES_FILE.to_string(), forces_b),
+        (report::REPORT_FILE.to_string(), html.into_bytes()),
+    ];
+    out.extend(
+        figures
+            .into_iter()
+            .map(|(name, svg)| (name.to_string(), svg.into_bytes())),
+    );
+    debug_assert!(out.iter().map(|(n, _)| n).eq(files.iter()));
+    Ok(out)
+}
+
+/// Writes the files of a run (from [`run_files`]) as the output directory `dir`, as
+/// `simulate` does: staged whole and swapped into place (see [`OutputDir`]).
+pub fn write_run_files(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<()> {
+    let mut out = OutputDir::prepare(dir)?;
+    for (name, data) in files {
+        out.write(name, |w| Ok(w.write_all(data)?))?;
+    }
+    out.commit()
+        .with_context(|| format!("cannot write the outputs to `{}`", dir.display()))?;
+    Ok(())
 }
 
 /// `check`: validate, then report the geometry, the static checks and every check of the
