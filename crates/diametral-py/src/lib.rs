@@ -113,7 +113,8 @@ fn toml_value(source: &Source, key: &str, v: &Bound<'_, PyAny>) -> PyResult<Opti
         return Ok(Some(toml::Value::Integer(i)));
     }
     if v.is_instance_of::<PyInt>() {
-        let range = schema::key(key).map_or("integer that fits in 64 bits", |s| s.range);
+        let range =
+            schema::key(key).map_or("integer that fits in 64 bits".to_string(), |s| s.range());
         return Err(ConfigError::new_err(format!(
             "{source}: {key} = {v} is invalid: must be an {range}"
         )));
@@ -535,7 +536,7 @@ fn axis(key: &str, values: Vec<f64>, kind: &str) -> Result<Axis, String> {
     if matches!(spec.kind, ValueKind::Choice(_)) {
         return Err(bad(format!(
             "not numeric (it is one of {}); numeric keys are {}",
-            spec.range,
+            spec.range(),
             numeric_keys(kind)
         )));
     }
@@ -558,7 +559,7 @@ fn axis(key: &str, values: Vec<f64>, kind: &str) -> Result<Axis, String> {
             return Err(bad(format!(
                 "value {v} must be a whole number in 0..={} for an integer key ({})",
                 u32::MAX,
-                spec.range
+                spec.range()
             )));
         }
     }
@@ -617,8 +618,11 @@ fn sweep<'py>(
                     cli_sweep::MAX_DESIGNS
                 ))
             })?;
+        let grid = cli_sweep::SweepGrid::new(loaded.config.clone(), out.clone())
+            .map_err(|e| ConfigError::new_err(format!("invalid vary: {e}")))?;
         Ok(Plan {
             loaded,
+            grid,
             axes: out,
             designs,
         })
@@ -649,7 +653,7 @@ fn sweep<'py>(
         let mut numeric: Vec<String> = plan.axes.iter().map(|a| a.spec.path.to_string()).collect();
         let mut cols: Vec<Vec<f64>> = vec![Vec::with_capacity(n); plan.axes.len()];
         for i in 0..n as u64 {
-            for (c, v) in cols.iter_mut().zip(cli_sweep::values_of(&plan.axes, i)) {
+            for (c, v) in cols.iter_mut().zip(plan.grid.values(i)) {
                 c.push(v);
             }
         }
@@ -735,7 +739,9 @@ fn limits(py: Python<'_>, config: &NativeConfig, scan: Option<(f64, f64)>) -> Py
         }
     }
     let loaded = config.loaded.clone();
-    py.detach(move || guard(|| json(&design::limits_record(&loaded, scan).map_err(config_error)?)))
+    py.detach(move || {
+        guard(|| json(&design::limits_record(&loaded, scan, |_| ()).map_err(config_error)?))
+    })
 }
 
 /// The periodic gait of `config` with apex margin `apex_margin`, as the CLI's JSON.
