@@ -257,6 +257,7 @@ fn one_case(dir: &Path, text: &[u8]) -> Result<(), String> {
         preset: None,
     };
     let (code, out) = run(&Command::Check(ConfigArgs { source: source() }))?;
+    let check_out = out.clone();
     let check_valid = match code {
         EXIT_OK => true,
         EXIT_INVALID_INPUT => false,
@@ -279,8 +280,11 @@ fn one_case(dir: &Path, text: &[u8]) -> Result<(), String> {
     }))?;
     match code {
         EXIT_OK => {
-            if !check_valid {
-                return Err("check rejected a config that simulate accepted".into());
+            // (`--cycles 1` overrides an invalid `simulation.cycles` that `check` rejects.)
+            if !check_valid && !check_out.contains("simulation.cycles") {
+                return Err(format!(
+                    "check rejected a config that simulate accepted: {check_out}"
+                ));
             }
             if let Some(w) = non_finite_word(&out) {
                 return Err(format!("simulate printed `{w}`: {out}"));
