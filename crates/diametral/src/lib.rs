@@ -13,7 +13,7 @@
 //! * [`analysis`]: the checks, the inverse dynamics and force checks, the energy table.
 //! * [`pipeline`]: the one run ([`simulate`], [`simulate_with_forces`]) and its summary-only
 //!   form ([`evaluate_design`]), and the size of a run before it runs ([`budget`]).
-//! * [`design`]: Schemes 1 and 2, actuation limits, periodic gaits.
+//! * [`design`]: Schemes 1 and 2, actuation limits, periodic gaits, the gait optimiser.
 //!
 //! The modules of the former flat layout (`diametral::forces`, `diametral::simulation`, ...)
 //! remain as re-exports of their new places.
@@ -29,9 +29,9 @@ pub mod pipeline;
 
 // The former flat module paths.
 pub use analysis::{checks, energy};
-pub use design::{limits, periodic};
+pub use design::{limits, optimize, periodic};
 pub use math::{elliptic, vec2};
-pub use model::{gait, profile, robot};
+pub use model::{gait, profile, robot, spline};
 pub use motion::{geometry, phase_one, phase_two, schedule, transition};
 pub use pipeline::{budget, evaluate};
 
