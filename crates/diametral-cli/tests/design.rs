@@ -154,27 +154,31 @@ fn first_failed(s: &Value) -> Option<(String, f64)> {
 #[test]
 fn limits_are_bracketed_by_simulations() {
     let tmp = tempfile::tempdir().unwrap();
-    // four-legs: Phase II energy bounds the rate from below, front-leg lift-off from above.
-    for preset in ["four-legs"] {
-        let lim = json(&["design", "limits", "--preset", preset, "--json"]);
+    // feasible-72: Phase II energy bounds the rate from below, friction from above.
+    let example =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/feasible-72.toml");
+    let example_text = fs::read_to_string(&example).unwrap();
+    for preset in ["feasible-72"] {
+        let lim = json(&["design", "limits", example.to_str().unwrap(), "--json"]);
         assert_eq!(lim["parameter"], "gait.profile.rate_mps");
         assert_eq!(lim["unit"], "m/s");
         assert_eq!(lim["feasible"], true);
         for (bound, inside, outside, check) in [
             ("lower", 1.0 + 2e-6, 1.0 - 2e-6, "phase2_energy"),
-            ("upper", 1.0 - 2e-6, 1.0 + 2e-6, "normal_force"),
+            ("upper", 1.0 - 2e-6, 1.0 + 2e-6, "friction"),
         ] {
             let value = f(&lim[bound]["value"], bound);
             assert_eq!(lim[bound]["check"], check, "{preset} {bound}");
             for (factor, feasible) in [(inside, true), (outside, false)] {
                 let rate = value * factor;
                 let name = format!("{preset}-{bound}-{factor}");
-                let cfg = config_with(
-                    tmp.path(),
-                    &format!("{name}.toml"),
-                    preset,
-                    &[("rate_mps", format!("{rate:?}"))],
-                );
+                let cfg = tmp.path().join(format!("{name}.toml"));
+                fs::write(
+                    &cfg,
+                    example_text
+                        .replace("\nrate_mps = 0.22\n", &format!("\nrate_mps = {rate:?}\n")),
+                )
+                .unwrap();
                 let s = simulate(&cfg, &tmp.path().join(&name));
                 assert_eq!(s["feasible"], feasible, "{preset} at rate {rate}");
                 if !feasible {
@@ -183,6 +187,10 @@ fn limits_are_bracketed_by_simulations() {
             }
         }
     }
+    // four-legs has no feasible constant rate: below 0.1262 m/s Phase II stalls, above it
+    // the touchdown needs the ground to pull at the rear contact.
+    let four = json(&["design", "limits", "--preset", "four-legs", "--json"]);
+    assert_eq!(four["feasible"], false);
     // paper-sim1 has no feasible rate: below 0.2508 m/s Phase II stalls, above it the
     // paper's particle forces need more friction than the 0.8 available.
     let sim1 = json(&["design", "limits", "--preset", "paper-sim1", "--json"]);

@@ -35,7 +35,7 @@ pub struct DesignSummary {
     /// Cycles that reached their touchdown.
     pub cycles_completed: u32,
     /// Name of the first failing check, in the order of [`crate::Simulation::checks`]
-    /// (static, dynamic, then force checks); [`NOT_COMPLETED`] if none failed but the run did not
+    /// (static, dynamic, impulse, then force checks); [`NOT_COMPLETED`] if none failed but the run did not
     /// complete; `None` for a feasible design.
     pub first_failed_check: Option<&'static str>,
     /// Signed margin of that check, in its unit (`None` with it).
@@ -129,6 +129,10 @@ fn static_name(name: &str) -> &'static str {
         PHASE2_ENERGY,
         "free_end_clearance",
         "swing_end_clearance",
+        crate::impulses::BRAKING_IMPULSE,
+        crate::impulses::BRAKING_IMPULSE_FRICTION,
+        crate::impulses::TOUCHDOWN_IMPULSE,
+        crate::impulses::TOUCHDOWN_IMPULSE_FRICTION,
         crate::forces::NORMAL_FORCE,
         crate::forces::FRICTION,
         crate::forces::ACTUATOR_FORCE_LIMIT,
@@ -184,6 +188,7 @@ pub fn evaluate_model(
     let analysis = analyze_forces(&sim, forces)?;
     let first = first_static
         .or_else(|| dynamic.values().find(|c| !c.ok))
+        .or_else(|| crate::impulses::impulse_values(&sim).find(|c| !c.ok))
         .map(as_pair)
         .or_else(|| {
             analysis

@@ -16,6 +16,7 @@ pub mod evaluate;
 pub mod forces;
 pub mod gait;
 pub mod geometry;
+pub mod impulses;
 pub mod limits;
 pub mod model;
 pub mod periodic;

@@ -326,6 +326,7 @@ pub fn simulate(model: &Model, params: &SimulationParams) -> Result<Simulation, 
     run_cycles(&mut sim);
     sim.schedule = build_schedule(&sim);
     checks.extend(checks::dynamic_checks(&sim));
+    checks.extend(crate::impulses::impulse_checks(&sim));
     sim.checks = checks;
     fill_samples(&mut sim);
     Ok(sim)

@@ -1,0 +1,539 @@
+//! Contact impulses at the two transitions: what the ground must deliver so that the robot
+//! leaves braking and touchdown in the state the model says it does.
+//!
+//! The legs are massless (as in the paper's simulations), so an impulse at a leg end passes
+//! through its leg to the core unchanged (in the massless leg the contact impulse, the
+//! actuator impulse and the bearing impulse balance). The core's momentum balance over the
+//! impulsive instant is then (gravity and the finite forces give no impulse):
+//!
+//! ```text
+//! M_d (v+ - v-)      = sum_i J_i                          (linear)
+//! I_c (omega+ - omega-) = sum_i (E_i - C) x J_i           (angular, about C)
+//! ```
+//!
+//! with `J_i = (T_i, N_i)` the impulse of the ground on contact end `E_i` (T forward, N up)
+//! and `(v, omega)` the centre's velocity and the core's spin just before (`-`) and just after
+//! (`+`). Every contact end lies on the ground, `E_i - C = (dz_i, -h)` with h the centre's
+//! height, so `(E_i - C) x J_i = dz_i N_i + h T_i`.
+//!
+//! * **Braking** (Phase I to II, the paper's Eq. 4 at C1): the state before is the end of
+//!   Phase I, the state after the rigid rotation about the front contact Q with the
+//!   post-braking beta-dot of [`crate::transition::braking`]. Only Q stays on the ground; the
+//!   rear end lifts off (its velocity after is `a beta-dot+` upward), so it takes no impulse.
+//!   The linear balance gives `J_Q = M_d (v+ - v-)` outright; the angular balance is then the
+//!   conservation of angular momentum about Q, which the braking map satisfies (its residual
+//!   is reported and is zero to rounding for both impact models).
+//! * **Touchdown** (Phase II to I, Eq. 4 at C2, and the speed jump to the next profile): the
+//!   state before is the rotation about the old pivot (now the rear contact P), the state
+//!   after is the next Phase I's prescribed start state (the profile's rate at theta0): the
+//!   plastic impact and the actuators' jump to the profile happen at the same instant, so the
+//!   ground delivers their sum (which does not depend on the impact model). Both ends stay on
+//!   the ground: four unknowns, three equations. The one free combination is a pair of
+//!   opposite impulses along PQ (horizontal: no net force, no moment), so the normal impulses
+//!   are determined:
+//!
+//!   ```text
+//!   N_P + N_Q = M_d dv_y
+//!   dz_P N_P + dz_Q N_Q = I_c d omega - h M_d dv_z
+//!   ```
+//!
+//!   (determinant dz_Q - dz_P = a, the step length), and only the sum of the tangential
+//!   impulses is fixed, `T_P + T_Q = M_d dv_z`. Friction can deliver it iff
+//!   `|T_P + T_Q| <= mu (N_P + N_Q)` with both normals non-negative; the split that needs the
+//!   least friction coefficient gives each contact the ratio `|sum T| / sum N`.
+//!
+//! The checks ([`crate::checks::impulse_checks`]) require every normal impulse of a contact
+//! that stays on the ground to be >= 0 (the ground cannot pull) and the friction it needs to be
+//! at most the available coefficient.
+
+use serde::{Deserialize, Serialize};
+
+use crate::checks::{Check, CheckValue};
+use crate::model::Model;
+use crate::phase_one::PhaseOneState;
+use crate::phase_two::PhaseTwoEnd;
+use crate::simulation::Simulation;
+use crate::transition::MassProperties;
+use crate::vec2::Vec2;
+
+/// Which transition.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TransitionKind {
+    /// Phase I to Phase II: both contact legs lock, the rear end lifts off.
+    Braking,
+    /// Phase II to Phase I: the next end lands and the next Phase I profile starts.
+    Touchdown,
+}
+
+impl TransitionKind {
+    /// Snake-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            TransitionKind::Braking => "braking",
+            TransitionKind::Touchdown => "touchdown",
+        }
+    }
+}
+
+/// Velocity of the core: its centre's velocity and its spin (counter-clockwise).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CoreMotion {
+    /// Velocity of C (z forward, y up) [m/s].
+    pub velocity: Vec2,
+    /// Spin of the core, counter-clockwise positive [rad/s].
+    pub spin: f64,
+}
+
+/// The impulse of the ground on one contact end.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactImpulse {
+    /// Forward offset of the contact from C [m].
+    pub offset_z_m: f64,
+    /// Normal (upward) impulse [N s]; negative means the ground would have to pull.
+    pub normal_ns: f64,
+    /// Tangential (forward) impulse [N s]; with two contacts, the split that needs the least
+    /// friction (each contact gets the same ratio).
+    pub tangential_ns: f64,
+}
+
+/// The contact impulses of one transition.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactImpulses {
+    /// The rear contact, if it stays on the ground (touchdown: the old pivot).
+    pub rear: Option<ContactImpulse>,
+    /// The front contact (braking: the pivot Q; touchdown: the end that lands).
+    pub front: ContactImpulse,
+    /// Total linear impulse on the core, M_d (v+ - v-) [N s].
+    pub linear_ns: Vec2,
+    /// Angular impulse on the core about C, I_c (omega+ - omega-) [N m s].
+    pub angular_nms: f64,
+    /// Angular balance the contacts leave unexplained [N m s]: zero for a consistent
+    /// transition (only a single contact can leave one).
+    pub residual_nms: f64,
+    /// Least friction coefficient the tangential impulses need: |sum T| / (sum of the
+    /// positive normal impulses); `None` when no normal impulse is positive.
+    pub friction_ratio: Option<f64>,
+}
+
+impl ContactImpulses {
+    /// The least normal impulse over the contacts that stay [N s], and whether it is the
+    /// rear one.
+    pub fn least_normal(&self) -> (f64, bool) {
+        match self.rear {
+            Some(r) if r.normal_ns < self.front.normal_ns => (r.normal_ns, true),
+            _ => (self.front.normal_ns, false),
+        }
+    }
+}
+
+/// Solves the contact impulses of an instantaneous change of the core's motion from
+/// `before` to `after`, with the centre at height `height_m` above the ground and contacts
+/// on the ground at forward offsets `front_z_m` and (if it stays) `rear_z_m` from C.
+///
+/// One contact: its impulse is the linear impulse and the angular balance is left as the
+/// residual. Two contacts: the normal impulses from the vertical and angular balances (see
+/// the module docs), the tangential ones split in proportion to the normals.
+pub fn contact_impulses(
+    mass: MassProperties,
+    height_m: f64,
+    rear_z_m: Option<f64>,
+    front_z_m: f64,
+    before: CoreMotion,
+    after: CoreMotion,
+) -> ContactImpulses {
+    let linear = (after.velocity - before.velocity) * mass.mass_kg;
+    let angular = mass.inertia_kgm2 * (after.spin - before.spin);
+    // (E - C) x J = dz N + h T for a contact on the ground.
+    let moment = |dz: f64, n: f64, t: f64| dz * n + height_m * t;
+    match rear_z_m {
+        None => {
+            let front = ContactImpulse {
+                offset_z_m: front_z_m,
+                normal_ns: linear.y,
+                tangential_ns: linear.z,
+            };
+            ContactImpulses {
+                rear: None,
+                front,
+                linear_ns: linear,
+                angular_nms: angular,
+                residual_nms: angular - moment(front_z_m, linear.y, linear.z),
+                friction_ratio: friction_ratio(linear.z, [linear.y, 0.0]),
+            }
+        }
+        Some(rear_z) => {
+            let span = front_z_m - rear_z;
+            let n_front = (angular - height_m * linear.z - rear_z * linear.y) / span;
+            let n_rear = linear.y - n_front;
+            let ratio = friction_ratio(linear.z, [n_rear, n_front]);
+            // Least-friction split: T_i = sum T * N_i / sum N over the positive normals.
+            let positive = n_rear.max(0.0) + n_front.max(0.0);
+            let share = |n: f64| {
+                if positive > 0.0 {
+                    linear.z * n.max(0.0) / positive
+                } else {
+                    0.5 * linear.z
+                }
+            };
+            let rear = ContactImpulse {
+                offset_z_m: rear_z,
+                normal_ns: n_rear,
+                tangential_ns: share(n_rear),
+            };
+            let front = ContactImpulse {
+                offset_z_m: front_z_m,
+                normal_ns: n_front,
+                tangential_ns: share(n_front),
+            };
+            let explained = moment(rear_z, n_rear, rear.tangential_ns)
+                + moment(front_z_m, n_front, front.tangential_ns);
+            ContactImpulses {
+                rear: Some(rear),
+                front,
+                linear_ns: linear,
+                angular_nms: angular,
+                residual_nms: angular - explained,
+                friction_ratio: ratio,
+            }
+        }
+    }
+}
+
+fn friction_ratio(tangential: f64, normals: [f64; 2]) -> Option<f64> {
+    let positive: f64 = normals.iter().map(|n| n.max(0.0)).sum();
+    if positive > 0.0 {
+        Some(tangential.abs() / positive)
+    } else if tangential == 0.0 && normals.iter().all(|&n| n == 0.0) {
+        Some(0.0)
+    } else {
+        None
+    }
+}
+
+/// The contact impulses at braking, from the Phase I state at its end `end` (C relative to
+/// the rear contact P) and the post-braking beta-dot `beta_rate_after` [rad/s].
+pub fn braking_impulses(
+    model: &Model,
+    end: &PhaseOneState,
+    beta_rate_after: f64,
+) -> ContactImpulses {
+    let q = Vec2::new(model.geometry.step_length_m, 0.0);
+    let r_qc = end.center - q;
+    // Rotation about Q with core spin -beta-dot: v = omega x (C - Q).
+    let spin_after = -beta_rate_after;
+    let after = CoreMotion {
+        velocity: r_qc.perp() * spin_after,
+        spin: spin_after,
+    };
+    let before = CoreMotion {
+        velocity: end.velocity,
+        spin: end.theta_rate,
+    };
+    contact_impulses(model.mass, end.center.y, None, -r_qc.z, before, after)
+}
+
+/// The contact impulses at touchdown, from beta-dot just before `beta_rate_before` [rad/s]
+/// to the next Phase I's start state `start` (the profile's state at theta0).
+pub fn touchdown_impulses(
+    model: &Model,
+    beta_rate_before: f64,
+    start: &PhaseOneState,
+) -> ContactImpulses {
+    let g = &model.geometry;
+    // Just before: C rotates about the old pivot, which is the new rear contact P (the
+    // origin), C - P = rho (cos theta0, sin theta0).
+    let r_pc = Vec2::polar(g.theta0_rad) * g.pivot_radius_m;
+    let spin_before = -beta_rate_before;
+    let before = CoreMotion {
+        velocity: r_pc.perp() * spin_before,
+        spin: spin_before,
+    };
+    let after = CoreMotion {
+        velocity: start.velocity,
+        spin: start.theta_rate,
+    };
+    contact_impulses(
+        model.mass,
+        r_pc.y,
+        Some(-r_pc.z),
+        g.step_length_m - r_pc.z,
+        before,
+        after,
+    )
+}
+
+/// Name of the check on the normal impulse at braking.
+pub const BRAKING_IMPULSE: &str = "braking_impulse";
+/// Name of the check on the friction the braking impulse needs.
+pub const BRAKING_IMPULSE_FRICTION: &str = "braking_impulse_friction";
+/// Name of the check on the normal impulses at touchdown.
+pub const TOUCHDOWN_IMPULSE: &str = "touchdown_impulse";
+/// Name of the check on the friction the touchdown impulses need.
+pub const TOUCHDOWN_IMPULSE_FRICTION: &str = "touchdown_impulse_friction";
+
+/// The contact impulses of one transition of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TransitionImpulses {
+    /// Braking or touchdown.
+    pub kind: TransitionKind,
+    /// Cycle index (from 0): the cycle that brakes, or whose Phase II ends in this
+    /// touchdown.
+    pub cycle: u32,
+    /// Instant of the transition [s].
+    pub time_s: f64,
+    /// End number (1-based) of the rear contact that stays (touchdown: the old pivot).
+    pub rear_end: Option<u32>,
+    /// End number (1-based) of the front contact (braking: the pivot; touchdown: the end
+    /// that lands).
+    pub front_end: u32,
+    /// The impulses.
+    pub impulses: ContactImpulses,
+}
+
+/// The contact impulses of every transition of `sim`, in time order: the braking of every
+/// started cycle and the touchdown of every completed one (with the jump to the profile the
+/// next Phase I starts with; after the last cycle too, as if the gait went on).
+pub fn transition_impulses(sim: &Simulation) -> Vec<TransitionImpulses> {
+    let mut out = Vec::with_capacity(2 * sim.spans.len());
+    for_each_transition(sim, |t| out.push(t));
+    out
+}
+
+fn for_each_transition(sim: &Simulation, mut f: impl FnMut(TransitionImpulses)) {
+    let model = &sim.model;
+    let p1 = &model.phase_one;
+    let n_ends = model.robot.ends() as u32;
+    let end = |c: u32| c % n_ends + 1;
+    if sim.spans.is_empty() {
+        return;
+    }
+    let state_end = p1.state(p1.duration_s());
+    let state_start = p1.state(0.0);
+    for (ci, span) in sim.spans.iter().enumerate() {
+        let c = ci as u32;
+        f(TransitionImpulses {
+            kind: TransitionKind::Braking,
+            cycle: c,
+            time_s: span.t1e,
+            rear_end: None,
+            front_end: end(c + 1),
+            impulses: braking_impulses(model, &state_end, span.phase_two.beta_rate_start),
+        });
+        if let (true, PhaseTwoEnd::Touchdown { beta_rate, .. }) =
+            (span.completed, span.phase_two.end)
+        {
+            f(TransitionImpulses {
+                kind: TransitionKind::Touchdown,
+                cycle: c,
+                time_s: span.t2e,
+                rear_end: Some(end(c + 1)),
+                front_end: end(c + 2),
+                impulses: touchdown_impulses(model, beta_rate, &state_start),
+            });
+        }
+    }
+}
+
+/// Worst values of the impulse checks over a run, per transition kind: the least normal
+/// impulse and the least friction margin, each with the transition it occurs at (the first
+/// in time when several tie).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Worst {
+    normal: Option<(f64, TransitionImpulses)>,
+    friction: Option<(f64, TransitionImpulses)>,
+}
+
+fn worst(sim: &Simulation) -> [Worst; 2] {
+    let mu = sim.model.robot.friction_coefficient;
+    let mut w = [Worst {
+        normal: None,
+        friction: None,
+    }; 2];
+    for_each_transition(sim, |t| {
+        let slot = &mut w[t.kind as usize];
+        let n = t.impulses.least_normal().0;
+        if slot.normal.is_none_or(|(v, _)| n < v) {
+            slot.normal = Some((n, t));
+        }
+        if let Some(ratio) = t.impulses.friction_ratio {
+            let m = mu - ratio;
+            if slot.friction.is_none_or(|(v, _)| m < v) {
+                slot.friction = Some((m, t));
+            }
+        }
+    });
+    w
+}
+
+/// The impulse checks as numbers only, in the order of [`impulse_checks`]: for braking and
+/// then touchdown, the least normal impulse [N s] (passes when >= 0) and the friction margin
+/// (available coefficient minus the least needed; passes when >= 0). A transition kind that
+/// does not occur (a run that did not start, a Phase II that stalled) has no checks.
+pub fn impulse_values(sim: &Simulation) -> impl Iterator<Item = CheckValue> + use<> {
+    let [b, t] = worst(sim);
+    let value = |name, v: Option<(f64, TransitionImpulses)>| {
+        v.map(|(m, _)| CheckValue {
+            name,
+            ok: m >= 0.0,
+            margin: m,
+        })
+    };
+    [
+        value(BRAKING_IMPULSE, b.normal),
+        value(BRAKING_IMPULSE_FRICTION, b.friction),
+        value(TOUCHDOWN_IMPULSE, t.normal),
+        value(TOUCHDOWN_IMPULSE_FRICTION, t.friction),
+    ]
+    .into_iter()
+    .flatten()
+}
+
+/// The impulse checks of `sim` (see [`impulse_values`]), each naming the transition, its
+/// cycle and instant, the contacts and their impulses.
+pub fn impulse_checks(sim: &Simulation) -> Vec<Check> {
+    let mu = sim.model.robot.friction_coefficient;
+    let [b, t] = worst(sim);
+    let mut out = Vec::new();
+    let mut push =
+        |name: &str, margin: f64, unit: &str, detail: String, at: &TransitionImpulses| {
+            out.push(Check {
+                name: name.to_string(),
+                ok: margin >= 0.0,
+                margin,
+                unit: unit.to_string(),
+                detail,
+                worst_time_s: Some(at.time_s),
+            });
+        };
+    let when = |t: &TransitionImpulses| {
+        format!(
+            "at the {} of cycle {} (t = {:.6} s)",
+            t.kind.name(),
+            t.cycle,
+            t.time_s
+        )
+    };
+    if let Some((m, at)) = b.normal {
+        let f = at.impulses.front;
+        push(
+            BRAKING_IMPULSE,
+            m,
+            "N s",
+            format!(
+                "{} the pivot (end {}) takes a normal impulse of {:.6} N s (tangential {:.6} N s) \
+                 while the rear end lifts off; must be >= 0 (the ground cannot pull)",
+                when(&at),
+                at.front_end,
+                f.normal_ns,
+                f.tangential_ns
+            ),
+            &at,
+        );
+    }
+    if let Some((m, at)) = b.friction {
+        push(
+            BRAKING_IMPULSE_FRICTION,
+            m,
+            "ratio",
+            format!(
+                "{} the pivot's (end {}) impulse needs a friction coefficient of {:.6} \
+                 (|tangential| / normal = {:.6} / {:.6} N s); available {mu}",
+                when(&at),
+                at.front_end,
+                at.impulses.friction_ratio.unwrap_or(0.0),
+                at.impulses.front.tangential_ns.abs(),
+                at.impulses.front.normal_ns
+            ),
+            &at,
+        );
+    }
+    if let Some((m, at)) = t.normal {
+        let i = &at.impulses;
+        let rear = i.rear.map_or(f64::NAN, |r| r.normal_ns);
+        let (_, rear_worst) = i.least_normal();
+        let culprit = if m >= 0.0 {
+            String::new()
+        } else if rear_worst {
+            format!(
+                ": the rear contact (end {}) would need the ground to pull with {:.6} N s",
+                at.rear_end.unwrap_or(0),
+                -rear
+            )
+        } else {
+            format!(
+                ": the front contact (end {}) would need the ground to pull with {:.6} N s",
+                at.front_end, -i.front.normal_ns
+            )
+        };
+        push(
+            TOUCHDOWN_IMPULSE,
+            m,
+            "N s",
+            format!(
+                "{} the plastic impact and the jump to the next profile's start state need \
+                 normal impulses of {:.6} N s at the rear contact (end {}) and {:.6} N s at \
+                 the landing front contact (end {}); each must be >= 0{culprit}",
+                when(&at),
+                rear,
+                at.rear_end.unwrap_or(0),
+                i.front.normal_ns,
+                at.front_end
+            ),
+            &at,
+        );
+    }
+    if let Some((m, at)) = t.friction {
+        let i = &at.impulses;
+        let normals = i.rear.map_or(0.0, |r| r.normal_ns.max(0.0)) + i.front.normal_ns.max(0.0);
+        push(
+            TOUCHDOWN_IMPULSE_FRICTION,
+            m,
+            "ratio",
+            format!(
+                "{} the tangential impulse {:.6} N s on both contacts (ends {} and {}) needs a \
+                 friction coefficient of {:.6} (|sum T| / sum N = {:.6} / {:.6} N s); available {mu}",
+                when(&at),
+                i.linear_ns.z,
+                at.rear_end.unwrap_or(0),
+                at.front_end,
+                i.friction_ratio.unwrap_or(0.0),
+                i.linear_ns.z.abs(),
+                normals
+            ),
+            &at,
+        );
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_contacts_balance_linear_and_angular_momentum() {
+        let mass = MassProperties {
+            mass_kg: 3.0,
+            inertia_kgm2: 0.2,
+        };
+        let before = CoreMotion {
+            velocity: Vec2::new(0.4, -0.3),
+            spin: -1.5,
+        };
+        let after = CoreMotion {
+            velocity: Vec2::new(0.2, 0.1),
+            spin: -0.4,
+        };
+        let s = contact_impulses(mass, 0.25, Some(-0.1), 0.3, before, after);
+        let r = s.rear.unwrap();
+        let f = s.front;
+        assert!((r.normal_ns + f.normal_ns - s.linear_ns.y).abs() < 1e-14);
+        assert!((r.tangential_ns + f.tangential_ns - s.linear_ns.z).abs() < 1e-14);
+        let moment = |c: ContactImpulse| {
+            Vec2::new(c.offset_z_m, -0.25).cross(Vec2::new(c.tangential_ns, c.normal_ns))
+        };
+        assert!((moment(r) + moment(f) - s.angular_nms).abs() < 1e-14);
+        assert!(s.residual_nms.abs() < 1e-14);
+    }
+}
