@@ -43,6 +43,9 @@ pub enum Command {
     Design(crate::design::DesignArgs),
     /// Evaluate a grid of designs around a config: one CSV row per design.
     Sweep(crate::sweep::SweepArgs),
+    /// Export the robot and its schedule to other tools: `export mjcf` writes a MuJoCo
+    /// model, the servo targets and a README on replaying it.
+    Export(crate::export::ExportArgs),
 }
 
 /// Arguments of `report`.

@@ -23,6 +23,7 @@ pub fn run(command: &Command) -> Result<String> {
         Command::ShowConfig(args) => show_config(&args.source),
         Command::Design(args) => crate::design::run(args),
         Command::Sweep(args) => crate::sweep::run(args),
+        Command::Export(args) => crate::export::run(args),
     }
 }
 

@@ -12,6 +12,7 @@
 //! * `diametral design periodic CONFIG|--preset NAME [--apex-margin X] [--json]`
 //! * `diametral sweep CONFIG|--preset NAME --vary KEY=START:STOP:STEP... [--out FILE.csv]
 //!   [--heatmap METRIC [--heatmap-out FILE.svg]] [--json]`
+//! * `diametral export mjcf CONFIG|--preset NAME --out DIR [--rate HZ] [--cycles K]`
 //!
 //! Exit codes: 0 success, 1 failure while writing outputs, 2 invalid input.
 //! The config format is documented in `docs/config.md`, the outputs in `docs/output.md`.
@@ -23,6 +24,7 @@ pub mod config;
 pub mod console;
 pub mod design;
 pub mod error;
+pub mod export;
 pub mod heatmap;
 pub mod output;
 pub mod presets;
