@@ -13,8 +13,9 @@ mode), steps MuJoCo to the end of the run (or T seconds) and writes into RUN_DIR
 * mujoco_compare.json: per cycle the centre at the end of Phase I, the speed before braking,
   the touchdown time and the Phase II apex, each with the project's value; the largest
   deviation of the centre path; the final position; every contact the project did not
-  schedule (free leg ends, the core), every lift-off of a scheduled contact and the slip of
-  each scheduled contact;
+  schedule (free leg ends, the core), every lift-off of a scheduled contact (its end more
+  than 0.5 mm above the ground; smaller separations above 0.01 mm are listed apart) and the
+  slip of each scheduled contact (the sliding of the sphere's material point at the contact);
 * mujoco_compare.svg: the two centre paths and the deviation over time.
 
 `--load-only` loads the model, sets the keyframe, runs mj_forward and reports MuJoCo's
@@ -36,8 +37,14 @@ import mujoco
 # A scheduled contact may start or end this much earlier or later than the project says
 # before it counts as unscheduled (MuJoCo's touchdowns differ by a fraction of a ms).
 GUARD_S = 1e-3
-# A leg end counts as lifted when its sphere's lowest point is this far above the ground.
-LIFT_HEIGHT_M = 1e-5
+# A scheduled contact end counts as lifted off when its sphere's lowest point rises this far
+# above the ground: well above what the servos' compliance under a transition impulse
+# allows (impulse / kv, about 0.07 mm for the paper's robot; feasible-72's contacts separate
+# by up to 0.14 mm just after touchdown), well below the hops of a gait whose touchdown
+# needs the ground to pull (four-legs at 0.145 m/s: 2.4 mm).
+LIFT_HEIGHT_M = 5e-4
+# Smaller separations above this height are listed too, as `separations`.
+SEPARATION_M = 1e-5
 # A scheduled contact counts as slipping when its contact point slides this far.
 SLIP_M = 1e-5
 TRAJECTORY_EVERY_S = 5e-4
@@ -207,7 +214,7 @@ def analyse(expected, sched, sim):
     unscheduled.sort(key=lambda u: u["t_start_s"])
     # Lift-offs and slip of the scheduled contacts: from the first touch within the window to
     # the scheduled lift-off (minus the guard).
-    lift_offs, slips, missing = [], [], []
+    lift_offs, separations, slips, missing = [], [], [], []
     psi = q[:, 2]
     for c in contacts:
         e = c["end"] - 1
@@ -222,11 +229,11 @@ def analyse(expected, sched, sim):
             continue
         first = touched[0]
         span = np.arange(first, window[-1] + 1)
-        lifted = clearance[span, e] > LIFT_HEIGHT_M
-        for a, b in runs(lifted):
-            lift_offs.append(dict(end=c["end"], t_start_s=float(t[span[a]]), t_end_s=float(t[span[b - 1]]),
-                                  max_height_m=float(clearance[span[a]:span[b - 1] + 1, e].max()),
-                                  scheduled_from_s=c["t_on_s"], scheduled_until_s=c["t_off_s"]))
+        for a, b in runs(clearance[span, e] > SEPARATION_M):
+            top = float(clearance[span[a]:span[b - 1] + 1, e].max())
+            rec = dict(end=c["end"], t_start_s=float(t[span[a]]), t_end_s=float(t[span[b - 1]]),
+                       max_height_m=top, scheduled_from_s=c["t_on_s"], scheduled_until_s=c["t_off_s"])
+            (lift_offs if top > LIFT_HEIGHT_M else separations).append(rec)
         # Slip: motion of the sphere's material point at the contact (centre + rolling).
         on = span[touching[span, e]]
         slide = (tip[on, e, 0] - tip[first, e, 0]) + tip_r * (psi[on] - psi[first])
@@ -284,9 +291,12 @@ def analyse(expected, sched, sim):
         final=final,
         unscheduled_contacts=unscheduled,
         lift_offs=lift_offs,
+        separations=separations,
         missing_contacts=missing,
         slip=slips,
         summary=dict(unscheduled_contacts=len(unscheduled), lift_offs=len(lift_offs),
+                     separations=len(separations),
+                     max_separation_m=max((x["max_height_m"] for x in separations), default=0.0),
                      missing_contacts=len(missing), max_slip_m=max_slip,
                      slipping_contacts=sum(1 for s in slips if s["max_slip_m"] > SLIP_M)),
     ), dev, ref
@@ -381,7 +391,8 @@ def main():
                    replayed_until_s=float(sim["time"][-1]) if sim["steps"] else 0.0,
                    steps=sim["steps"], timestep_s=sim["dt"], wall_s=round(sim["wall_s"], 3),
                    warnings=sim["warnings"],
-                   thresholds=dict(guard_s=GUARD_S, lift_height_m=LIFT_HEIGHT_M, slip_m=SLIP_M))
+                   thresholds=dict(guard_s=GUARD_S, lift_height_m=LIFT_HEIGHT_M,
+                                   separation_m=SEPARATION_M, slip_m=SLIP_M))
     compare.update(result)
     write_trajectory(os.path.join(args.run_dir, "mujoco_trajectory.csv"), expected, sim)
     with open(os.path.join(args.run_dir, "mujoco_compare.json"), "w") as fh:
@@ -393,7 +404,8 @@ def main():
     print(f"replayed {compare['replayed_until_s']:.6f} s ({sim['steps']} steps) in {sim['wall_s']:.1f} s; "
           f"final forward error {f['forward_error_m'] * 1e3:.4f} mm ({(f['relative_to_travel'] or 0) * 100:.4f} % of the travel); "
           f"max centre deviation {result['max_center_deviation']['value_m'] * 1e3:.4f} mm; "
-          f"unscheduled contacts {s['unscheduled_contacts']}, lift-offs {s['lift_offs']}, "
+          f"unscheduled contacts {s['unscheduled_contacts']}, lift-offs {s['lift_offs']} "
+          f"(> {LIFT_HEIGHT_M * 1e3:g} mm; smaller separations {s['separations']}, up to {s['max_separation_m'] * 1e3:.3f} mm), "
           f"missing contacts {s['missing_contacts']}, max slip {s['max_slip_m'] * 1e6:.2f} um")
     print(f"wrote {os.path.join(args.run_dir, 'mujoco_compare.json')}, mujoco_trajectory.csv, mujoco_compare.svg")
 

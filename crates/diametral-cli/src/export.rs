@@ -70,6 +70,10 @@ pub struct MjcfArgs {
     /// Number of cycles, overriding `simulation.cycles`.
     #[arg(long, value_name = "K")]
     pub cycles: Option<u32>,
+    /// Friction coefficient of the MuJoCo contacts (default: the config's
+    /// `robot.friction_coefficient`). The project's verdict is not affected.
+    #[arg(long, value_name = "MU")]
+    pub friction: Option<f64>,
 }
 
 /// The MuJoCo parameters of the export and what each one fixes.
@@ -154,12 +158,12 @@ pub fn servo_kv(model: &Model, p: &MjcfParams) -> f64 {
 /// (spheres at the leg ends) and `core` (a sphere of the core radius) collide with the
 /// `ground` plane only; sites of the same names carry touch sensors. Actuators `legK_pos`
 /// (position servo) and `legK_vel` (velocity servo) per leg, in that order.
-pub fn mjcf(model: &Model, sim: &Simulation, p: &MjcfParams) -> String {
+pub fn mjcf(model: &Model, sim: &Simulation, p: &MjcfParams, friction: f64) -> String {
     let robot = &model.robot;
     let n = robot.legs as usize;
     let r = robot.core_radius_m;
     let l = robot.leg_length_m;
-    let mu = robot.friction_coefficient;
+    let mu = friction;
     let phi = model.geometry.phi_rad;
     let tip = p.tip_radius_m;
     let m_leg = leg_body_mass(model, p);
@@ -385,6 +389,8 @@ pub struct Expected<'a> {
     pub servo_kv_n_s_per_m: f64,
     /// Schedule sample rate [Hz].
     pub schedule_rate_hz: f64,
+    /// Friction coefficient of the MuJoCo contacts.
+    pub mujoco_friction: f64,
     /// End of the run [s].
     pub end_time_s: f64,
     /// Centre at the start [m].
@@ -414,6 +420,7 @@ pub fn expected<'a>(
     config: &'a Config,
     source: &crate::config::Source,
     rate: f64,
+    friction: f64,
 ) -> Expected<'a> {
     let model = &sim.model;
     let g = &model.geometry;
@@ -493,6 +500,7 @@ pub fn expected<'a>(
         leg_body_mass_kg: leg_body_mass(model, &p),
         servo_kv_n_s_per_m: servo_kv(model, &p),
         schedule_rate_hz: rate,
+        mujoco_friction: friction,
         end_time_s: sim.end_time_s,
         start_center_m: xy(first),
         final_center_m: xy(last),
@@ -555,7 +563,7 @@ pub fn readme(model: &Model, e: &Expected<'_>) -> String {
          converges on.\n\
          * noslip_iterations {noslip}: removes the creep of soft friction, so a sticking contact \
          does not slide.\n\
-         * Friction {mu} (the config's `robot.friction_coefficient`), pyramidal cone, condim 3.\n\
+         * Friction {mu}{mu_note}, pyramidal cone, condim 3.\n\
          * Servos: kp = {kp} N/m (a 50 N load compresses a leg by 25 um) and kv = {kv:.1} N s/m, \
          {kvf} times the critical damping 2 sqrt(kp M_d) of the core mass on one servo: \
          overdamped, no ringing after an impact.\n\
@@ -581,7 +589,15 @@ pub fn readme(model: &Model, e: &Expected<'_>) -> String {
         si1 = p.solimp[1],
         si2 = p.solimp[2],
         noslip = p.noslip_iterations,
-        mu = model.robot.friction_coefficient,
+        mu = e.mujoco_friction,
+        mu_note = if e.mujoco_friction == model.robot.friction_coefficient {
+            " (the config's `robot.friction_coefficient`)".to_string()
+        } else {
+            format!(
+                " (`--friction`; the config's `robot.friction_coefficient` is {})",
+                model.robot.friction_coefficient
+            )
+        },
         kp = p.kp_n_per_m,
         kv = e.servo_kv_n_s_per_m,
         kvf = p.kv_critical_factor,
@@ -625,7 +641,18 @@ pub fn export_mjcf(args: &MjcfArgs) -> Result<String> {
         ))
         .into());
     }
+    if let Some(mu) = args.friction {
+        if !(mu.is_finite() && mu >= 0.0) {
+            return Err(InputError::new(format!(
+                "invalid --friction: {mu} must be finite and >= 0"
+            ))
+            .into());
+        }
+    }
     let valid = loaded.validate()?;
+    let friction = args
+        .friction
+        .unwrap_or(valid.model.robot.friction_coefficient);
     let mut params = valid.params.clone();
     params.sample_rate_hz = args.rate;
     let (sim, _) = diametral::forces::simulate_with_forces(&valid.model, &params, &valid.forces)
@@ -637,8 +664,8 @@ pub fn export_mjcf(args: &MjcfArgs) -> Result<String> {
         ))
         .into());
     }
-    let e = expected(&sim, &loaded.config, &loaded.source, args.rate);
-    let xml = mjcf(&valid.model, &sim, &PARAMS);
+    let e = expected(&sim, &loaded.config, &loaded.source, args.rate, friction);
+    let xml = mjcf(&valid.model, &sim, &PARAMS, friction);
     let mut schedule = Vec::new();
     write_schedule(&sim, &mut schedule)?;
     let mut json = serde_json::to_vec_pretty(&e)?;

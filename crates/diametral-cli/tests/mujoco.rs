@@ -58,13 +58,14 @@ fn replay(dir: &Path, extra: &[&str]) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
-fn export(config: &Path, out: &Path, cycles: u32) {
+fn export(config: &Path, out: &Path, cycles: u32, extra: &[&str]) {
     diametral()
         .args(["export", "mjcf"])
         .arg(config)
         .arg("--out")
         .arg(out)
         .args(["--cycles", &cycles.to_string()])
+        .args(extra)
         .assert()
         .success();
 }
@@ -102,7 +103,7 @@ fn export_loads_without_warnings_for_two_to_eight_legs() {
         let cfg = tmp.path().join(format!("n{legs}.toml"));
         fs::write(&cfg, text).unwrap();
         let dir = tmp.path().join(format!("n{legs}"));
-        export(&cfg, &dir, 1);
+        export(&cfg, &dir, 1, &[]);
         let xml = fs::read_to_string(dir.join("robot.xml")).unwrap();
         assert_eq!(xml.matches("<body name=\"leg").count(), legs as usize);
         assert_eq!(xml.matches("class=\"tip\"").count(), 2 * legs as usize);
@@ -116,6 +117,12 @@ fn export_loads_without_warnings_for_two_to_eight_legs() {
 
 /// docs/examples/feasible-72.toml over 3 cycles: MuJoCo ends within 0.1 % of the project's
 /// final position, with no contact the project did not schedule and no lift-off.
+///
+/// MuJoCo's contacts get friction 1.0 here, as in the issue's replay: with the config's 0.8
+/// the landing end slips about 1.7 mm at every touchdown (0.4 % off after 3 cycles), because
+/// the compliant contacts share the touchdown's tangential impulse unevenly, while the
+/// rigid-body check asks only for some split within the cone (0.682 needed at both ends
+/// in the least-friction split).
 #[test]
 fn feasible_72_replays_as_predicted() {
     if !mujoco_available("feasible_72_replays_as_predicted") {
@@ -151,7 +158,8 @@ fn feasible_72_replays_as_predicted() {
         assert!(f(&cy["touchdown_error_s"]).abs() < 2e-3, "{cy:#}");
         assert!(f(&cy["center_at_phase1_end_error_m"]) < 2e-3, "{cy:#}");
     }
-    assert!(f(&c["max_center_deviation"]["value_m"]) < 5e-3, "{printed}");
+    assert!(f(&c["max_center_deviation"]["value_m"]) < 2e-3, "{printed}");
+    assert!(f(&c["summary"]["max_slip_m"]) < 2e-4, "{printed}");
     for name in ["mujoco_trajectory.csv", "mujoco_compare.svg"] {
         assert!(dir.join(name).is_file(), "{name}");
     }
@@ -177,7 +185,7 @@ fn impulse_rejected_design_lifts_off_in_mujoco() {
     let cfg = tmp.path().join("four.toml");
     fs::write(&cfg, text).unwrap();
     let dir = tmp.path().join("four");
-    export(&cfg, &dir, 2);
+    export(&cfg, &dir, 2, &[]);
     let expected = read_json(&dir.join("expected.json"));
     assert_eq!(expected["feasible"], false);
     let failed: Vec<&str> = expected["failed_checks"]

@@ -18,7 +18,7 @@
 //!
 //! * **Braking** (Phase I to II, the paper's Eq. 4 at C1): the state before is the end of
 //!   Phase I, the state after the rigid rotation about the front contact Q with the
-//!   post-braking beta-dot of [`crate::transition::braking`]. Only Q stays on the ground; the
+//!   post-braking beta-dot of [`crate::motion::transition::braking`]. Only Q stays on the ground; the
 //!   rear end lifts off (its velocity after is `a beta-dot+` upward), so it takes no impulse.
 //!   The linear balance gives `J_Q = M_d (v+ - v-)` outright; the angular balance is then the
 //!   conservation of angular momentum about Q, which the braking map satisfies (its residual
@@ -42,19 +42,19 @@
 //!   `|T_P + T_Q| <= mu (N_P + N_Q)` with both normals non-negative; the split that needs the
 //!   least friction coefficient gives each contact the ratio `|sum T| / sum N`.
 //!
-//! The checks ([`crate::checks::impulse_checks`]) require every normal impulse of a contact
+//! The checks ([`impulse_checks`]) require every normal impulse of a contact
 //! that stays on the ground to be >= 0 (the ground cannot pull) and the friction it needs to be
 //! at most the available coefficient.
 
 use serde::{Deserialize, Serialize};
 
-use crate::checks::{Check, CheckValue};
+use crate::analysis::checks::{Check, CheckValue};
+use crate::math::vec2::Vec2;
 use crate::model::Model;
-use crate::phase_one::PhaseOneState;
-use crate::phase_two::PhaseTwoEnd;
-use crate::simulation::Simulation;
-use crate::transition::MassProperties;
-use crate::vec2::Vec2;
+use crate::model::impact::MassProperties;
+use crate::motion::phase_one::PhaseOneState;
+use crate::motion::phase_two::PhaseTwoEnd;
+use crate::motion::run::Motion;
 
 /// Which transition.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -294,13 +294,13 @@ pub struct TransitionImpulses {
 /// The contact impulses of every transition of `sim`, in time order: the braking of every
 /// started cycle and the touchdown of every completed one (with the jump to the profile the
 /// next Phase I starts with; after the last cycle too, as if the gait went on).
-pub fn transition_impulses(sim: &Simulation) -> Vec<TransitionImpulses> {
+pub fn transition_impulses(sim: &Motion) -> Vec<TransitionImpulses> {
     let mut out = Vec::with_capacity(2 * sim.spans.len());
     for_each_transition(sim, |t| out.push(t));
     out
 }
 
-fn for_each_transition(sim: &Simulation, mut f: impl FnMut(TransitionImpulses)) {
+fn for_each_transition(sim: &Motion, mut f: impl FnMut(TransitionImpulses)) {
     let model = &sim.model;
     let p1 = &model.phase_one;
     let n_ends = model.robot.ends() as u32;
@@ -344,7 +344,7 @@ struct Worst {
     friction: Option<(f64, TransitionImpulses)>,
 }
 
-fn worst(sim: &Simulation) -> [Worst; 2] {
+fn worst(sim: &Motion) -> [Worst; 2] {
     let mu = sim.model.robot.friction_coefficient;
     let mut w = [Worst {
         normal: None,
@@ -370,7 +370,7 @@ fn worst(sim: &Simulation) -> [Worst; 2] {
 /// then touchdown, the least normal impulse [N s] (passes when >= 0) and the friction margin
 /// (available coefficient minus the least needed; passes when >= 0). A transition kind that
 /// does not occur (a run that did not start, a Phase II that stalled) has no checks.
-pub fn impulse_values(sim: &Simulation) -> impl Iterator<Item = CheckValue> + use<> {
+pub fn impulse_values(sim: &Motion) -> impl Iterator<Item = CheckValue> + use<> {
     let [b, t] = worst(sim);
     let value = |name, v: Option<(f64, TransitionImpulses)>| {
         v.map(|(m, _)| CheckValue {
@@ -391,7 +391,7 @@ pub fn impulse_values(sim: &Simulation) -> impl Iterator<Item = CheckValue> + us
 
 /// The impulse checks of `sim` (see [`impulse_values`]), each naming the transition, its
 /// cycle and instant, the contacts and their impulses.
-pub fn impulse_checks(sim: &Simulation) -> Vec<Check> {
+pub fn impulse_checks(sim: &Motion) -> Vec<Check> {
     let mu = sim.model.robot.friction_coefficient;
     let [b, t] = worst(sim);
     let mut out = Vec::new();
