@@ -196,7 +196,7 @@ def analyse(expected, sched, sim):
     scheduled = np.zeros_like(touching)
     contacts = []
     for c in expected["contacts"]:
-        if c["t_on_s"] > t_last:
+        if c["t_on_s"] - GUARD_S > t_last:
             continue
         e = c["end"] - 1
         lo, hi = c["t_on_s"] - GUARD_S, c["t_off_s"] + GUARD_S

@@ -106,7 +106,7 @@ fn export_loads_without_warnings_for_two_to_eight_legs() {
         export(&cfg, &dir, 1, &[]);
         let xml = fs::read_to_string(dir.join("robot.xml")).unwrap();
         assert_eq!(xml.matches("<body name=\"leg").count(), legs as usize);
-        assert_eq!(xml.matches("class=\"tip\"").count(), 2 * legs as usize);
+        assert_eq!(xml.matches("class=\"tip\" pos=").count(), 2 * legs as usize);
         let out = replay(&dir, &["--load-only"]);
         let v: Value = serde_json::from_str(out.trim()).unwrap();
         assert_eq!(v["warnings"], serde_json::json!({}), "N = {legs}: {out}");
@@ -134,6 +134,7 @@ fn feasible_72_replays_as_predicted() {
         &workspace_root().join("docs/examples/feasible-72.toml"),
         &dir,
         3,
+        &["--friction", "1.0"],
     );
     let expected = read_json(&dir.join("expected.json"));
     assert_eq!(expected["feasible"], true);
