@@ -317,18 +317,21 @@ fn sweep_rows_equal_single_simulate_runs() {
 #[test]
 fn sweep_is_deterministic_across_thread_counts_and_writes_a_heatmap() {
     let tmp = tempfile::tempdir().unwrap();
+    // Around feasible-72 (four-legs has no feasible constant rate: its touchdown needs the
+    // ground to pull at the rear contact).
+    let example =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/feasible-72.toml");
     let run = |name: &str, threads: &str| {
         let out = diametral()
+            .arg("sweep")
+            .arg(&example)
             .args([
-                "sweep",
-                "--preset",
-                "four-legs",
                 "--vary",
                 "gait.theta0_deg=70:80:2",
                 "--vary",
-                "gait.profile.rate_mps=0.05:0.45:0.1",
+                "gait.profile.rate_mps=0.16:0.24:0.02",
                 "--vary",
-                "robot.legs=4:5:1",
+                "robot.legs=3:4:1",
                 "--heatmap",
                 "average_speed_mps",
                 "--threads",
@@ -364,7 +367,7 @@ fn sweep_is_deterministic_across_thread_counts_and_writes_a_heatmap() {
     assert!(svg.starts_with("<svg"), "{}", &svg[..80]);
     assert!(svg.contains("gait.theta0_deg") && svg.contains("gait.profile.rate_mps"));
     assert!(
-        svg.contains("robot.legs = 4"),
+        svg.contains("robot.legs = 3"),
         "the third key is held at its first value"
     );
     // The outline of the feasible region: red cell edges.

@@ -36,7 +36,10 @@ fn dense_scan(sim: &Simulation) -> (f64, f64) {
             let touchdown_row = s.mode == Mode::PhaseTwo
                 && matches!(s.event, Some(EventKind::Touchdown | EventKind::End))
                 && completed;
-            if (j == 0 && first_of_phase2) || (j == 2 % n_ends && touchdown_row && is_swing) {
+            let fall_back = s.mode == Mode::PhaseTwo && s.event == Some(EventKind::FallBack);
+            if (j == 0 && (first_of_phase2 || fall_back))
+                || (j == 2 % n_ends && touchdown_row && is_swing)
+            {
                 continue;
             }
             let p = if e < n { legs[e] } else { travel - legs[e - n] };
@@ -87,8 +90,24 @@ fn feasible_72_free_end_clearance_is_taken_at_the_braking_instant() {
     );
 }
 
+/// paper-sim1 stalls and falls back onto its rear end: that end is on the ground then, not
+/// short of clearance.
+#[test]
+fn a_stalled_run_falls_back_onto_its_rear_end_without_a_clearance_failure() {
+    let sim = run(&paper_robot(), &gait(70.0, 0.25), 64);
+    assert_eq!(sim.outcome.status, Status::Stalled);
+    let (free, swing) = dense_scan(&sim);
+    let s = margin(&sim, "swing_end_clearance");
+    assert!(
+        s > 0.0 && s <= swing + 1e-9 && s >= swing - 1e-5,
+        "{s} {swing}"
+    );
+    let f = margin(&sim, "free_end_clearance");
+    assert!(f <= free + 1e-9 && f >= free - 1e-6, "{f} {free}");
+}
+
 fn arb_design() -> impl Strategy<Value = (Robot, Gait, u32)> {
-    (2u32..=7, 0.1f64..0.9, 0.1f64..1.5, 8u32..=40).prop_map(|(legs, frac, rate, pts)| {
+    (2u32..=7, 0.1f64..0.9, 0.02f64..1.5, 8u32..=40).prop_map(|(legs, frac, rate, pts)| {
         let (lo, hi) = theta0_range_deg(legs);
         let robot = Robot {
             legs,
@@ -103,7 +122,8 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
 
     /// With few check points too, the checks match the dense scan: never higher (beyond the
-    /// golden-section search's 1e-9), and lower
+    /// refinement around the worst check point: 1e-7; another end's minimum between check points
+    /// can be missed by that much), and lower
     /// only by what the scan's 50 us spacing misses.
     #[test]
     fn clearance_checks_match_a_dense_scan((robot, gait, pts) in arb_design()) {
@@ -112,7 +132,7 @@ proptest! {
         let (free, swing) = dense_scan(&sim);
         let f = margin(&sim, "free_end_clearance");
         let s = margin(&sim, "swing_end_clearance");
-        prop_assert!(f <= free + 1e-9 && f >= free - 1e-6, "free {f} dense {free}");
-        prop_assert!(s <= swing + 1e-9 && s >= swing - 1e-5, "swing {s} dense {swing}");
+        prop_assert!(f <= free + 1e-7 && f >= free - 1e-6, "free {f} dense {free}");
+        prop_assert!(s <= swing + 1e-7 && s >= swing - 1e-5, "swing {s} dense {swing}");
     }
 }

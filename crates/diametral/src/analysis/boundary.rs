@@ -7,7 +7,8 @@
 //!
 //! * every free end's height, and every swing end's clearance ratio, at the exact event
 //!   instants of every cycle (the start and end of each mode; a lifting end at its lift-off
-//!   and a landing end at its touchdown are on the ground by definition and excluded there);
+//!   or when a stalled robot falls back onto it, and a landing end at its touchdown, are on
+//!   the ground by definition and excluded there);
 //! * the true local minimum around the worst grid instant, by golden-section search over the
 //!   mode's grid parameter (time in Phase I, beta in Phase II) between the neighbouring check
 //!   points.
@@ -130,10 +131,11 @@ pub fn include_boundaries_and_minima(
                         continue;
                     };
                     let j = (e + n_ends - ci % n_ends) % n_ends;
-                    // On the ground by definition: the lifting end at lift-off, the landing
-                    // end at touchdown.
+                    // On the ground by definition: the lifting end at lift-off (and when a
+                    // stalled robot falls back onto it), the landing end at touchdown.
                     if mode == Mode::PhaseTwo
-                        && ((j == 0 && !at_end) || (j == 2 % n_ends && at_end && span.completed))
+                        && ((j == 0 && (!at_end || !span.completed))
+                            || (j == 2 % n_ends && at_end && span.completed))
                     {
                         continue;
                     }
@@ -147,14 +149,12 @@ pub fn include_boundaries_and_minima(
         }
     }
     // True minima around the worst grid instants.
-    if let Some(g) = grid_free {
-        if let Some(r) = refine(m, g, Kind::Free) {
-            offer(free, r.0, r.1, g.2);
-        }
-    }
-    if let Some(g) = grid_swing {
-        if let Some(r) = refine(m, g, Kind::Swing) {
-            offer(swing, r.0, r.1, g.2);
+    for (grid, kind, best) in [
+        (grid_free, Kind::Free, free),
+        (grid_swing, Kind::Swing, swing),
+    ] {
+        if let Some((g, r)) = grid.and_then(|g| refine(m, g, kind).map(|r| (g, r))) {
+            offer(best, r.0, r.1, g.2);
         }
     }
 }
