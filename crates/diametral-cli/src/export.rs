@@ -489,7 +489,7 @@ pub fn expected<'a>(
             .iter()
             .filter(|c| !c.ok)
             .map(|c| FailedCheck {
-                name: c.name.clone(),
+                name: c.name().to_string(),
                 margin: c.margin,
                 detail: c.detail.clone(),
             })

@@ -13,7 +13,7 @@
 //! * [`analysis`]: the checks, the inverse dynamics and force checks, the transition
 //!   impulses, the energy table.
 //! * [`pipeline`]: the one run ([`simulate`], [`simulate_with_forces`]) and its summary-only
-//!   form ([`evaluate_design`]).
+//!   form ([`evaluate_design`]), and the size of a run before it runs ([`budget`]).
 //! * [`design`]: Schemes 1 and 2, actuation limits, periodic gaits.
 //!
 //! The modules of the former flat layout (`diametral::forces`, `diametral::simulation`, ...)
@@ -34,7 +34,7 @@ pub use design::{limits, periodic};
 pub use math::{elliptic, vec2};
 pub use model::{gait, profile, robot};
 pub use motion::{geometry, phase_one, phase_two, schedule, transition};
-pub use pipeline::evaluate;
+pub use pipeline::{budget, evaluate};
 
 /// Inverse dynamics (former path: now [`analysis::forces`], with
 /// [`pipeline::simulate::simulate_with_forces`]).
@@ -50,7 +50,7 @@ pub mod simulation {
     pub use crate::pipeline::simulate::{Simulation, simulate};
 }
 
-pub use analysis::checks::Check;
+pub use analysis::check_kind::{Check, CheckKind, CheckValue};
 pub use analysis::energy::{CycleEnergy, EnergyState, EnergyTable};
 pub use analysis::forces::{
     ForceAnalysis, ForceConfig, ForceModel, ForceSeries, analyze_forces, force_series,
@@ -69,4 +69,5 @@ pub use motion::phase_two::{PhaseTwo, PhaseTwoEnd, PhaseTwoState};
 pub use motion::run::{Motion, SimulationParams, Status};
 pub use motion::schedule::LegSchedule;
 pub use motion::transition::{braking, touchdown};
-pub use pipeline::simulate::{Simulation, simulate, simulate_with_forces};
+pub use pipeline::evaluate::{RunOptions, Verdict, Workspace, evaluate_design_with, evaluate_run};
+pub use pipeline::simulate::{Simulation, run, simulate, simulate_with_forces};

@@ -57,7 +57,7 @@ fn dense_scan(sim: &Simulation) -> (f64, f64) {
 }
 
 fn margin(sim: &Simulation, name: &str) -> f64 {
-    sim.checks.iter().find(|c| c.name == name).unwrap().margin
+    sim.checks.iter().find(|c| c.name() == name).unwrap().margin
 }
 
 fn run(robot: &Robot, gait: &Gait, points: u32) -> Simulation {
@@ -78,7 +78,7 @@ fn feasible_72_free_end_clearance_is_taken_at_the_braking_instant() {
     let c = sim
         .checks
         .iter()
-        .find(|c| c.name == "free_end_clearance")
+        .find(|c| c.name() == "free_end_clearance")
         .unwrap();
     let (free, _) = dense_scan(&sim);
     assert!((c.margin - free).abs() < 1e-9, "{c:?} dense {free}");

@@ -402,7 +402,7 @@ fn compliant_contact_simulation_gives_the_rigid_impulses() {
 fn check<'a>(sim: &'a Simulation, name: &str) -> &'a diametral::Check {
     sim.checks
         .iter()
-        .find(|c| c.name == name)
+        .find(|c| c.name() == name)
         .unwrap_or_else(|| panic!("no {name} in {:?}", sim.checks))
 }
 
@@ -422,7 +422,7 @@ fn four_legs_at_0145_fails_the_touchdown_impulse_check() {
         .checks
         .iter()
         .filter(|c| !c.ok)
-        .map(|c| c.name.as_str())
+        .map(|c| c.name())
         .collect();
     assert_eq!(failed, [TOUCHDOWN_IMPULSE], "{:#?}", sim.checks);
     let c = check(&sim, TOUCHDOWN_IMPULSE);
@@ -478,7 +478,7 @@ fn only_transitions_that_happen_are_checked() {
     assert!(
         sim.checks
             .iter()
-            .all(|c| !c.name.starts_with("touchdown_impulse"))
+            .all(|c| !c.name().starts_with("touchdown_impulse"))
     );
     let sim = simulate(
         &Model::new(&paper_robot(), &gait(80.0, 0.25)).unwrap(),

@@ -42,13 +42,13 @@
 //!   `|T_P + T_Q| <= mu (N_P + N_Q)` with both normals non-negative; the split that needs the
 //!   least friction coefficient gives each contact the ratio `|sum T| / sum N`.
 //!
-//! The checks ([`impulse_checks`]) require every normal impulse of a contact
+//! The checks (`braking_impulse`, `touchdown_impulse` and their `*_friction`, see
+//! [`crate::analysis::check_kind::CheckKind`]) require every normal impulse of a contact
 //! that stays on the ground to be >= 0 (the ground cannot pull) and the friction it needs to be
 //! at most the available coefficient.
 
 use serde::{Deserialize, Serialize};
 
-use crate::analysis::checks::{Check, CheckValue};
 use crate::math::vec2::Vec2;
 use crate::model::Model;
 use crate::model::impact::MassProperties;
@@ -337,174 +337,132 @@ fn for_each_transition(sim: &Motion, mut f: impl FnMut(TransitionImpulses)) {
 
 /// Worst values of the impulse checks over a run, per transition kind: the least normal
 /// impulse and the least friction margin, each with the transition it occurs at (the first
-/// in time when several tie).
+/// in time when several tie). What the four impulse checks of
+/// [`crate::analysis::check_kind::CheckKind`] read.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Worst {
-    normal: Option<(f64, TransitionImpulses)>,
-    friction: Option<(f64, TransitionImpulses)>,
+pub struct ImpulseMeasure {
+    /// Available friction coefficient.
+    pub mu_available: f64,
+    /// Braking: least normal impulse [N s] and where.
+    pub braking_normal: Option<(f64, TransitionImpulses)>,
+    /// Braking: least friction margin and where.
+    pub braking_friction: Option<(f64, TransitionImpulses)>,
+    /// Touchdown: least normal impulse [N s] and where.
+    pub touchdown_normal: Option<(f64, TransitionImpulses)>,
+    /// Touchdown: least friction margin and where.
+    pub touchdown_friction: Option<(f64, TransitionImpulses)>,
 }
 
-fn worst(sim: &Motion) -> [Worst; 2] {
+/// The impulse measure of `sim`'s transitions.
+pub fn impulse_measure(sim: &Motion) -> ImpulseMeasure {
     let mu = sim.model.robot.friction_coefficient;
-    let mut w = [Worst {
-        normal: None,
-        friction: None,
-    }; 2];
+    let mut w = [(None, None); 2];
     for_each_transition(sim, |t| {
-        let slot = &mut w[t.kind as usize];
+        let slot: &mut (
+            Option<(f64, TransitionImpulses)>,
+            Option<(f64, TransitionImpulses)>,
+        ) = &mut w[t.kind as usize];
         let n = t.impulses.least_normal().0;
-        if slot.normal.is_none_or(|(v, _)| n < v) {
-            slot.normal = Some((n, t));
+        if slot.0.is_none_or(|(v, _)| n < v) {
+            slot.0 = Some((n, t));
         }
         if let Some(ratio) = t.impulses.friction_ratio {
             let m = mu - ratio;
-            if slot.friction.is_none_or(|(v, _)| m < v) {
-                slot.friction = Some((m, t));
+            if slot.1.is_none_or(|(v, _)| m < v) {
+                slot.1 = Some((m, t));
             }
         }
     });
-    w
+    ImpulseMeasure {
+        mu_available: mu,
+        braking_normal: w[0].0,
+        braking_friction: w[0].1,
+        touchdown_normal: w[1].0,
+        touchdown_friction: w[1].1,
+    }
 }
 
-/// The impulse checks as numbers only, in the order of [`impulse_checks`]: for braking and
-/// then touchdown, the least normal impulse [N s] (passes when >= 0) and the friction margin
-/// (available coefficient minus the least needed; passes when >= 0). A transition kind that
-/// does not occur (a run that did not start, a Phase II that stalled) has no checks.
-pub fn impulse_values(sim: &Motion) -> impl Iterator<Item = CheckValue> + use<> {
-    let [b, t] = worst(sim);
-    let value = |name, v: Option<(f64, TransitionImpulses)>| {
-        v.map(|(m, _)| CheckValue {
-            name,
-            ok: m >= 0.0,
-            margin: m,
-        })
-    };
-    [
-        value(BRAKING_IMPULSE, b.normal),
-        value(BRAKING_IMPULSE_FRICTION, b.friction),
-        value(TOUCHDOWN_IMPULSE, t.normal),
-        value(TOUCHDOWN_IMPULSE_FRICTION, t.friction),
-    ]
-    .into_iter()
-    .flatten()
+fn when(t: &TransitionImpulses) -> String {
+    format!(
+        "at the {} of cycle {} (t = {:.6} s)",
+        t.kind.name(),
+        t.cycle,
+        t.time_s
+    )
 }
 
-/// The impulse checks of `sim` (see [`impulse_values`]), each naming the transition, its
-/// cycle and instant, the contacts and their impulses.
-pub fn impulse_checks(sim: &Motion) -> Vec<Check> {
-    let mu = sim.model.robot.friction_coefficient;
-    let [b, t] = worst(sim);
-    let mut out = Vec::new();
-    let mut push =
-        |name: &str, margin: f64, unit: &str, detail: String, at: &TransitionImpulses| {
-            out.push(Check {
-                name: name.to_string(),
-                ok: margin >= 0.0,
-                margin,
-                unit: unit.to_string(),
-                detail,
-                worst_time_s: Some(at.time_s),
-            });
-        };
-    let when = |t: &TransitionImpulses| {
+/// Detail line of the braking normal-impulse check.
+pub fn braking_normal_detail(at: &TransitionImpulses) -> String {
+    let f = at.impulses.front;
+    format!(
+        "{} the pivot (end {}) takes a normal impulse of {:.6} N s (tangential {:.6} N s) \
+         while the rear end lifts off; must be >= 0 (the ground cannot pull)",
+        when(at),
+        at.front_end,
+        f.normal_ns,
+        f.tangential_ns
+    )
+}
+
+/// Detail line of the braking friction check.
+pub fn braking_friction_detail(at: &TransitionImpulses, mu: f64) -> String {
+    format!(
+        "{} the pivot's (end {}) impulse needs a friction coefficient of {:.6} \
+         (|tangential| / normal = {:.6} / {:.6} N s); available {mu}",
+        when(at),
+        at.front_end,
+        at.impulses.friction_ratio.unwrap_or(0.0),
+        at.impulses.front.tangential_ns.abs(),
+        at.impulses.front.normal_ns
+    )
+}
+
+/// Detail line of the touchdown normal-impulse check.
+pub fn touchdown_normal_detail(at: &TransitionImpulses) -> String {
+    let i = &at.impulses;
+    let rear = i.rear.map_or(f64::NAN, |r| r.normal_ns);
+    let (least, rear_worst) = i.least_normal();
+    let culprit = if least >= 0.0 {
+        String::new()
+    } else if rear_worst {
         format!(
-            "at the {} of cycle {} (t = {:.6} s)",
-            t.kind.name(),
-            t.cycle,
-            t.time_s
+            ": the rear contact (end {}) would need the ground to pull with {:.6} N s",
+            at.rear_end.unwrap_or(0),
+            -rear
+        )
+    } else {
+        format!(
+            ": the front contact (end {}) would need the ground to pull with {:.6} N s",
+            at.front_end, -i.front.normal_ns
         )
     };
-    if let Some((m, at)) = b.normal {
-        let f = at.impulses.front;
-        push(
-            BRAKING_IMPULSE,
-            m,
-            "N s",
-            format!(
-                "{} the pivot (end {}) takes a normal impulse of {:.6} N s (tangential {:.6} N s) \
-                 while the rear end lifts off; must be >= 0 (the ground cannot pull)",
-                when(&at),
-                at.front_end,
-                f.normal_ns,
-                f.tangential_ns
-            ),
-            &at,
-        );
-    }
-    if let Some((m, at)) = b.friction {
-        push(
-            BRAKING_IMPULSE_FRICTION,
-            m,
-            "ratio",
-            format!(
-                "{} the pivot's (end {}) impulse needs a friction coefficient of {:.6} \
-                 (|tangential| / normal = {:.6} / {:.6} N s); available {mu}",
-                when(&at),
-                at.front_end,
-                at.impulses.friction_ratio.unwrap_or(0.0),
-                at.impulses.front.tangential_ns.abs(),
-                at.impulses.front.normal_ns
-            ),
-            &at,
-        );
-    }
-    if let Some((m, at)) = t.normal {
-        let i = &at.impulses;
-        let rear = i.rear.map_or(f64::NAN, |r| r.normal_ns);
-        let (_, rear_worst) = i.least_normal();
-        let culprit = if m >= 0.0 {
-            String::new()
-        } else if rear_worst {
-            format!(
-                ": the rear contact (end {}) would need the ground to pull with {:.6} N s",
-                at.rear_end.unwrap_or(0),
-                -rear
-            )
-        } else {
-            format!(
-                ": the front contact (end {}) would need the ground to pull with {:.6} N s",
-                at.front_end, -i.front.normal_ns
-            )
-        };
-        push(
-            TOUCHDOWN_IMPULSE,
-            m,
-            "N s",
-            format!(
-                "{} the plastic impact and the jump to the next profile's start state need \
-                 normal impulses of {:.6} N s at the rear contact (end {}) and {:.6} N s at \
-                 the landing front contact (end {}); each must be >= 0{culprit}",
-                when(&at),
-                rear,
-                at.rear_end.unwrap_or(0),
-                i.front.normal_ns,
-                at.front_end
-            ),
-            &at,
-        );
-    }
-    if let Some((m, at)) = t.friction {
-        let i = &at.impulses;
-        let normals = i.rear.map_or(0.0, |r| r.normal_ns.max(0.0)) + i.front.normal_ns.max(0.0);
-        push(
-            TOUCHDOWN_IMPULSE_FRICTION,
-            m,
-            "ratio",
-            format!(
-                "{} the tangential impulse {:.6} N s on both contacts (ends {} and {}) needs a \
-                 friction coefficient of {:.6} (|sum T| / sum N = {:.6} / {:.6} N s); available {mu}",
-                when(&at),
-                i.linear_ns.z,
-                at.rear_end.unwrap_or(0),
-                at.front_end,
-                i.friction_ratio.unwrap_or(0.0),
-                i.linear_ns.z.abs(),
-                normals
-            ),
-            &at,
-        );
-    }
-    out
+    format!(
+        "{} the plastic impact and the jump to the next profile's start state need \
+         normal impulses of {:.6} N s at the rear contact (end {}) and {:.6} N s at \
+         the landing front contact (end {}); each must be >= 0{culprit}",
+        when(at),
+        rear,
+        at.rear_end.unwrap_or(0),
+        i.front.normal_ns,
+        at.front_end
+    )
+}
+
+/// Detail line of the touchdown friction check.
+pub fn touchdown_friction_detail(at: &TransitionImpulses, mu: f64) -> String {
+    let i = &at.impulses;
+    let normals = i.rear.map_or(0.0, |r| r.normal_ns.max(0.0)) + i.front.normal_ns.max(0.0);
+    format!(
+        "{} the tangential impulse {:.6} N s on both contacts (ends {} and {}) needs a \
+         friction coefficient of {:.6} (|sum T| / sum N = {:.6} / {:.6} N s); available {mu}",
+        when(at),
+        i.linear_ns.z,
+        at.rear_end.unwrap_or(0),
+        at.front_end,
+        i.friction_ratio.unwrap_or(0.0),
+        i.linear_ns.z.abs(),
+        normals
+    )
 }
 
 #[cfg(test)]

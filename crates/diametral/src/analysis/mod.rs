@@ -3,6 +3,7 @@
 //! cycle.
 
 pub mod boundary;
+pub mod check_kind;
 pub mod checks;
 pub mod energy;
 pub mod forces;
