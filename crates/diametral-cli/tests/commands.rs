@@ -53,7 +53,8 @@ fn check_reports_geometry_and_static_checks_without_files() {
 
 #[test]
 fn check_reports_the_force_checks_and_agrees_with_simulate() {
-    // four-legs passes every static check but fails the normal-force check of the run.
+    // four-legs passes every static check but fails the touchdown impulse and normal-force
+    // checks of the run.
     let tmp = tempfile::tempdir().unwrap();
     let out = diametral()
         .args(["check", "--preset", "four-legs"])
@@ -71,7 +72,7 @@ fn check_reports_the_force_checks_and_agrees_with_simulate() {
         "{out}"
     );
     assert!(
-        out.contains("verdict: infeasible (1 of 9 checks fail: normal_force)"),
+        out.contains("verdict: infeasible (2 of 13 checks fail: touchdown_impulse, normal_force)"),
         "{out}"
     );
     assert_eq!(listing(tmp.path()), Vec::<String>::new());
@@ -83,7 +84,7 @@ fn check_reports_the_force_checks_and_agrees_with_simulate() {
         .success();
     let s = read_json(&tmp.path().join("o/summary.json"));
     let checks = s["checks"].as_array().unwrap();
-    assert_eq!(checks.len(), 9);
+    assert_eq!(checks.len(), 13);
     for c in checks {
         let name = c["name"].as_str().unwrap();
         let line = out
