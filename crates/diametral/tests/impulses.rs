@@ -13,6 +13,7 @@
 //! And the verdicts the issue asks for: `four-legs` at 0.145 m/s fails the touchdown check
 //! at its rear contact (MuJoCo measured about -0.6 N s there); the feasible example stays
 //! feasible.
+#![allow(clippy::needless_range_loop)] // linear algebra written with explicit indices
 mod common;
 
 use common::*;
@@ -22,6 +23,7 @@ use diametral::*;
 use proptest::prelude::*;
 
 /// Solves the dense system `a x = b` by Gaussian elimination with partial pivoting.
+#[allow(clippy::needless_range_loop)] // the textbook index form of the elimination
 fn solve<const K: usize>(mut a: [[f64; K]; K], mut b: [f64; K]) -> [f64; K] {
     for col in 0..K {
         let p = (col..K)

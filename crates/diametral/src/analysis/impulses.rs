@@ -353,15 +353,15 @@ pub struct ImpulseMeasure {
     pub touchdown_friction: Option<(f64, TransitionImpulses)>,
 }
 
+/// A worst value and the transition it occurs at.
+type Worst = Option<(f64, TransitionImpulses)>;
+
 /// The impulse measure of `sim`'s transitions.
 pub fn impulse_measure(sim: &Motion) -> ImpulseMeasure {
     let mu = sim.model.robot.friction_coefficient;
     let mut w = [(None, None); 2];
     for_each_transition(sim, |t| {
-        let slot: &mut (
-            Option<(f64, TransitionImpulses)>,
-            Option<(f64, TransitionImpulses)>,
-        ) = &mut w[t.kind as usize];
+        let slot: &mut (Worst, Worst) = &mut w[t.kind as usize];
         let n = t.impulses.least_normal().0;
         if slot.0.is_none_or(|(v, _)| n < v) {
             slot.0 = Some((n, t));
