@@ -13,16 +13,15 @@ use diametral::forces::{ForceConfig, ForceModel, simulate_with_forces};
 use diametral::limits::actuation_limits;
 use diametral::*;
 
-fn four_legs() -> Design {
+/// docs/examples/feasible-72.toml (four-legs, used here before, has no feasible constant
+/// rate since the touchdown impulse check: its touchdown needs the ground to pull).
+fn feasible_72() -> Design {
     Design {
-        robot: Robot {
-            legs: 4,
-            ..common::paper_robot()
-        },
-        gait: common::gait(75.0, 0.25),
+        robot: common::paper_robot(),
+        gait: common::gait(72.0, 0.22),
         simulation: SimulationParams::default(),
         forces: ForceConfig {
-            model: ForceModel::Particle,
+            model: ForceModel::MinNorm,
             ..ForceConfig::default()
         },
     }
@@ -88,7 +87,7 @@ fn one_knot_recovers_the_bisected_speed_optimum() {
     // With a constant rate the average speed rises with the rate (shorter Phase I, faster
     // Phase II), so its optimum is the upper feasibility limit, found independently by
     // bisection of the verdict.
-    let d = four_legs();
+    let d = feasible_72();
     let r = run(&d, &small(Objective::AverageSpeed, 1));
     assert!(r.feasible);
     let limits = actuation_limits(&d.gait, 0.01, 3.0, 400, 1e-10, |g| {
@@ -111,7 +110,7 @@ fn one_knot_recovers_the_bisected_speed_optimum() {
     let best_scan = (0..=2000)
         .map(|i| lo + (hi - lo) * i as f64 / 2000.0)
         .filter_map(|v| {
-            let s = evaluate_design(&d.robot, &common::gait(75.0, v), &d.simulation, &d.forces)
+            let s = evaluate_design(&d.robot, &common::gait(72.0, v), &d.simulation, &d.forces)
                 .unwrap();
             s.feasible.then_some(s.average_speed_mps.unwrap())
         })
@@ -174,10 +173,10 @@ fn one_knot_cost_of_transport_matches_a_fine_scan() {
 #[test]
 fn splines_beat_or_match_the_best_constant_rate_and_pass_simulate() {
     for (d, objective) in [
-        (four_legs(), Objective::AverageSpeed),
+        (feasible_72(), Objective::AverageSpeed),
         (paper_min_friction(), Objective::AverageSpeed),
         (paper_min_friction(), Objective::Robustness),
-        (four_legs(), Objective::PeakActuatorForce),
+        (feasible_72(), Objective::PeakActuatorForce),
     ] {
         let r = run(&d, &small(objective, 3));
         assert!(r.feasible, "{objective:?}");
@@ -231,7 +230,7 @@ fn extra_margins_are_kept_and_free_keys_stay_in_bounds() {
 
 #[test]
 fn periodic_optimum_starts_at_the_rate_the_touchdown_leaves() {
-    let d = four_legs();
+    let d = feasible_72();
     let o = Options {
         periodic: true,
         ..small(Objective::AverageSpeed, 3)
@@ -264,7 +263,7 @@ fn periodic_optimum_starts_at_the_rate_the_touchdown_leaves() {
 
 #[test]
 fn deterministic_whatever_the_thread_count() {
-    let d = four_legs();
+    let d = feasible_72();
     let o = small(Objective::AverageSpeed, 3);
     let pool = |n| {
         rayon::ThreadPoolBuilder::new()
@@ -294,7 +293,7 @@ fn no_feasible_design_returns_the_least_infeasible_with_its_failing_checks() {
 
 #[test]
 fn bad_options_are_one_clear_error() {
-    let d = four_legs();
+    let d = feasible_72();
     let err = |o: Options| optimize::optimize(&d, &o, &set_key, &|_| {}).unwrap_err();
     let base = small(Objective::AverageSpeed, 2);
     let free = |key: &str, lower, upper| Options {
