@@ -38,9 +38,10 @@ fn optimum_config_simulates_feasible_and_is_deterministic() {
     let tmp = tempfile::tempdir().unwrap();
     let run = |name: &str, threads: &str| {
         let best = tmp.path().join(name);
+        // feasible-72: four-legs has no feasible constant rate (touchdown impulse).
+        let example = common::workspace_root().join("docs/examples/feasible-72.toml");
         let v = optimize_json(&[
-            "--preset",
-            "four-legs",
+            example.to_str().unwrap(),
             "--knots",
             "3",
             "--threads",
