@@ -258,9 +258,8 @@ fn design_of(c: &Config) -> Design {
 
 /// The CLI's key setter, as the library's optimiser takes it.
 fn set_key(d: &mut Design, key: &str, v: f64) -> Result<(), String> {
-    let spec = schema::key(key).ok_or_else(|| format!("unknown key `{key}`"))?;
     let mut c = config_of(d);
-    crate::sweep::set_key(&mut c, spec, v)?;
+    diametral::keys::set_key(&mut c, key, v).map_err(|e| e.to_string())?;
     *d = design_of(&c);
     Ok(())
 }
