@@ -154,27 +154,31 @@ fn first_failed(s: &Value) -> Option<(String, f64)> {
 #[test]
 fn limits_are_bracketed_by_simulations() {
     let tmp = tempfile::tempdir().unwrap();
-    // four-legs: Phase II energy bounds the rate from below, front-leg lift-off from above.
-    for preset in ["four-legs"] {
-        let lim = json(&["design", "limits", "--preset", preset, "--json"]);
+    // feasible-72: Phase II energy bounds the rate from below, friction from above.
+    let example =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/feasible-72.toml");
+    let example_text = fs::read_to_string(&example).unwrap();
+    for preset in ["feasible-72"] {
+        let lim = json(&["design", "limits", example.to_str().unwrap(), "--json"]);
         assert_eq!(lim["parameter"], "gait.profile.rate_mps");
         assert_eq!(lim["unit"], "m/s");
         assert_eq!(lim["feasible"], true);
         for (bound, inside, outside, check) in [
             ("lower", 1.0 + 2e-6, 1.0 - 2e-6, "phase2_energy"),
-            ("upper", 1.0 - 2e-6, 1.0 + 2e-6, "normal_force"),
+            ("upper", 1.0 - 2e-6, 1.0 + 2e-6, "friction"),
         ] {
             let value = f(&lim[bound]["value"], bound);
             assert_eq!(lim[bound]["check"], check, "{preset} {bound}");
             for (factor, feasible) in [(inside, true), (outside, false)] {
                 let rate = value * factor;
                 let name = format!("{preset}-{bound}-{factor}");
-                let cfg = config_with(
-                    tmp.path(),
-                    &format!("{name}.toml"),
-                    preset,
-                    &[("rate_mps", format!("{rate:?}"))],
-                );
+                let cfg = tmp.path().join(format!("{name}.toml"));
+                fs::write(
+                    &cfg,
+                    example_text
+                        .replace("\nrate_mps = 0.22\n", &format!("\nrate_mps = {rate:?}\n")),
+                )
+                .unwrap();
                 let s = simulate(&cfg, &tmp.path().join(&name));
                 assert_eq!(s["feasible"], feasible, "{preset} at rate {rate}");
                 if !feasible {
@@ -183,6 +187,10 @@ fn limits_are_bracketed_by_simulations() {
             }
         }
     }
+    // four-legs has no feasible constant rate: below 0.1262 m/s Phase II stalls, above it
+    // the touchdown needs the ground to pull at the rear contact.
+    let four = json(&["design", "limits", "--preset", "four-legs", "--json"]);
+    assert_eq!(four["feasible"], false);
     // paper-sim1 has no feasible rate: below 0.2508 m/s Phase II stalls, above it the
     // paper's particle forces need more friction than the 0.8 available.
     let sim1 = json(&["design", "limits", "--preset", "paper-sim1", "--json"]);
@@ -309,18 +317,21 @@ fn sweep_rows_equal_single_simulate_runs() {
 #[test]
 fn sweep_is_deterministic_across_thread_counts_and_writes_a_heatmap() {
     let tmp = tempfile::tempdir().unwrap();
+    // Around feasible-72 (four-legs has no feasible constant rate: its touchdown needs the
+    // ground to pull at the rear contact).
+    let example =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/feasible-72.toml");
     let run = |name: &str, threads: &str| {
         let out = diametral()
+            .arg("sweep")
+            .arg(&example)
             .args([
-                "sweep",
-                "--preset",
-                "four-legs",
                 "--vary",
                 "gait.theta0_deg=70:80:2",
                 "--vary",
-                "gait.profile.rate_mps=0.05:0.45:0.1",
+                "gait.profile.rate_mps=0.16:0.24:0.02",
                 "--vary",
-                "robot.legs=4:5:1",
+                "robot.legs=3:4:1",
                 "--heatmap",
                 "average_speed_mps",
                 "--threads",
@@ -356,7 +367,7 @@ fn sweep_is_deterministic_across_thread_counts_and_writes_a_heatmap() {
     assert!(svg.starts_with("<svg"), "{}", &svg[..80]);
     assert!(svg.contains("gait.theta0_deg") && svg.contains("gait.profile.rate_mps"));
     assert!(
-        svg.contains("robot.legs = 4"),
+        svg.contains("robot.legs = 3"),
         "the third key is held at its first value"
     );
     // The outline of the feasible region: red cell edges.

@@ -10,7 +10,8 @@
 //! * [`motion`]: the closed-form [`Geometry`], the two modes [`PhaseOne`] and [`PhaseTwo`],
 //!   the two reset maps [`braking`] and [`touchdown`], the leg schedule and the hybrid run
 //!   ([`motion::run::Motion`]).
-//! * [`analysis`]: the checks, the inverse dynamics and force checks, the energy table.
+//! * [`analysis`]: the checks, the inverse dynamics and force checks, the transition
+//!   impulses, the energy table.
 //! * [`pipeline`]: the one run ([`simulate`], [`simulate_with_forces`]) and its summary-only
 //!   form ([`evaluate_design`]), and the size of a run before it runs ([`budget`]).
 //! * [`design`]: the config and its one key table ([`keys`]), design sweeps ([`sweep`]),
@@ -29,7 +30,7 @@ pub mod motion;
 pub mod pipeline;
 
 // The former flat module paths.
-pub use analysis::{checks, energy};
+pub use analysis::{checks, energy, impulses};
 pub use design::{keys, limits, optimize, periodic, sweep};
 pub use math::{elliptic, vec2};
 pub use model::{gait, profile, robot, spline};

@@ -10,6 +10,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::analysis::forces::config::ForceModel;
 use crate::analysis::forces::peaks::Extreme;
+use crate::analysis::impulses as IMP;
 use crate::error::ParamError;
 use crate::model::impact::ImpactModel;
 use crate::motion::run::Mode;
@@ -32,6 +33,14 @@ pub enum CheckKind {
     FreeEndClearance,
     /// The lifting and landing ends of Phase II keep a share of a locked leg's clearance.
     SwingEndClearance,
+    /// The pivot's normal impulse at braking is >= 0.
+    BrakingImpulse,
+    /// The braking impulse lies within the friction cone.
+    BrakingImpulseFriction,
+    /// Both contacts' normal impulses at touchdown (impact and jump to the profile) are >= 0.
+    TouchdownImpulse,
+    /// The touchdown impulses lie within the friction cones.
+    TouchdownImpulseFriction,
     /// Every contact's normal force is >= 0 (no lift-off, no hop).
     NormalForce,
     /// The required friction ratio stays within the available coefficient.
@@ -49,13 +58,15 @@ pub enum CheckStage {
     Static,
     /// From the solved motion and the leg schedule (ground clearance).
     Clearance,
+    /// From the transitions' contact impulses.
+    Impulse,
     /// From the inverse dynamics.
     Force,
 }
 
 impl CheckKind {
     /// Every check, in output order.
-    pub const ALL: [CheckKind; 11] = [
+    pub const ALL: [CheckKind; 15] = [
         CheckKind::Theta0Range,
         CheckKind::InitialExtension,
         CheckKind::CoreGroundClearance,
@@ -63,6 +74,10 @@ impl CheckKind {
         CheckKind::Phase2Energy,
         CheckKind::FreeEndClearance,
         CheckKind::SwingEndClearance,
+        CheckKind::BrakingImpulse,
+        CheckKind::BrakingImpulseFriction,
+        CheckKind::TouchdownImpulse,
+        CheckKind::TouchdownImpulseFriction,
         CheckKind::NormalForce,
         CheckKind::Friction,
         CheckKind::ActuatorForceLimit,
@@ -79,6 +94,10 @@ impl CheckKind {
             CheckKind::Phase2Energy => "phase2_energy",
             CheckKind::FreeEndClearance => "free_end_clearance",
             CheckKind::SwingEndClearance => "swing_end_clearance",
+            CheckKind::BrakingImpulse => IMP::BRAKING_IMPULSE,
+            CheckKind::BrakingImpulseFriction => IMP::BRAKING_IMPULSE_FRICTION,
+            CheckKind::TouchdownImpulse => IMP::TOUCHDOWN_IMPULSE,
+            CheckKind::TouchdownImpulseFriction => IMP::TOUCHDOWN_IMPULSE_FRICTION,
             CheckKind::NormalForce => "normal_force",
             CheckKind::Friction => "friction",
             CheckKind::ActuatorForceLimit => "actuator_force_limit",
@@ -95,7 +114,11 @@ impl CheckKind {
             | CheckKind::LegTravel
             | CheckKind::FreeEndClearance => "m",
             CheckKind::Phase2Energy | CheckKind::ActuatorSpeedLimit => "m/s",
-            CheckKind::SwingEndClearance | CheckKind::Friction => "ratio",
+            CheckKind::SwingEndClearance
+            | CheckKind::Friction
+            | CheckKind::BrakingImpulseFriction
+            | CheckKind::TouchdownImpulseFriction => "ratio",
+            CheckKind::BrakingImpulse | CheckKind::TouchdownImpulse => "N s",
             CheckKind::NormalForce | CheckKind::ActuatorForceLimit => "N",
         }
     }
@@ -109,6 +132,10 @@ impl CheckKind {
             | CheckKind::LegTravel
             | CheckKind::Phase2Energy => CheckStage::Static,
             CheckKind::FreeEndClearance | CheckKind::SwingEndClearance => CheckStage::Clearance,
+            CheckKind::BrakingImpulse
+            | CheckKind::BrakingImpulseFriction
+            | CheckKind::TouchdownImpulse
+            | CheckKind::TouchdownImpulseFriction => CheckStage::Impulse,
             CheckKind::NormalForce
             | CheckKind::Friction
             | CheckKind::ActuatorForceLimit
@@ -169,6 +196,13 @@ impl CheckKind {
                 .and_then(|c| c.swing)
                 .filter(|f| f.0.is_finite())
                 .and_then(|(q, _, _)| v(q > 0.0, q)),
+            CheckKind::BrakingImpulse
+            | CheckKind::BrakingImpulseFriction
+            | CheckKind::TouchdownImpulse
+            | CheckKind::TouchdownImpulseFriction => {
+                let (x, _) = impulse_of(self, m.impulses?)?;
+                v(x >= 0.0, x)
+            }
             CheckKind::NormalForce => m.forces.and_then(|f| {
                 let e = f.min_normal_force_n.finalized();
                 v(e.time_s.is_none() || e.value >= 0.0, e.value)
@@ -263,6 +297,21 @@ impl CheckKind {
                     ),
                     Some(t),
                 )
+            }
+            CheckKind::BrakingImpulse
+            | CheckKind::BrakingImpulseFriction
+            | CheckKind::TouchdownImpulse
+            | CheckKind::TouchdownImpulseFriction => {
+                let im = m.impulses?;
+                let (_, at) = impulse_of(self, im)?;
+                let mu = im.mu_available;
+                let detail = match self {
+                    CheckKind::BrakingImpulse => IMP::braking_normal_detail(&at),
+                    CheckKind::BrakingImpulseFriction => IMP::braking_friction_detail(&at, mu),
+                    CheckKind::TouchdownImpulse => IMP::touchdown_normal_detail(&at),
+                    _ => IMP::touchdown_friction_detail(&at, mu),
+                };
+                (detail, Some(at.time_s))
             }
             CheckKind::NormalForce => {
                 let f = m.forces?;
@@ -553,6 +602,19 @@ pub struct Measurements<'a> {
     pub clearance: Option<&'a DynamicExtrema>,
     /// The force extremes (when the forces were analysed).
     pub forces: Option<&'a ForceMeasure>,
+    /// The transitions' contact impulses (when the motion was solved).
+    pub impulses: Option<&'a IMP::ImpulseMeasure>,
+}
+
+/// The worst value and transition of an impulse check.
+fn impulse_of(kind: CheckKind, m: &IMP::ImpulseMeasure) -> Option<(f64, IMP::TransitionImpulses)> {
+    match kind {
+        CheckKind::BrakingImpulse => m.braking_normal,
+        CheckKind::BrakingImpulseFriction => m.braking_friction,
+        CheckKind::TouchdownImpulse => m.touchdown_normal,
+        CheckKind::TouchdownImpulseFriction => m.touchdown_friction,
+        _ => None,
+    }
 }
 
 impl Measurements<'_> {

@@ -217,7 +217,8 @@ impl Margins {
 /// | `swing_end_clearance` [ratio] | 1 |
 /// | `phase2_energy` [m/s] | the speed Phase II needs before braking |
 /// | `normal_force` [N] | the robot's weight (M_d + N M_r) g |
-/// | `friction` [ratio] | the available friction coefficient |
+/// | `friction`, `*_impulse_friction` [ratio] | the available friction coefficient |
+/// | `braking_impulse`, `touchdown_impulse` [N s] | the momentum (M_d + N M_r) x that speed |
 /// | `actuator_force_limit`, `actuator_speed_limit` | the limit |
 pub fn check_scale(kind: CheckKind, model: &Model, forces: &ForceConfig, need_speed: f64) -> f64 {
     let r = &model.robot;
@@ -232,7 +233,12 @@ pub fn check_scale(kind: CheckKind, model: &Model, forces: &ForceConfig, need_sp
         CheckKind::NormalForce => {
             (r.core_mass_kg + f64::from(r.legs) * r.leg_mass_kg) * r.gravity_mps2
         }
-        CheckKind::Friction => r.friction_coefficient,
+        CheckKind::Friction
+        | CheckKind::BrakingImpulseFriction
+        | CheckKind::TouchdownImpulseFriction => r.friction_coefficient,
+        CheckKind::BrakingImpulse | CheckKind::TouchdownImpulse => {
+            (r.core_mass_kg + f64::from(r.legs) * r.leg_mass_kg) * need_speed
+        }
         CheckKind::ActuatorForceLimit => forces.max_actuator_force_n.unwrap_or(1.0),
         CheckKind::ActuatorSpeedLimit => forces.max_actuator_speed_mps.unwrap_or(1.0),
     };

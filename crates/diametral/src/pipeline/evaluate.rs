@@ -54,6 +54,8 @@ pub struct Verdict {
     /// The deciding force model's extremes (`None` without the force analysis or when the
     /// run did not start).
     pub forces: Option<ForceMeasure>,
+    /// The transitions' contact impulses (`None` when the run did not start).
+    pub impulses: Option<crate::analysis::impulses::ImpulseMeasure>,
     /// How the run ended.
     pub status: Status,
     /// Cycles that reached their touchdown.
@@ -76,6 +78,7 @@ impl Verdict {
             statics: Some(&self.statics),
             clearance: self.clearance.as_ref(),
             forces: self.forces.as_ref(),
+            impulses: self.impulses.as_ref(),
         }
     }
 
@@ -115,7 +118,7 @@ pub struct DesignSummary {
     /// Cycles that reached their touchdown.
     pub cycles_completed: u32,
     /// Name of the first failing check, in the order of [`CheckKind::ALL`] (static,
-    /// clearance, then force checks); [`NOT_COMPLETED`] if none failed but the run did not
+    /// clearance, impulse, then force checks); [`NOT_COMPLETED`] if none failed but the run did not
     /// complete; `None` for a feasible design.
     pub first_failed_check: Option<&'static str>,
     /// Signed margin of that check, in its unit (`None` with it).
@@ -183,6 +186,7 @@ pub fn evaluate_run(
         statics,
         clearance: None,
         forces: None,
+        impulses: None,
         status: Status::NotStarted,
         cycles_completed: 0,
         step_length_m: model.geometry.step_length_m,
@@ -217,6 +221,7 @@ pub fn evaluate_run(
         }
     }
     verdict.clearance = Some(clearance);
+    verdict.impulses = Some(crate::analysis::impulses::impulse_measure(&motion));
     verdict.status = motion.outcome.status;
     verdict.cycles_completed = motion.outcome.cycles_completed;
     verdict.period_s = motion
