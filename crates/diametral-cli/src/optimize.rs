@@ -237,32 +237,17 @@ pub fn parse_margin(text: &str) -> Result<(CheckKind, f64), InputError> {
     Ok((kind, v))
 }
 
-/// The config of a design, with the base's source settings.
+/// The config of a design.
 fn config_of(d: &Design) -> Config {
-    Config {
-        robot: d.robot.clone(),
-        gait: d.gait.clone(),
-        simulation: d.simulation.clone(),
-        forces: d.forces.clone(),
-    }
+    Config::from(d.clone())
 }
 
 fn design_of(c: &Config) -> Design {
-    Design {
-        robot: c.robot.clone(),
-        gait: c.gait.clone(),
-        simulation: c.simulation.clone(),
-        forces: c.forces.clone(),
-    }
+    Design::from(c.clone())
 }
 
-/// The CLI's key setter, as the library's optimiser takes it.
-fn set_key(d: &mut Design, key: &str, v: f64) -> Result<(), String> {
-    let mut c = config_of(d);
-    diametral::keys::set_key(&mut c, key, v).map_err(|e| e.to_string())?;
-    *d = design_of(&c);
-    Ok(())
-}
+/// The free keys are set through the library's key table.
+use diametral::design::optimize::set_key;
 
 /// A validated `design optimize` run.
 #[derive(Debug, Clone)]
@@ -297,6 +282,12 @@ pub fn plan(args: &OptimizeArgs) -> Result<Plan, InputError> {
         args.source.preset.as_deref(),
         None,
     )?;
+    plan_for(loaded, args)
+}
+
+/// Validates `loaded` as the base config and parses every other flag of `args` (its
+/// config source is not read): what [`plan`] does after loading the config.
+pub fn plan_for(loaded: LoadedConfig, args: &OptimizeArgs) -> Result<Plan, InputError> {
     loaded.validate()?;
     let base = &loaded.config;
     let knots = parse_int(
@@ -539,17 +530,19 @@ pub fn best_config_text(best: &Design, plan: &Plan, value: Option<f64>) -> Strin
     text
 }
 
-/// Runs the optimisation of a plan on its thread pool, with a progress bar on a terminal.
+/// Runs the optimisation of a plan on its thread pool, with a progress bar when `bar` and
+/// stderr is a terminal.
 fn run_with_progress<T: Send>(
     plan: &Plan,
     budget: u64,
+    bar: bool,
     work: impl FnOnce(&(dyn Fn(u64) + Sync)) -> T + Send,
 ) -> Result<(T, f64)> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(plan.threads)
         .build()
         .context("cannot start the worker threads")?;
-    let bar = std::io::stderr().is_terminal().then(|| {
+    let bar = (bar && std::io::stderr().is_terminal()).then(|| {
         let pb = indicatif::ProgressBar::new(budget);
         pb.set_style(
             indicatif::ProgressStyle::with_template(
@@ -578,45 +571,39 @@ fn budget(o: &opt::Options) -> u64 {
     (opt::CONSTANT_SCAN_POINTS + o.max_evaluations * (1 + stage2)) as u64
 }
 
-/// `design optimize`.
-pub fn run(args: &OptimizeArgs) -> Result<String> {
-    let plan = plan(args)?;
-    if plan.pareto.is_some() {
-        return run_pareto(args, &plan);
-    }
-    let (csv_dir, out_name) = match &args.out {
-        Some(p) => {
-            let (d, n) = split_path(p)?;
-            (Some(d), Some(n))
-        }
-        None => (None, None),
-    };
+/// One optimisation of a plan, nothing written.
+#[derive(Debug, Clone)]
+pub struct Optimized {
+    /// The result.
+    pub result: Optimum,
+    /// The `--json` record (no files; when no feasible design was found, the record of the
+    /// least infeasible one, not confirmed).
+    pub record: OptimizeRecord,
+    /// The optimum as the config file `--out` writes ([`best_config_text`]).
+    pub config_text: String,
+    /// When no feasible design was found: the one-line message `design optimize` exits
+    /// with (the least infeasible design and its failing checks).
+    pub no_feasible: Option<String>,
+}
+
+/// Runs the optimisation of `plan` (on `plan.threads` workers; a progress bar on a
+/// terminal when `bar`) and confirms a feasible optimum by a full `simulate`-grade run.
+pub fn optimize_plan(plan: &Plan, bar: bool) -> Result<Optimized> {
     let base = design_of(&plan.loaded.config);
-    let (result, elapsed) = run_with_progress(&plan, budget(&plan.options), |progress| {
+    let (result, elapsed) = run_with_progress(plan, budget(&plan.options), bar, |progress| {
         opt::optimize(&base, &plan.options, &set_key, progress)
     })?;
     let r = result.map_err(|e| InputError::new(format!("{}: {e}", plan.loaded.source)))?;
-    if !r.feasible {
-        return Err(no_feasible(&plan.loaded.source, &r).into());
-    }
-    let confirmed = confirm(&r.best.design, &plan.options.margins)?;
-    if !confirmed {
+    let no_feasible = (!r.feasible).then(|| no_feasible(&plan.loaded.source, &r).message().to_string());
+    let confirmed = r.feasible && confirm(&r.best.design, &plan.options.margins)?;
+    if r.feasible && !confirmed {
         return Err(anyhow!(
             "internal error: the optimum ({}) fails the full re-run: {}",
             variables_text(&r.best.variables),
             failing_text(&r.best)
         ));
     }
-    let mut files = Vec::new();
-    if let (Some(dir), Some(name), Some(path)) = (&csv_dir, &out_name, &args.out) {
-        let text = best_config_text(&r.best.design, &plan, r.best.value);
-        let mut set = OutputSet::create(dir)?;
-        set.stage(name, |w| Ok(w.write_all(text.as_bytes())?))?;
-        set.commit()
-            .with_context(|| format!("cannot write `{}`", path.display()))?;
-        files.push(path.display().to_string());
-    }
-    let rec = OptimizeRecord {
+    let record = OptimizeRecord {
         tool: Tool::current(),
         source: (&plan.loaded.source).into(),
         objective: objective_record(plan.options.objective, r.best.value),
@@ -638,8 +625,45 @@ pub fn run(args: &OptimizeArgs) -> Result<String> {
         confirmed_by_simulate: confirmed,
         elapsed_s: elapsed,
         threads: plan.threads,
-        files,
+        files: Vec::new(),
     };
+    Ok(Optimized {
+        config_text: best_config_text(&r.best.design, plan, r.best.value),
+        result: r,
+        record,
+        no_feasible,
+    })
+}
+
+/// `design optimize`.
+pub fn run(args: &OptimizeArgs) -> Result<String> {
+    let plan = plan(args)?;
+    if plan.pareto.is_some() {
+        return run_pareto(args, &plan);
+    }
+    let (csv_dir, out_name) = match &args.out {
+        Some(p) => {
+            let (d, n) = split_path(p)?;
+            (Some(d), Some(n))
+        }
+        None => (None, None),
+    };
+    let Optimized {
+        result: r,
+        record: mut rec,
+        config_text,
+        no_feasible,
+    } = optimize_plan(&plan, true)?;
+    if let Some(message) = no_feasible {
+        return Err(InputError::new(message).into());
+    }
+    if let (Some(dir), Some(name), Some(path)) = (&csv_dir, &out_name, &args.out) {
+        let mut set = OutputSet::create(dir)?;
+        set.stage(name, |w| Ok(w.write_all(config_text.as_bytes())?))?;
+        set.commit()
+            .with_context(|| format!("cannot write `{}`", path.display()))?;
+        rec.files.push(path.display().to_string());
+    }
     if args.json {
         let mut s = serde_json::to_string_pretty(&rec)?;
         s.push('\n');
@@ -886,21 +910,28 @@ pub struct ParetoPointRecord {
     pub variables: Vec<opt::Variable>,
 }
 
-fn run_pareto(args: &OptimizeArgs, plan: &Plan) -> Result<String> {
-    let (first, second, points) = plan.pareto.expect("pareto plan");
-    let (dir, name) = split_path(&args.pareto_out)?;
-    let svg_path = args.pareto_out.with_extension("svg");
-    let (_, svg_name) = split_path(&svg_path)?;
-    if svg_name == name {
-        return Err(InputError::new(format!(
-            "invalid --pareto-out `{}`: the SVG would overwrite the CSV",
-            args.pareto_out.display()
-        ))
-        .into());
-    }
+/// One Pareto front of a plan, nothing written.
+#[derive(Debug, Clone)]
+pub struct ParetoOutcome {
+    /// The front.
+    pub front: ParetoFront,
+    /// The `--json` record (no files).
+    pub record: ParetoRecord,
+    /// The front's CSV ([`pareto_csv`]).
+    pub csv: String,
+    /// The front's SVG ([`pareto_svg`]).
+    pub svg: String,
+}
+
+/// Computes the Pareto front of `plan` (which must have `pareto` set) on `plan.threads`
+/// workers and confirms every point by a full `simulate`-grade run.
+pub fn pareto_plan(plan: &Plan, bar: bool) -> Result<ParetoOutcome> {
+    let (first, second, points) = plan
+        .pareto
+        .ok_or_else(|| anyhow!("internal error: not a Pareto plan"))?;
     let base = design_of(&plan.loaded.config);
     let budget = budget(&plan.options) * points as u64;
-    let (result, elapsed) = run_with_progress(plan, budget, |progress| {
+    let (result, elapsed) = run_with_progress(plan, budget, bar, |progress| {
         opt::pareto(
             &base,
             &plan.options,
@@ -929,16 +960,7 @@ fn run_pareto(args: &OptimizeArgs, plan: &Plan) -> Result<String> {
         plan.options.knots
     );
     let svg = pareto_svg(&front, &title)?;
-    let mut set = OutputSet::create(&dir)?;
-    set.stage(&name, |w| Ok(w.write_all(csv.as_bytes())?))?;
-    set.stage(&svg_name, |w| Ok(w.write_all(svg.as_bytes())?))?;
-    set.commit()
-        .with_context(|| format!("cannot write `{}`", args.pareto_out.display()))?;
-    let files = vec![
-        args.pareto_out.display().to_string(),
-        svg_path.display().to_string(),
-    ];
-    let rec = ParetoRecord {
+    let record = ParetoRecord {
         tool: Tool::current(),
         source: (&plan.loaded.source).into(),
         first: objective_record(first, None),
@@ -954,8 +976,43 @@ fn run_pareto(args: &OptimizeArgs, plan: &Plan) -> Result<String> {
             .collect(),
         evaluations: front.evaluations,
         elapsed_s: elapsed,
-        files,
+        files: Vec::new(),
     };
+    Ok(ParetoOutcome {
+        front,
+        record,
+        csv,
+        svg,
+    })
+}
+
+fn run_pareto(args: &OptimizeArgs, plan: &Plan) -> Result<String> {
+    let (first, second, _) = plan.pareto.expect("pareto plan");
+    let (dir, name) = split_path(&args.pareto_out)?;
+    let svg_path = args.pareto_out.with_extension("svg");
+    let (_, svg_name) = split_path(&svg_path)?;
+    if svg_name == name {
+        return Err(InputError::new(format!(
+            "invalid --pareto-out `{}`: the SVG would overwrite the CSV",
+            args.pareto_out.display()
+        ))
+        .into());
+    }
+    let ParetoOutcome {
+        record: mut rec,
+        csv,
+        svg,
+        ..
+    } = pareto_plan(plan, true)?;
+    let mut set = OutputSet::create(&dir)?;
+    set.stage(&name, |w| Ok(w.write_all(csv.as_bytes())?))?;
+    set.stage(&svg_name, |w| Ok(w.write_all(svg.as_bytes())?))?;
+    set.commit()
+        .with_context(|| format!("cannot write `{}`", args.pareto_out.display()))?;
+    rec.files = vec![
+        args.pareto_out.display().to_string(),
+        svg_path.display().to_string(),
+    ];
     if args.json {
         let mut s = serde_json::to_string_pretty(&rec)?;
         s.push('\n');
@@ -987,7 +1044,7 @@ fn run_pareto(args: &OptimizeArgs, plan: &Plan) -> Result<String> {
     let _ = writeln!(
         out,
         "  {} evaluations in {:.2} s; every point confirmed feasible by a full simulate",
-        rec.evaluations, elapsed
+        rec.evaluations, rec.elapsed_s
     );
     let _ = writeln!(out, "wrote {}", rec.files.join(", "));
     Ok(out)

@@ -755,6 +755,186 @@ fn periodic(py: Python<'_>, config: &NativeConfig, apex_margin: f64) -> PyResult
     })
 }
 
+/// The settings of one `optimize` or `pareto` call, as the CLI flags they stand for.
+struct OptimizeSettings {
+    objective: String,
+    knots: i64,
+    free: Vec<(String, f64, f64)>,
+    margins: Vec<(String, f64)>,
+    apex_margin: Option<f64>,
+    periodic: bool,
+    rate_bounds: (f64, f64),
+    starts: i64,
+    max_evaluations: i64,
+    seed: i64,
+    threads: Option<i64>,
+    pareto: Option<(String, String, i64)>,
+}
+
+/// The CLI's flag names in a message, as the Python function's argument names.
+fn python_names(message: &str) -> String {
+    const NAMES: &[(&str, &str)] = &[
+        ("`sweep --vary`", "`diametral.sweep`"),
+        ("--pareto-points", "points"),
+        ("--pareto", "objectives"),
+        ("--objective", "objective"),
+        ("--knots", "knots"),
+        ("--free", "free"),
+        ("--margin", "margins"),
+        ("--apex-margin", "apex_margin"),
+        ("--rate-bounds", "rate_bounds"),
+        ("--starts", "starts"),
+        ("--max-evals", "max_evaluations"),
+        ("--seed", "seed"),
+        ("--threads", "threads"),
+        ("--periodic", "periodic"),
+    ];
+    let mut m = message.to_string();
+    for (flag, name) in NAMES {
+        m = m.replace(flag, name);
+    }
+    m
+}
+
+/// A CLI error as a Python exception: bad input is `ConfigError`, the rest `InternalError`.
+fn cli_error(e: anyhow::Error) -> PyErr {
+    match e.downcast_ref::<InputError>() {
+        Some(i) => ConfigError::new_err(python_names(i.message())),
+        None => InternalError::new_err(format!("{e:#}")),
+    }
+}
+
+/// The `design optimize` plan of `settings` around `config`, validated as the CLI
+/// validates its flags (the same parsers: numbers go through their shortest text).
+fn optimize_plan(
+    config: &NativeConfig,
+    s: OptimizeSettings,
+) -> PyResult<diametral_cli::optimize::Plan> {
+    let num = |v: f64| format!("{v:?}");
+    let args = diametral_cli::optimize::OptimizeArgs {
+        source: diametral_cli::cli::ConfigSource {
+            config: None,
+            preset: None,
+        },
+        objective: s.objective,
+        knots: s.knots.to_string(),
+        free: s
+            .free
+            .iter()
+            .map(|(k, lo, hi)| format!("{k}={}:{}", num(*lo), num(*hi)))
+            .collect(),
+        margin: s
+            .margins
+            .iter()
+            .map(|(k, v)| format!("{k}={}", num(*v)))
+            .collect(),
+        apex_margin: s.apex_margin.map(num),
+        periodic: s.periodic,
+        rate_bounds: format!("{}:{}", num(s.rate_bounds.0), num(s.rate_bounds.1)),
+        starts: s.starts.to_string(),
+        max_evals: s.max_evaluations.to_string(),
+        seed: s.seed.to_string(),
+        threads: s.threads.map(|t| t.to_string()),
+        out: None,
+        pareto: s.pareto.as_ref().map(|(a, b, _)| format!("{a},{b}")),
+        pareto_points: s.pareto.as_ref().map_or("7".into(), |p| p.2.to_string()),
+        pareto_out: PathBuf::from("pareto.csv"),
+        json: true,
+    };
+    diametral_cli::optimize::plan_for(config.loaded.clone(), &args)
+        .map_err(|e| ConfigError::new_err(python_names(e.message())))
+}
+
+/// `design optimize` of `config`, with the GIL released. Returns (the `--json` record as
+/// JSON, the optimum as the config file `--out` writes, the CLI's message when no feasible
+/// design was found).
+#[pyfunction]
+#[pyo3(signature = (config, objective, knots, free, margins, apex_margin, periodic, rate_bounds, starts, max_evaluations, seed, threads))]
+#[allow(clippy::too_many_arguments)]
+fn optimize(
+    py: Python<'_>,
+    config: &NativeConfig,
+    objective: String,
+    knots: i64,
+    free: Vec<(String, f64, f64)>,
+    margins: Vec<(String, f64)>,
+    apex_margin: Option<f64>,
+    periodic: bool,
+    rate_bounds: (f64, f64),
+    starts: i64,
+    max_evaluations: i64,
+    seed: i64,
+    threads: Option<i64>,
+) -> PyResult<(String, String, Option<String>)> {
+    let settings = OptimizeSettings {
+        objective,
+        knots,
+        free,
+        margins,
+        apex_margin,
+        periodic,
+        rate_bounds,
+        starts,
+        max_evaluations,
+        seed,
+        threads,
+        pareto: None,
+    };
+    let plan = guard(|| optimize_plan(config, settings))?;
+    py.detach(move || {
+        guard(|| {
+            let o = diametral_cli::optimize::optimize_plan(&plan, false).map_err(cli_error)?;
+            Ok((json(&o.record)?, o.config_text, o.no_feasible))
+        })
+    })
+}
+
+/// `design optimize --pareto FIRST,SECOND --pareto-points POINTS` of `config`, with the GIL
+/// released. Returns (the `--json` record as JSON, the front's CSV, its SVG).
+#[pyfunction]
+#[pyo3(signature = (config, first, second, points, objective, knots, free, margins, apex_margin, periodic, rate_bounds, starts, max_evaluations, seed, threads))]
+#[allow(clippy::too_many_arguments)]
+fn pareto(
+    py: Python<'_>,
+    config: &NativeConfig,
+    first: String,
+    second: String,
+    points: i64,
+    objective: String,
+    knots: i64,
+    free: Vec<(String, f64, f64)>,
+    margins: Vec<(String, f64)>,
+    apex_margin: Option<f64>,
+    periodic: bool,
+    rate_bounds: (f64, f64),
+    starts: i64,
+    max_evaluations: i64,
+    seed: i64,
+    threads: Option<i64>,
+) -> PyResult<(String, String, String)> {
+    let settings = OptimizeSettings {
+        objective,
+        knots,
+        free,
+        margins,
+        apex_margin,
+        periodic,
+        rate_bounds,
+        starts,
+        max_evaluations,
+        seed,
+        threads,
+        pareto: Some((first, second, points)),
+    };
+    let plan = guard(|| optimize_plan(config, settings))?;
+    py.detach(move || {
+        guard(|| {
+            let o = diametral_cli::optimize::pareto_plan(&plan, false).map_err(cli_error)?;
+            Ok((json(&o.record)?, o.csv, o.svg))
+        })
+    })
+}
+
 /// Panics on purpose, to test that no panic crosses into Python.
 #[pyfunction]
 fn _panic_for_test(py: Python<'_>, in_worker: bool) -> PyResult<()> {
@@ -797,6 +977,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scheme, m)?)?;
     m.add_function(wrap_pyfunction!(limits, m)?)?;
     m.add_function(wrap_pyfunction!(periodic, m)?)?;
+    m.add_function(wrap_pyfunction!(optimize, m)?)?;
+    m.add_function(wrap_pyfunction!(pareto, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     Ok(())
 }

@@ -8,7 +8,11 @@ import json
 import pytest
 
 import diametral
-from conftest import run_cli
+from conftest import EXAMPLES, run_cli
+
+# feasible-72 has a feasible band of constant rates (four-legs has none once the touchdown
+# impulses are checked).
+FEASIBLE = EXAMPLES / "feasible-72.toml"
 
 
 def _cli_json(cli, *args):
@@ -31,12 +35,18 @@ def test_scheme2_for_three_legs_is_the_papers():
 
 
 def test_limits_equal_the_clis(cli):
-    rec = diametral.design.limits(diametral.preset("four-legs"))
-    cli_rec = _cli_json(cli, "limits", "--preset", "four-legs")
+    cfg = diametral.load(str(FEASIBLE))
+    rec = diametral.design.limits(cfg)
+    cli_rec = _cli_json(cli, "limits", str(FEASIBLE))
     assert dataclasses.asdict(rec) == cli_rec
-    assert rec.lower.value < rec.upper.value and rec.upper.check == cli_rec["upper"]["check"]
-    scanned = diametral.design.limits(diametral.preset("four-legs"), scan=(0.01, 1.0))
-    assert dataclasses.asdict(scanned) == _cli_json(cli, "limits", "--preset", "four-legs", "--scan", "0.01:1")
+    assert rec.feasible and rec.lower.value < 0.22 < rec.upper.value
+    assert rec.upper.check == cli_rec["upper"]["check"]
+    scanned = diametral.design.limits(cfg, scan=(0.01, 1.0))
+    assert dataclasses.asdict(scanned) == _cli_json(cli, "limits", str(FEASIBLE), "--scan", "0.01:1")
+    # A config with no feasible rate says so too, as the CLI does.
+    sim1 = diametral.design.limits(diametral.preset("paper-sim1"))
+    assert dataclasses.asdict(sim1) == _cli_json(cli, "limits", "--preset", "paper-sim1")
+    assert sim1.feasible is False
 
 
 def test_periodic_equals_the_clis(cli):

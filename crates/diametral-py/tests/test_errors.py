@@ -27,7 +27,7 @@ def test_public_api_has_docstrings():
              "ConfigError", "InternalError"]
     for n in names:
         assert getattr(diametral, n).__doc__, n
-    for n in ["scheme1", "scheme2", "limits", "periodic"]:
+    for n in ["scheme1", "scheme2", "limits", "periodic", "optimize", "pareto", "NoFeasibleDesign"]:
         assert getattr(diametral.design, n).__doc__, n
     for cls in (diametral.Config, diametral.Run):
         for attr, v in vars(cls).items():

@@ -10,26 +10,34 @@ import numpy as np
 import pytest
 
 import diametral
-from conftest import as_float, read_csv_columns, run_cli
+from conftest import EXAMPLES, as_float, read_csv_columns, run_cli
 
 BASE = "four-legs"
-VARY = {"gait.theta0_deg": [70.0, 74.0, 78.0], "gait.profile.rate_mps": [0.13, 0.15, 0.2]}
+# Grids that cross the feasible region are around feasible-72 (four-legs has no feasible
+# constant rate once the touchdown impulses are checked); its band at theta0 = 72 deg is
+# about 0.210..0.227 m/s.
+FEASIBLE = EXAMPLES / "feasible-72.toml"
+VARY = {"gait.theta0_deg": [70.0, 72.0, 74.0], "gait.profile.rate_mps": [0.2, 0.22, 0.25]}
+
+
+def feasible_72():
+    return diametral.load(str(FEASIBLE))
 
 
 def test_columns_are_the_csvs(cli, tmp_path):
     out = tmp_path / "sweep.csv"
-    p = run_cli(cli, "sweep", "--preset", BASE, "--vary", "gait.theta0_deg=70:80:2.5",
-                "--vary", "gait.profile.rate_mps=0.1:0.3:0.05", "--out", str(out))
+    p = run_cli(cli, "sweep", str(FEASIBLE), "--vary", "gait.theta0_deg=70:76:2",
+                "--vary", "gait.profile.rate_mps=0.16:0.24:0.02", "--out", str(out))
     assert p.returncode == 0, p.stderr
     csv_cols = read_csv_columns(out)
     # The grid values the CLI used (its CSV holds them exactly), in order of appearance.
     grid = {k: list(dict.fromkeys(float(v) for v in csv_cols[k]))
             for k in ("gait.theta0_deg", "gait.profile.rate_mps")}
-    assert grid["gait.theta0_deg"] == [70.0, 72.5, 75.0, 77.5, 80.0]
-    np.testing.assert_allclose(grid["gait.profile.rate_mps"], np.arange(0.1, 0.31, 0.05), rtol=1e-12)
-    res = diametral.sweep(diametral.preset(BASE), vary=grid)
+    assert grid["gait.theta0_deg"] == [70.0, 72.0, 74.0, 76.0]
+    np.testing.assert_allclose(grid["gait.profile.rate_mps"], np.arange(0.16, 0.2401, 0.02), rtol=1e-12)
+    res = diametral.sweep(feasible_72(), vary=grid)
     assert list(res) == list(csv_cols)
-    assert res.designs == 25 == len(res["feasible"])
+    assert res.designs == 20 == len(res["feasible"])
     for col, cells in csv_cols.items():
         a = res[col]
         assert a.ndim == 1 and len(a) == len(cells), col
@@ -51,7 +59,7 @@ def _first_failed(summary):
 
 
 def test_sweep_equals_a_loop_of_simulate():
-    cfg = diametral.preset(BASE)
+    cfg = feasible_72()
     res = diametral.sweep(cfg, vary=VARY, threads=2)
     assert res.designs == 9
     i = 0
@@ -87,7 +95,7 @@ def test_sweep_equals_a_loop_of_simulate():
 
 
 def test_threads_do_not_change_the_result():
-    cfg = diametral.preset(BASE)
+    cfg = feasible_72()
     one = diametral.sweep(cfg, vary=VARY, threads=1)
     two = diametral.sweep(cfg, vary=VARY, threads=2)
     assert one.threads == 1 and two.threads == 2

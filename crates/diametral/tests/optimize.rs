@@ -40,14 +40,9 @@ fn paper_min_friction() -> Design {
     }
 }
 
+/// The free keys through the library's key table, as the CLI and the Python package set them.
 fn set_key(d: &mut Design, key: &str, v: f64) -> Result<(), String> {
-    match key {
-        "gait.theta0_deg" => d.gait.theta0_deg = v,
-        "gait.r10_m" => d.gait.r10_m = v,
-        "robot.friction_coefficient" => d.robot.friction_coefficient = v,
-        _ => return Err(format!("unknown key `{key}`")),
-    }
-    Ok(())
+    optimize::set_key(d, key, v)
 }
 
 fn run(d: &Design, o: &Options) -> Optimum {
@@ -405,4 +400,48 @@ fn check_scales_are_the_documented_ones() {
             .map(|c| c.normalised)
             .fold(f64::INFINITY, f64::min)
     );
+}
+
+#[test]
+fn free_keys_are_set_through_the_key_table() {
+    use diametral::keys::{self, Config};
+    let d = paper_min_friction();
+    let mut n = 0;
+    for spec in keys::numeric_keys("constant_rate") {
+        if spec.path.starts_with("gait.profile") || spec.path.starts_with("simulation.") {
+            continue;
+        }
+        let Some(v) = keys::get_key(&Config::from(d.clone()), spec.path) else {
+            continue;
+        };
+        let target = if spec.path == "robot.legs" { 4.0 } else { v * 1.01 };
+        let mut e = d.clone();
+        set_key(&mut e, spec.path, target).unwrap();
+        assert_eq!(
+            keys::get_key(&Config::from(e.clone()), spec.path),
+            Some(target),
+            "{}",
+            spec.path
+        );
+        // Only that key changed.
+        let mut c = Config::from(d.clone());
+        keys::set_key(&mut c, spec.path, target).unwrap();
+        assert_eq!(Design::from(c), e, "{}", spec.path);
+        n += 1;
+    }
+    assert!(n >= 10, "{n} keys");
+    // Unknown keys and keys of another profile kind: the key table's messages.
+    let mut e = d.clone();
+    let err = set_key(&mut e, "robot.wheels", 1.0).unwrap_err();
+    let mut c = Config::from(d.clone());
+    assert_eq!(
+        err,
+        keys::set_key(&mut c, "robot.wheels", 1.0)
+            .unwrap_err()
+            .to_string()
+    );
+    assert!(err.contains("robot.wheels"), "{err}");
+    let err = set_key(&mut e, "gait.profile.acceleration_mps2", 1.0).unwrap_err();
+    assert!(err.contains("constant_rate"), "{err}");
+    assert_eq!(e, d, "a refused key leaves the design as it was");
 }

@@ -54,3 +54,34 @@ def scheme(scheme: int, legs: Any) -> str: ...
 def limits(config: NativeConfig, scan: Optional[Tuple[float, float]] = None) -> str: ...
 def periodic(config: NativeConfig, apex_margin: float) -> str: ...
 def _panic_for_test(in_worker: bool) -> None: ...
+def optimize(
+    config: NativeConfig,
+    objective: str,
+    knots: int,
+    free: Sequence[Tuple[str, float, float]],
+    margins: Sequence[Tuple[str, float]],
+    apex_margin: Optional[float],
+    periodic: bool,
+    rate_bounds: Tuple[float, float],
+    starts: int,
+    max_evaluations: int,
+    seed: int,
+    threads: Optional[int],
+) -> Tuple[str, str, Optional[str]]: ...
+def pareto(
+    config: NativeConfig,
+    first: str,
+    second: str,
+    points: int,
+    objective: str,
+    knots: int,
+    free: Sequence[Tuple[str, float, float]],
+    margins: Sequence[Tuple[str, float]],
+    apex_margin: Optional[float],
+    periodic: bool,
+    rate_bounds: Tuple[float, float],
+    starts: int,
+    max_evaluations: int,
+    seed: int,
+    threads: Optional[int],
+) -> Tuple[str, str, str]: ...

@@ -44,6 +44,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::analysis::check_kind::CheckKind;
 use crate::analysis::forces::config::ForceConfig;
+use crate::design::keys::Config;
 use crate::error::ParamError;
 use crate::model::Model;
 use crate::model::gait::Gait;
@@ -58,7 +59,7 @@ use crate::pipeline::evaluate::{DesignSummary, RunOptions, Workspace, evaluate_r
 pub const CONSTANT_SCAN_POINTS: usize = 48;
 
 /// One complete design: what a config holds.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct Design {
     /// The robot.
     pub robot: Robot,
@@ -71,9 +72,41 @@ pub struct Design {
     pub forces: ForceConfig,
 }
 
-/// Sets the numeric config key `key` of a design to a value (the CLI's key setter, or the
-/// library's once it has one); `Err` says why the key cannot be set.
+/// Sets the numeric config key `key` of a design to a value (normally [`set_key`], the
+/// library's key table); `Err` says why the key cannot be set.
 pub type KeySetter<'a> = dyn Fn(&mut Design, &str, f64) -> Result<(), String> + Sync + 'a;
+
+impl From<Config> for Design {
+    fn from(c: Config) -> Self {
+        Self {
+            robot: c.robot,
+            gait: c.gait,
+            simulation: c.simulation,
+            forces: c.forces,
+        }
+    }
+}
+
+impl From<Design> for Config {
+    fn from(d: Design) -> Self {
+        Self {
+            robot: d.robot,
+            gait: d.gait,
+            simulation: d.simulation,
+            forces: d.forces,
+        }
+    }
+}
+
+/// The optimiser's key setter through the library's config key table
+/// ([`crate::keys::set_key`]: any numeric key of the config's profile kind, by its dotted
+/// path; the value's range is checked later, when the design is built).
+pub fn set_key(design: &mut Design, key: &str, value: f64) -> Result<(), String> {
+    let mut c = Config::from(std::mem::take(design));
+    let r = crate::keys::set_key(&mut c, key, value).map_err(|e| e.to_string());
+    *design = Design::from(c);
+    r
+}
 
 /// What to optimise.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
