@@ -594,7 +594,8 @@ pub fn optimize_plan(plan: &Plan, bar: bool) -> Result<Optimized> {
         opt::optimize(&base, &plan.options, &set_key, progress)
     })?;
     let r = result.map_err(|e| InputError::new(format!("{}: {e}", plan.loaded.source)))?;
-    let no_feasible = (!r.feasible).then(|| no_feasible(&plan.loaded.source, &r).message().to_string());
+    let no_feasible =
+        (!r.feasible).then(|| no_feasible(&plan.loaded.source, &r).message().to_string());
     let confirmed = r.feasible && confirm(&r.best.design, &plan.options.margins)?;
     if r.feasible && !confirmed {
         return Err(anyhow!(

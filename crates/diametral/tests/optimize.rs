@@ -414,7 +414,11 @@ fn free_keys_are_set_through_the_key_table() {
         let Some(v) = keys::get_key(&Config::from(d.clone()), spec.path) else {
             continue;
         };
-        let target = if spec.path == "robot.legs" { 4.0 } else { v * 1.01 };
+        let target = if spec.path == "robot.legs" {
+            4.0
+        } else {
+            v * 1.01
+        };
         let mut e = d.clone();
         set_key(&mut e, spec.path, target).unwrap();
         assert_eq!(
