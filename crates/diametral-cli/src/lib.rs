@@ -15,6 +15,7 @@
 //!   [--pareto[=A,B]] [--json]`
 //! * `diametral sweep CONFIG|--preset NAME --vary KEY=START:STOP:STEP... [--out FILE.csv]
 //!   [--heatmap METRIC [--heatmap-out FILE.svg]] [--json]`
+//! * `diametral export mjcf CONFIG|--preset NAME --out DIR [--rate HZ] [--cycles K]`
 //!
 //! Exit codes: 0 success, 1 failure while writing outputs, 2 invalid input, 128 + N when
 //! ended by signal N (130 for SIGINT, 143 for SIGTERM; temporary outputs removed).
@@ -28,6 +29,7 @@ pub mod config;
 pub mod console;
 pub mod design;
 pub mod error;
+pub mod export;
 pub mod heatmap;
 pub mod interrupt;
 pub mod optimize;

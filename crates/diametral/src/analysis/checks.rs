@@ -56,6 +56,7 @@ pub fn static_checks(model: &Model) -> Vec<Check> {
         statics: Some(&statics),
         clearance: None,
         forces: None,
+        impulses: None,
     }
     .checks()
 }
@@ -359,8 +360,22 @@ pub fn dynamic_extrema(sim: &Motion) -> DynamicExtrema {
     dynamic_extrema_with(sim, &mut ClearanceScratch::default())
 }
 
-/// [`dynamic_extrema`] with caller-owned buffers.
+/// [`dynamic_extrema`] with caller-owned buffers: the grid's extremes ([`grid_extrema_with`])
+/// lowered by every end's value at the exact event instants and by the true minimum around
+/// the worst grid instant ([`super::boundary`]).
 pub fn dynamic_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> DynamicExtrema {
+    let mut ext = grid_extrema_with(sim, scratch);
+    super::boundary::include_boundaries_and_minima(sim, &mut ext.free, &mut ext.swing);
+    ext
+}
+
+/// The extremes over the interior check grid only (what [`dynamic_extrema`] refines).
+pub fn grid_extrema(sim: &Motion) -> DynamicExtrema {
+    grid_extrema_with(sim, &mut ClearanceScratch::default())
+}
+
+/// [`grid_extrema`] with caller-owned buffers.
+pub fn grid_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> DynamicExtrema {
     let model = &sim.model;
     let g = &model.geometry;
     let n = model.robot.legs as usize;
@@ -620,7 +635,7 @@ mod tests {
                         continue;
                     }
                     n_cases += 1;
-                    let fast = dynamic_extrema(&sim);
+                    let fast = grid_extrema(&sim);
                     let [free, swing] = reference(&sim);
                     let (f, s) = (fast.free.unwrap(), fast.swing.unwrap());
                     assert!(

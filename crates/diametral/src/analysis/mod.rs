@@ -1,7 +1,10 @@
 //! The analysis of a solved motion: the feasibility checks, the inverse dynamics (forces and
-//! force checks) and the work and energy of every cycle.
+//! force checks), the contact impulses of the transitions and the work and energy of every
+//! cycle.
 
+pub mod boundary;
 pub mod check_kind;
 pub mod checks;
 pub mod energy;
 pub mod forces;
+pub mod impulses;

@@ -509,7 +509,7 @@ pub const KEYS: &[KeySpec] = &[
         kind: ValueKind::Float,
         required: false,
         profile_kinds: &[],
-        meaning: "Available Coulomb friction coefficient at the ground contacts: the `friction` check fails where a contact needs a larger ratio of tangential to normal force",
+        meaning: "Available Coulomb friction coefficient at the ground contacts: the `friction` check fails where a contact needs a larger ratio of tangential to normal force, and `braking_impulse_friction` and `touchdown_impulse_friction` where a transition's contact impulse leaves the friction cone",
         unit: "-",
         default: "0.8",
         bounds: Some(Bounds::closed(0.0, 1e3)),

@@ -260,6 +260,7 @@ pub fn force_checks(m: &ForceMeasure) -> Vec<Check> {
         statics: None,
         clearance: None,
         forces: Some(m),
+        impulses: None,
     };
     CheckKind::ALL
         .into_iter()
