@@ -550,11 +550,18 @@ fn free_massless_legs_carry_nothing_and_phase_two_is_consistent() {
         assert!(row.residual_moment_nm.abs() < 1e-12 * 5.0 * G * rho);
     }
     assert!(an.phase2_motion_consistent);
-    // With leg mass the closed-form Phase II needs a couple, and the analysis says so.
-    let heavy = analysis(&paper_fast(0.3, 1000.0), ForceModel::MinNorm);
+    // With leg mass the simulation integrates the Phase II of the whole robot: no couple.
+    let heavy_sim = paper_fast(0.3, 1000.0);
+    let heavy = analysis(&heavy_sim, ForceModel::MinNorm);
+    assert!(heavy.phase2_motion_consistent);
+    assert!(heavy.run.phase2.max_residual_moment_nm.value < 1e-9);
+    assert_eq!(heavy.run.phase1.max_residual_moment_nm.value, 0.0);
+    // The closed-form (massless) Phase II of the same robot needs a couple, and the
+    // analysis says so.
+    let closed = diametral::simulation::solve_with_samples(&heavy_sim.model, &heavy_sim.params);
+    let heavy = analyze_forces(&closed, &ForceConfig::default()).unwrap();
     assert!(!heavy.phase2_motion_consistent);
     assert!(heavy.run.phase2.max_residual_moment_nm.value > 1e-3);
-    assert_eq!(heavy.run.phase1.max_residual_moment_nm.value, 0.0);
 }
 
 fn scale(e: &CycleEnergy) -> f64 {

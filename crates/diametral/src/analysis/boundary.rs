@@ -189,6 +189,15 @@ fn refine(m: &Motion, g: (f64, f64, usize), kind: Kind) -> Option<(f64, f64)> {
             let (x, v) = golden(f, (tau - h).max(0.0), (tau + h).min(dur));
             Some((v, span.t1s + x))
         }
+        Mode::PhaseTwo if m.leg_cycle(c).is_some() => {
+            // With leg mass the grid is uniform in time.
+            let dur = span.t2e - span.t1e;
+            let tau = g.1 - span.t1e;
+            let h = dur / pts;
+            let f = |x: f64| value(m, &core_state(m, mode, c, x), e, kind);
+            let (x, v) = golden(f, (tau - h).max(0.0), (tau + h).min(dur));
+            Some((v, span.t1e + x))
+        }
         Mode::PhaseTwo => {
             let p2 = span.phase_two;
             let tau = g.1 - span.t1e;

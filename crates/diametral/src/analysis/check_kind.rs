@@ -182,10 +182,14 @@ impl CheckKind {
                     m_travel.min(s.r10_margin_m()),
                 )
             }
-            CheckKind::Phase2Energy => {
-                let m_energy = s.speed_before_braking_mps - s.speed_needed_mps;
-                v(m_energy > 0.0, m_energy)
-            }
+            CheckKind::Phase2Energy => match s.simulated_apex {
+                Some(a) if a.consistent => v(a.surplus_rad2ps2 > 0.0, a.margin_mps),
+                Some(a) => v(false, -a.margin_mps.abs()),
+                None => {
+                    let m_energy = s.speed_before_braking_mps - s.speed_needed_mps;
+                    v(m_energy > 0.0, m_energy)
+                }
+            },
             CheckKind::FreeEndClearance => m
                 .clearance
                 .and_then(|c| c.free)
@@ -266,6 +270,34 @@ impl CheckKind {
                 ),
                 None,
             ),
+            CheckKind::Phase2Energy if s.simulated_apex.is_some() => {
+                let a = s.simulated_apex.expect("matched");
+                (
+                    format!(
+                        "simulated Phase II with leg mass ({} impacts): {} in cycle {} at beta = {:.4} deg, t = {:.6} s, a beta-dot^2 surplus of {:.6e} rad^2/s^2, {:.6} m/s as a speed of C before braking; must be > 0{}",
+                        match s.impact_model {
+                            ImpactModel::Paper => "paper",
+                            ImpactModel::RigidBody => "rigid_body",
+                        },
+                        if a.stalled {
+                            "stalls at its apex"
+                        } else {
+                            "passes its least beta-dot"
+                        },
+                        a.cycle,
+                        a.beta_deg,
+                        a.time_s,
+                        a.surplus_rad2ps2,
+                        a.margin_mps,
+                        if a.consistent {
+                            ""
+                        } else {
+                            " and the leg plans consistent with the events (the schedule fixed point did not converge: outcome not determined)"
+                        }
+                    ),
+                    Some(a.time_s),
+                )
+            }
             CheckKind::Phase2Energy => (
                 format!(
                     "speed before braking {:.6} m/s must exceed {:.6} m/s for Phase II to pass its apex (Eq. 5 corrected, {} impacts)",
@@ -530,6 +562,10 @@ pub struct StaticMeasure {
     pub speed_needed_mps: f64,
     /// The impact model (named in the energy check's detail).
     pub impact_model: ImpactModel,
+    /// With leg mass, once the motion is solved: the Phase II energy margin from the
+    /// simulated Phase II, which the `phase2_energy` check then reads instead of Eq. (5)
+    /// (see [`crate::analysis::apex`]).
+    pub simulated_apex: Option<crate::analysis::apex::SimulatedApex>,
 }
 
 /// Stands for absent static numbers (never read: the static checks are then skipped).
@@ -547,6 +583,7 @@ const NO_STATICS: StaticMeasure = StaticMeasure {
     speed_before_braking_mps: 0.0,
     speed_needed_mps: 0.0,
     impact_model: ImpactModel::Paper,
+    simulated_apex: None,
 };
 
 impl StaticMeasure {

@@ -5,6 +5,7 @@
 use crate::math::elliptic::carlson_rf;
 use crate::model::Model;
 use crate::motion::phase_two::{PhaseTwo, PhaseTwoEnd, g_over};
+use crate::motion::phase_two_legs::LegPhaseTwo;
 use crate::motion::run::{Mode, Motion};
 use crate::motion::schedule::{Segment, quintic_blend};
 
@@ -45,6 +46,7 @@ pub fn static_measure(model: &Model) -> StaticMeasure {
         speed_before_braking_mps: speed,
         speed_needed_mps: need,
         impact_model: model.gait.impact_model,
+        simulated_apex: None,
     }
 }
 
@@ -184,6 +186,28 @@ fn phase_two_grid(
             }
         }
     }
+}
+
+/// With leg mass: the Phase II grid uniform in time over the integrated motion (each state
+/// from the integration's interpolant; there is no closed-form time of an angle).
+fn phase_two_grid_legs(model: &Model, p2: &LegPhaseTwo, pts: usize, out: &mut Vec<GridPoint>) {
+    let g = &model.geometry;
+    let rho = g.pivot_radius_m;
+    let (sphi, cphi) = g.phi_rad.sin_cos();
+    let duration = p2.duration_s;
+    out.clear();
+    out.extend((0..pts).map(|i| {
+        let tau = duration * ((i as f64 + 0.5) / pts as f64);
+        let (sb, cb) = p2.state(tau).beta.sin_cos();
+        GridPoint {
+            tau,
+            y: sb * rho,
+            sin_b: -(sb * cphi + cb * sphi),
+            cos_b: cb * cphi - sb * sphi,
+            r1: g.max_extension_m,
+            r2: g.min_extension_m,
+        }
+    }));
 }
 
 /// How a leg's protrusion follows the grid through one mode.
@@ -418,7 +442,9 @@ pub fn grid_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> Dynami
     for (ci, span) in sim.spans.iter().enumerate() {
         let c = ci as u32;
         let rear = ci % n_ends;
-        if span.phase_two != p2_of {
+        if let Some(lc) = sim.leg_cycle(c) {
+            phase_two_grid_legs(model, &lc.phase_two, pts, p2);
+        } else if span.phase_two != p2_of {
             p2_of = span.phase_two;
             phase_two_grid(model, &p2_of, pts, p2, half);
         }

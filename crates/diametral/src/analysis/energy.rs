@@ -371,7 +371,8 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
         let e1e = at(Mode::PhaseOne, t1, &mut kin);
         let e2s = at(Mode::PhaseTwo, 0.0, &mut kin);
         let e2e = at(Mode::PhaseTwo, t2, &mut kin);
-        let stall_apex = match span.phase_two.end {
+        let p2_end = sim.phase_two_end(c);
+        let stall_apex = match p2_end {
             PhaseTwoEnd::Stall { apex_time_s, .. } if apex_time_s.is_finite() => {
                 Some(at(Mode::PhaseTwo, apex_time_s, &mut kin))
             }
@@ -409,8 +410,11 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
         let (mut w2, mut wres) = (0.0, 0.0);
         if has_leg_mass && t2 > 0.0 {
             // A stall's apex is a breakpoint: beta-dot from the energy integral is noisy there.
-            let apex = match span.phase_two.end {
-                PhaseTwoEnd::Stall { apex_time_s, .. } => vec![apex_time_s],
+            let apex = match p2_end {
+                PhaseTwoEnd::Stall { apex_time_s, .. } if apex_time_s.is_finite() => {
+                    vec![apex_time_s]
+                }
+                PhaseTwoEnd::Stall { .. } => Vec::new(),
                 PhaseTwoEnd::Touchdown { .. } => Vec::new(),
             };
             let (v, err) = quad.integrate(0.0, t2, &apex, 2, 2, &mut |tau, out| {
@@ -453,12 +457,16 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
         let mut e_final = e2e.total_j;
         let mut losses = braking_loss;
         let mut jump = 0.0;
-        if let PhaseTwoEnd::Touchdown { beta_rate, .. } = span.phase_two.end {
-            let td = touchdown(model.gait.impact_model, p1, beta_rate, model.mass);
+        if let PhaseTwoEnd::Touchdown { beta_rate, .. } = p2_end {
+            // theta-dot the impact leaves: the whole robot's (leg mass) or Eq. (4)'s.
+            let rate_after = match sim.leg_cycle(c).and_then(|lc| lc.touchdown) {
+                Some(td) => td.rate_after,
+                None => touchdown(model.gait.impact_model, p1, beta_rate, model.mass).rate_after,
+            };
             let theta0 = model.geometry.theta0_rad;
             let left = p1.state_from_extension(
                 model.geometry.min_extension_m,
-                p1.extension_per_theta(theta0) * td.rate_after,
+                p1.extension_per_theta(theta0) * rate_after,
                 0.0,
             );
             fill_phase_one(sim, c + 1, span.t2e, 0.0, &left, &mut kin);

@@ -42,6 +42,19 @@
 //!   `|T_P + T_Q| <= mu (N_P + N_Q)` with both normals non-negative; the split that needs the
 //!   least friction coefficient gives each contact the ratio `|sum T| / sum N`.
 //!
+//! **With leg mass** (a run solved by [`crate::motion::run_legs::solve_with_legs`]) the legs
+//! carry momentum, so an impulse at a leg end no longer passes to the core unchanged. The
+//! balance is then that of the whole robot (the actuator and bearing impulses are internal):
+//! `sum_i J_i` is the change of the linear momentum `M_d v_C + M_r sum_k x_k-dot` and
+//! `sum_i (E_i - C) x J_i` the change of the angular momentum about C,
+//! `(I_c + N J_r) psi-dot + M_r sum_k (x_k - C) x x_k-dot`, from the state before to the
+//! state after with every leg at its planned rate (the states of
+//! [`crate::motion::impact_legs`]: braking leaves the rotation about Q at the impact's
+//! beta-dot, touchdown leaves the next profile's start). The same equations as above follow
+//! with these two changes in place of `M_d dv` and `I_c d omega`. The `rigid_body` braking
+//! conserves the angular momentum about Q, so its residual is zero to rounding; the `paper`
+//! braking (Eq. 4 for the core) does not, and its residual is what Eq. (4) neglects.
+//!
 //! The checks (`braking_impulse`, `touchdown_impulse` and their `*_friction`, see
 //! [`crate::analysis::check_kind::CheckKind`]) require every normal impulse of a contact
 //! that stays on the ground to be >= 0 (the ground cannot pull) and the friction it needs to be
@@ -52,8 +65,10 @@ use serde::{Deserialize, Serialize};
 use crate::math::vec2::Vec2;
 use crate::model::Model;
 use crate::model::impact::MassProperties;
+use crate::motion::body::{Kinematics, fill_phase_one_with, leg_centres};
 use crate::motion::phase_one::PhaseOneState;
 use crate::motion::phase_two::PhaseTwoEnd;
+use crate::motion::phase_two_legs::LegCycle;
 use crate::motion::run::Motion;
 
 /// Which transition.
@@ -144,6 +159,18 @@ pub fn contact_impulses(
 ) -> ContactImpulses {
     let linear = (after.velocity - before.velocity) * mass.mass_kg;
     let angular = mass.inertia_kgm2 * (after.spin - before.spin);
+    impulses_of_change(linear, angular, height_m, rear_z_m, front_z_m)
+}
+
+/// The contact impulses that deliver the change `linear` of the robot's linear momentum
+/// [N s] and `angular` of its angular momentum about C [N m s] (see [`contact_impulses`]).
+pub fn impulses_of_change(
+    linear: Vec2,
+    angular: f64,
+    height_m: f64,
+    rear_z_m: Option<f64>,
+    front_z_m: f64,
+) -> ContactImpulses {
     // (E - C) x J = dz N + h T for a contact on the ground.
     let moment = |dz: f64, n: f64, t: f64| dz * n + height_m * t;
     match rear_z_m {
@@ -263,6 +290,87 @@ pub fn touchdown_impulses(
     )
 }
 
+/// Linear momentum [N s] and angular momentum about C [N m s] of the core and every leg in
+/// state `kin` (each leg a uniform rod of mass M_r turning with the core).
+pub fn robot_momentum(model: &Model, kin: &Kinematics) -> (Vec2, f64) {
+    let robot = &model.robot;
+    let mr = robot.leg_mass_kg;
+    let jr = mr * robot.leg_length_m * robot.leg_length_m / 12.0;
+    let mut p = kin.velocity * model.mass.mass_kg;
+    let mut h = model.mass.inertia_kgm2 * kin.spin;
+    for (r, v) in leg_centres(model, kin) {
+        p = p + v * mr;
+        h += jr * kin.spin + mr * r.cross(v);
+    }
+    (p, h)
+}
+
+/// The contact impulses from the whole robot's state `before` to `after` (same
+/// configuration), with the contacts of `before` that stay: one (braking: the pivot, the
+/// other end lifting off) or, with `rear_stays`, both the old pivot (rear) and the end that
+/// lands one step length ahead of it (touchdown).
+fn impulses_with_legs(
+    model: &Model,
+    before: &Kinematics,
+    after: &Kinematics,
+    rear_stays: bool,
+) -> ContactImpulses {
+    let (p0, h0) = robot_momentum(model, before);
+    let (p1, h1) = robot_momentum(model, after);
+    let pivot = before.contacts[1].map_or(0.0, |c| c.lever.z);
+    let (rear, front) = if rear_stays {
+        (Some(pivot), pivot + model.geometry.step_length_m)
+    } else {
+        (None, pivot)
+    };
+    impulses_of_change(p1 - p0, h1 - h0, before.center.y, rear, front)
+}
+
+/// With leg mass: the contact impulses at cycle `c`'s braking and (when it completed) its
+/// touchdown, from the momentum of core and legs (their planned sliding rates included)
+/// before and after: the Phase I end, the Phase II start (the impact's rate, the legs on
+/// their plans), the Phase II end and the next Phase I's prescribed start.
+fn leg_transitions(
+    sim: &Motion,
+    c: u32,
+    lc: &LegCycle,
+) -> (ContactImpulses, Option<ContactImpulses>) {
+    let model = &sim.model;
+    let p1 = &model.phase_one;
+    let n = model.robot.legs as usize;
+    let span = &sim.spans[c as usize];
+    let t1 = p1.duration_s();
+    let mut before = Kinematics::new(n);
+    let mut after = Kinematics::new(n);
+    fill_phase_one_with(
+        model,
+        &sim.schedule,
+        c,
+        span.t1s,
+        t1,
+        &p1.state(t1),
+        &mut before,
+    );
+    let sys = lc.phase_two.system();
+    sys.fill_kinematics(0.0, &lc.phase_two.state(0.0), &mut after);
+    let braking = impulses_with_legs(model, &before, &after, false);
+    let touchdown = lc.touchdown.map(|_| {
+        let p2 = &lc.phase_two;
+        sys.fill_kinematics(p2.duration_s, &p2.end_state, &mut before);
+        fill_phase_one_with(
+            model,
+            &sim.schedule,
+            c + 1,
+            span.t2e,
+            0.0,
+            &p1.state(0.0),
+            &mut after,
+        );
+        impulses_with_legs(model, &before, &after, true)
+    });
+    (braking, touchdown)
+}
+
 /// Name of the check on the normal impulse at braking.
 pub const BRAKING_IMPULSE: &str = "braking_impulse";
 /// Name of the check on the friction the braking impulse needs.
@@ -312,6 +420,28 @@ fn for_each_transition(sim: &Motion, mut f: impl FnMut(TransitionImpulses)) {
     let state_start = p1.state(0.0);
     for (ci, span) in sim.spans.iter().enumerate() {
         let c = ci as u32;
+        if let Some(lc) = sim.leg_cycle(c) {
+            let (braking, touchdown) = leg_transitions(sim, c, lc);
+            f(TransitionImpulses {
+                kind: TransitionKind::Braking,
+                cycle: c,
+                time_s: span.t1e,
+                rear_end: None,
+                front_end: end(c + 1),
+                impulses: braking,
+            });
+            if let Some(td) = touchdown {
+                f(TransitionImpulses {
+                    kind: TransitionKind::Touchdown,
+                    cycle: c,
+                    time_s: span.t2e,
+                    rear_end: Some(end(c + 1)),
+                    front_end: end(c + 2),
+                    impulses: td,
+                });
+            }
+            continue;
+        }
         f(TransitionImpulses {
             kind: TransitionKind::Braking,
             cycle: c,

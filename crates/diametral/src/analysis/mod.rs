@@ -2,6 +2,7 @@
 //! force checks), the contact impulses of the transitions and the work and energy of every
 //! cycle.
 
+pub mod apex;
 pub mod boundary;
 pub mod check_kind;
 pub mod checks;

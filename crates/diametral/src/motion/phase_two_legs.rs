@@ -792,6 +792,52 @@ impl LegPhaseTwo {
         k + p
     }
 
+    /// The least beta-dot over the phase and its local time, (tau, beta-dot): each step's
+    /// interpolant sampled at its nodes, then the least refined by golden-section search
+    /// over the neighbouring nodes (to ~1e-12 s of the interpolant's minimum).
+    pub fn least_rate(&self) -> (f64, f64) {
+        let mut best = (0.0, self.system.setup().beta_rate_start);
+        let mut at: Option<(f64, f64)> = None;
+        for st in &self.steps {
+            for w in S_NODES.windows(2) {
+                let t = st.t0 + w[1] * st.h;
+                let v = st.eval(t, 1);
+                if v < best.1 {
+                    best = (t, v);
+                    at = Some((st.t0 + w[0] * st.h, t + 0.25 * st.h));
+                }
+            }
+        }
+        if self.end_state.beta_rate < best.1 {
+            return (self.duration_s, self.end_state.beta_rate);
+        }
+        let Some((mut a, mut b)) = at else {
+            return best;
+        };
+        let k = 0.5 * (5f64.sqrt() - 1.0);
+        let f = |t: f64| self.state(t).beta_rate;
+        let mut x1 = b - k * (b - a);
+        let mut x2 = a + k * (b - a);
+        let (mut f1, mut f2) = (f(x1), f(x2));
+        while b - a > 1e-12 {
+            if f1 <= f2 {
+                b = x2;
+                x2 = x1;
+                f2 = f1;
+                x1 = b - k * (b - a);
+                f1 = f(x1);
+            } else {
+                a = x1;
+                x1 = x2;
+                f1 = f2;
+                x2 = a + k * (b - a);
+                f2 = f(x2);
+            }
+        }
+        let x = if f1 <= f2 { (x1, f1) } else { (x2, f2) };
+        if x.1 < best.1 { x } else { best }
+    }
+
     /// Apex time (the stall's) or, over the top, the time of beta = 90 deg [s].
     pub fn apex_time_s(&self) -> Option<f64> {
         match self.end {
@@ -814,4 +860,15 @@ impl LegPhaseTwo {
             }
         }
     }
+}
+
+/// One cycle solved with leg mass: its braking, Phase II and touchdown.
+#[derive(Debug, Clone)]
+pub struct LegCycle {
+    /// The braking impact.
+    pub braking: crate::motion::impact_legs::LegImpact,
+    /// Phase II.
+    pub phase_two: LegPhaseTwo,
+    /// The touchdown impact (`None` after a stall).
+    pub touchdown: Option<crate::motion::impact_legs::LegImpact>,
 }

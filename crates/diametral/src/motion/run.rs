@@ -14,6 +14,7 @@ use crate::math::vec2::Vec2;
 use crate::model::Model;
 pub use crate::motion::body::Mode;
 use crate::motion::phase_two::{PhaseTwo, PhaseTwoEnd, PhaseTwoState};
+use crate::motion::phase_two_legs::LegCycle;
 use crate::motion::schedule::{LegSchedule, Segment, quintic_blend};
 use crate::motion::transition::{Impact, braking, touchdown};
 
@@ -254,6 +255,15 @@ pub struct Motion {
     pub end_time_s: f64,
     /// How the solved cycles stand for the run's cycles.
     pub repetition: Repetition,
+    /// With leg mass (`robot.leg_mass_kg > 0`, solved by
+    /// [`crate::motion::run_legs::solve_with_legs`]): every started cycle's braking, Phase II
+    /// and touchdown with the whole robot, which is then the run's motion (the spans'
+    /// closed-form `phase_two` is kept for reference only). Empty for massless legs.
+    pub legs: Vec<LegCycle>,
+    /// With leg mass: whether the leg plans the cycles were integrated with are the ones
+    /// their own events give (the fixed point converged; see
+    /// [`crate::motion::run_legs`]). Always true for massless legs.
+    pub legs_consistent: bool,
 }
 
 /// How the solved cycles of a [`Motion`] stand for the `cycles` cycles of the run (see
@@ -346,6 +356,30 @@ impl Motion {
             leg_rate_mps: Vec::new(),
             end_time_s: 0.0,
             repetition: Repetition::all(params.cycles),
+            legs: Vec::new(),
+            legs_consistent: true,
+        }
+    }
+
+    /// Cycle `c`'s solution with leg mass, if the run was solved with it.
+    pub fn leg_cycle(&self, c: u32) -> Option<&LegCycle> {
+        self.legs.get(c as usize)
+    }
+
+    /// The Phase II state of cycle `c` at local time `tau`: the motion with leg mass when
+    /// the run has it, else the closed form (Eq. 19).
+    pub fn phase_two_state(&self, c: u32, tau: f64) -> PhaseTwoState {
+        match self.leg_cycle(c) {
+            Some(lc) => lc.phase_two.state(tau),
+            None => self.spans[c as usize].phase_two.state(tau),
+        }
+    }
+
+    /// How cycle `c`'s Phase II ends (with leg mass when the run has it).
+    pub fn phase_two_end(&self, c: u32) -> PhaseTwoEnd {
+        match self.leg_cycle(c) {
+            Some(lc) => lc.phase_two.end,
+            None => self.spans[c as usize].phase_two.end,
         }
     }
 
@@ -598,7 +632,7 @@ pub fn core_state(sim: &Motion, mode: Mode, c: u32, tau: f64) -> Sample {
                 potential_j: weight * center.y,
             }
         }
-        Mode::PhaseTwo => phase_two_sample(sim, c, tau, &span.phase_two.state(tau)),
+        Mode::PhaseTwo => phase_two_sample(sim, c, tau, &sim.phase_two_state(c, tau)),
     }
 }
 
@@ -806,7 +840,7 @@ fn contact_extension(sim: &Motion, end: u32, state: &Sample) -> (f64, f64) {
 
 /// Fills the output samples of `sim` (at `params.sample_rate_hz` plus every event at its
 /// exact time) and the protrusion and rate of every leg at each.
-fn fill_samples(sim: &mut Motion) {
+pub fn fill_samples(sim: &mut Motion) {
     let rate = sim.params.sample_rate_hz;
     let mut samples = Vec::new();
     let n_spans = sim.spans.len();
@@ -841,7 +875,7 @@ fn fill_samples(sim: &mut Motion) {
                 None,
             )
         } else {
-            let apex = match span.phase_two.end {
+            let apex = match sim.phase_two_end(c) {
                 PhaseTwoEnd::Stall { apex_time_s, .. }
                     if apex_time_s.is_finite() && apex_time_s > 0.0 =>
                 {

@@ -6,28 +6,37 @@
 //! A free leg moves by its rest-to-rest quintic from its lift-off (a braking) to its next
 //! touchdown (the end of a later Phase II), so the plan that drives a Phase II depends on
 //! when that and later Phase IIs end, which with leg mass depends on the plans. The run is
-//! therefore solved as a fixed point: the Phase II durations T2(c) of all cycles are
-//! iterated (Gauss-Seidel sweeps, first guess the massless closed form), each sweep
-//! rebuilding the schedule from the current durations before solving each cycle, until no
-//! duration changes by more than [`FIXED_POINT_TOL_S`]. The converged run is consistent:
-//! its schedule is exactly the one [`crate::motion::run::build_schedule`] builds from its own
-//! events, and every cycle was integrated with it (tested). Cycles differ: the first (legs
-//! that have not yet touched down hold), the last ones (legs whose next touchdown is outside
-//! the run hold) and, by a decaying amount, their neighbours; each is solved.
+//! therefore solved as a fixed point over the Phase II durations T2(c) of all cycles
+//! (first guess the massless closed form). A cycle's own duration enters its own plan (the
+//! landing leg's move ends at its touchdown), and near a stall the duration is arbitrarily
+//! sensitive to it, so each cycle is solved for its own consistency: T2(c) is the root of
+//! g(T) = F(T) - T, F(T) the duration of the Phase II integrated on the schedule in which
+//! it lasts T, bracketed and refined by false position to [`FIXED_POINT_TOL_S`] (a plain
+//! iteration T <- F(T) diverges there: the previous version oscillated by 1e-2 s near the
+//! stall and never converged). The later cycles' durations enter through the plans of legs
+//! aimed at later touchdowns, a weaker coupling, handled by Gauss-Seidel sweeps over the
+//! cycles until no duration changes by more than [`FIXED_POINT_TOL_S`]. The converged run is
+//! consistent: its schedule is exactly the one [`crate::motion::run::build_schedule`] builds
+//! from its own events, and every cycle was integrated with it (tested). Cycles differ: the
+//! first (legs that have not yet touched down hold), the last ones (legs whose next
+//! touchdown is outside the run hold) and, by a decaying amount, their neighbours; each is
+//! solved.
 //!
 //! A stall ends the run; the legs aimed at touchdowns that do not happen hold from their
-//! lift-off (the library's schedule). When that makes the outcome flip (the Phase II
-//! stalls with the legs moving toward its touchdown and completes with them holding), no
-//! plan is consistent; the iteration stops at [`MAX_SWEEPS`], the run is reported stalled
-//! and `consistent` is false.
+//! lift-off (the library's schedule). As a completing Phase II approaches the stall its
+//! duration grows without bound, so the legs aimed at its touchdown move ever slower and
+//! their plan tends to that hold: the outcome and the motion are continuous at the least
+//! rate that completes. When the Phase II stalls on every plan aimed at its touchdown that
+//! the search tries and completes with those legs holding, no plan is consistent: the run
+//! is reported stalled (with the stall found) and `consistent` is false.
 
 use crate::model::Model;
 use crate::motion::body::{Kinematics, fill_phase_one_with};
 use crate::motion::impact_legs::{
-    LegImpact, braking_with_legs, kinetic_inner, phase_one_unit, touchdown_with_legs,
+    braking_with_legs, kinetic_inner, phase_one_unit, touchdown_with_legs,
 };
 use crate::motion::phase_two::PhaseTwoEnd;
-use crate::motion::phase_two_legs::{LegPhaseTwo, LegPhaseTwoSetup};
+use crate::motion::phase_two_legs::{LegPhaseTwo, LegPhaseTwoSetup, MAX_DURATION_S};
 use crate::motion::run::{
     CycleRecord, CycleSpan, Motion, Outcome, SimulationParams, Status, build_schedule, solve,
 };
@@ -36,18 +45,12 @@ use crate::motion::schedule::LegSchedule;
 /// The fixed point is reached when no Phase II duration changes by more than this [s].
 pub const FIXED_POINT_TOL_S: f64 = 1e-11;
 /// Most Gauss-Seidel sweeps over the cycles.
-pub const MAX_SWEEPS: usize = 60;
+pub const MAX_SWEEPS: usize = 30;
+/// Most changes of the outcome (stall or completion) between sweeps before the run is
+/// reported without a consistent plan.
+pub const MAX_FLIPS: usize = 4;
 
-/// One cycle solved with leg mass.
-#[derive(Debug, Clone)]
-pub struct LegCycle {
-    /// The braking impact.
-    pub braking: LegImpact,
-    /// Phase II.
-    pub phase_two: LegPhaseTwo,
-    /// The touchdown impact (`None` after a stall).
-    pub touchdown: Option<LegImpact>,
-}
+pub use crate::motion::phase_two_legs::LegCycle;
 
 /// A run with leg mass: the motion (timing, records, schedule) and each cycle's solution.
 #[derive(Debug, Clone)]
@@ -59,6 +62,8 @@ pub struct LegRun {
     pub cycles: Vec<LegCycle>,
     /// Gauss-Seidel sweeps used.
     pub sweeps: usize,
+    /// Phase II integrations used.
+    pub integrations: usize,
     /// Largest change of a Phase II duration in the last sweep [s].
     pub fixed_point_change_s: f64,
     /// Whether the schedule the cycles were integrated with is the one their events give.
@@ -66,6 +71,7 @@ pub struct LegRun {
 }
 
 /// One cycle of the run from the durations of the Phase IIs.
+#[derive(Clone)]
 struct Pass {
     spans: Vec<CycleSpan>,
     cycles: Vec<LegCycle>,
@@ -126,46 +132,244 @@ fn solve_cycle(model: &Model, schedule: &LegSchedule, c: u32, t1s: f64) -> LegCy
     }
 }
 
-/// One Gauss-Seidel sweep from durations `t2` (updated in place; truncated at a stall).
-fn sweep(motion: &mut Motion, t2: &mut Vec<f64>, stalled: bool, k: usize) -> Pass {
+/// How a cycle's own consistency search ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum CycleFound {
+    /// Completes, on the schedule in which it lasts its own duration (to the tolerance).
+    Completed,
+    /// Stalls with the legs aimed at its touchdown holding (the schedule of a stall).
+    Stalled,
+    /// No consistent plan: it stalls on every schedule that aims at its touchdown tried, and
+    /// completes with those legs holding. Reported as a stall.
+    Inconsistent,
+}
+
+/// Cycle `c` integrated on the schedule of durations `t2` with its own entry set to `x`;
+/// with `hyp` the last entry of `t2` is a stalled cycle (the legs aimed at its touchdown
+/// hold).
+#[allow(clippy::too_many_arguments)]
+fn try_duration(
+    motion: &mut Motion,
+    model: &Model,
+    t2: &mut [f64],
+    hyp: bool,
+    c: usize,
+    t1s: f64,
+    x: f64,
+) -> LegCycle {
+    t2[c] = x;
+    let spans = spans_of(motion, t2, hyp);
+    // The schedule's own start time (a sum in another order could differ by an ulp and
+    // put the braking instant before a lift-off).
+    let t1s = spans.get(c).map_or(t1s, |s| s.t1s);
+    let schedule = schedule_of(motion, spans);
+    solve_cycle(model, &schedule, c as u32, t1s)
+}
+
+/// Cycle `c` on the schedule of a stall in it (`t2` truncated after it).
+fn try_stall(
+    motion: &mut Motion,
+    model: &Model,
+    t2: &mut Vec<f64>,
+    c: usize,
+    t1s: f64,
+) -> LegCycle {
+    t2.truncate(c + 1);
+    let spans = spans_of(motion, t2, true);
+    let t1s = spans.get(c).map_or(t1s, |s| s.t1s);
+    let schedule = schedule_of(motion, spans);
+    solve_cycle(model, &schedule, c as u32, t1s)
+}
+
+/// Solves cycle `c` consistently with its own duration, the other entries of `t2` held
+/// (with `hyp`, the last entry is a stalled later cycle): T2(c) is the root of
+/// g(T) = F(T) - T, F(T) the duration of the Phase II integrated on the schedule in which it
+/// lasts T (a stall counts as g = +inf: F grows without bound towards the stall). The root
+/// is bracketed (from the current entry, stepping by F, doubling through stalls) and refined
+/// by Illinois false position to [`FIXED_POINT_TOL_S`]. Without a completing root below
+/// [`MAX_DURATION_S`], or when it stalls at once and also on the schedule of a stall, the
+/// cycle is a stall, solved on the schedule of a stall. Returns the cycle, how it ended and
+/// the integrations used; `t2[c]` is left at its duration (and `t2` truncated after a stall).
+fn consistent_cycle(
+    motion: &mut Motion,
+    model: &Model,
+    t2: &mut Vec<f64>,
+    hyp: bool,
+    c: usize,
+    t1s: f64,
+) -> (LegCycle, CycleFound, usize) {
+    let g_of = |cyc: &LegCycle, x: f64| {
+        if cyc.phase_two.completes() {
+            cyc.phase_two.duration_s - x
+        } else {
+            f64::INFINITY
+        }
+    };
+    let mut x = t2[c].max(1e-3);
+    let mut lo: Option<(f64, f64)> = None; // g > 0
+    let mut hi: Option<(f64, f64)> = None; // g < 0
+    let mut side = 0i8;
+    let mut evals = 0;
+    let mut last_stall: Option<LegCycle> = None;
+    let mut prev: Option<(f64, f64)> = None;
+    for _ in 0..200 {
+        let cyc = try_duration(motion, model, t2, hyp, c, t1s, x);
+        evals += 1;
+        let g = g_of(&cyc, x);
+        if g.abs() <= FIXED_POINT_TOL_S {
+            t2[c] = cyc.phase_two.duration_s;
+            return (cyc, CycleFound::Completed, evals);
+        }
+        if g > 0.0 {
+            if g.is_infinite() {
+                if last_stall.is_none() && lo.is_none() && hi.is_none() && !hyp {
+                    // The first stall: if the schedule of a stall stalls too, that is the
+                    // consistent outcome (slower legs, aimed further out, approach it).
+                    let mut held = t2.clone();
+                    let st = try_stall(motion, model, &mut held, c, t1s);
+                    evals += 1;
+                    if !st.phase_two.completes() {
+                        held[c] = st.phase_two.duration_s;
+                        *t2 = held;
+                        return (st, CycleFound::Stalled, evals);
+                    }
+                }
+                last_stall = Some(cyc);
+            }
+            if side == 1
+                && let Some(h) = hi.as_mut()
+            {
+                h.1 *= 0.5;
+            }
+            lo = Some((x, g));
+            side = 1;
+        } else {
+            if side == -1
+                && let Some(l) = lo.as_mut()
+                && l.1.is_finite()
+            {
+                l.1 *= 0.5;
+            }
+            hi = Some((x, g));
+            side = -1;
+        }
+        let here = prev;
+        prev = Some((x, g));
+        let prev = here;
+        x = match (lo, hi) {
+            (Some((a, ga)), Some((b, gb))) => {
+                if (b - a).abs() <= FIXED_POINT_TOL_S {
+                    // Bracketed to the tolerance: take the completing end.
+                    let cyc = try_duration(motion, model, t2, hyp, c, t1s, b);
+                    evals += 1;
+                    t2[c] = cyc.phase_two.duration_s;
+                    return (cyc, CycleFound::Completed, evals);
+                }
+                let mid = 0.5 * (a + b);
+                if ga.is_finite() {
+                    let s = (a * gb - b * ga) / (gb - ga);
+                    if s > a.min(b) && s < a.max(b) { s } else { mid }
+                } else {
+                    mid
+                }
+            }
+            // One side seen: the root lies beyond; the secant through the last two points
+            // when it points there (not more than 100 steps of F away), else a step to F(x),
+            // or a doubling through a stall.
+            (Some((a, ga)), None) => match prev.filter(|_| ga.is_finite()) {
+                Some((xp, gp)) if gp.is_finite() && gp != ga => {
+                    let s = a - ga * (a - xp) / (ga - gp);
+                    if s > a && s < a + 100.0 * ga {
+                        s
+                    } else {
+                        a + ga
+                    }
+                }
+                _ if ga.is_finite() => (a + ga).max(a * (1.0 + 1e-9)),
+                _ => 2.0 * a,
+            },
+            (None, Some((b, gb))) => match prev {
+                Some((xp, gp)) if gp.is_finite() && gp != gb => {
+                    let s = b - gb * (b - xp) / (gb - gp);
+                    if s < b && s > b + 100.0 * gb && s > 0.0 {
+                        s
+                    } else {
+                        b + gb
+                    }
+                }
+                _ => b + gb,
+            },
+            (None, None) => unreachable!("one side is set"),
+        };
+        if x > MAX_DURATION_S {
+            break;
+        }
+    }
+    // No completing root: the schedule of a stall (the legs aimed at its touchdown hold).
+    let cyc = try_stall(motion, model, t2, c, t1s);
+    evals += 1;
+    if cyc.phase_two.completes() {
+        let cyc = last_stall.unwrap_or(cyc);
+        t2[c] = cyc.phase_two.duration_s;
+        return (cyc, CycleFound::Inconsistent, evals);
+    }
+    t2[c] = cyc.phase_two.duration_s;
+    (cyc, CycleFound::Stalled, evals)
+}
+
+/// One Gauss-Seidel sweep over the cycles from durations `t2` (updated in place; truncated
+/// at a stall), each cycle solved consistently with its own duration. With `hyp` the last
+/// entry of `t2` stalled in the previous sweep, and the cycles before it are solved on the
+/// schedule of that stall; from that cycle on, the later cycles are first guessed to
+/// complete (durations from `guess`). Returns the pass, whether every cycle was consistent
+/// and the integrations used.
+fn sweep(
+    motion: &mut Motion,
+    t2: &mut Vec<f64>,
+    k: usize,
+    hyp: bool,
+    guess: &[f64],
+) -> (Pass, bool, usize) {
     let model = motion.model.clone();
     let t1 = model.phase_one.duration_s();
     let mut cycles = Vec::with_capacity(k);
-    let mut was_stalled = stalled;
-    let mut c = 0;
     let mut t = 0.0;
-    while c < k {
-        if c >= t2.len() {
-            // The run now reaches a cycle it did not before: guess its duration.
-            let guess = *t2.last().unwrap_or(&0.5);
-            t2.push(guess);
-            was_stalled = false;
+    let mut evals = 0;
+    let mut hyp = hyp;
+    let guess_of = |i: usize| guess.get(i).or(guess.last()).copied().unwrap_or(0.5);
+    for c in 0..k {
+        if hyp && c + 1 >= t2.len() {
+            // The stalled cycle: try it as completing first.
+            hyp = false;
+            t2[c] = guess_of(c);
         }
-        let spans = spans_of(motion, t2, was_stalled && t2.len() == c + 1);
-        let schedule = schedule_of(motion, spans);
-        let cyc = solve_cycle(&model, &schedule, c as u32, t);
-        t2[c] = cyc.phase_two.duration_s;
+        if !hyp {
+            while t2.len() < k {
+                t2.push(guess_of(t2.len()));
+            }
+        }
+        let (cyc, found, e) = consistent_cycle(motion, &model, t2, hyp, c, t);
+        evals += e;
         t += t1 + t2[c];
-        let done = !cyc.phase_two.completes();
         cycles.push(cyc);
-        c += 1;
-        if done {
-            t2.truncate(c);
+        if found != CycleFound::Completed {
+            t2.truncate(c + 1);
             let spans = spans_of(motion, t2, true);
-            return Pass {
+            let pass = Pass {
                 spans,
                 cycles,
                 stalled: true,
             };
+            return (pass, found == CycleFound::Stalled, evals);
         }
-        was_stalled = false;
     }
     t2.truncate(k);
-    Pass {
+    let pass = Pass {
         spans: spans_of(motion, t2, false),
         cycles,
         stalled: false,
-    }
+    };
+    (pass, true, evals)
 }
 
 /// Solves the run of `model` with leg mass for `params.cycles` cycles (no samples). The
@@ -174,22 +378,25 @@ pub fn solve_with_legs(model: &Model, params: &SimulationParams) -> LegRun {
     // First guess: the massless motion's timing.
     let mut motion = solve(model, params);
     let k = params.cycles as usize;
-    let mut t2: Vec<f64> = motion.spans.iter().map(|s| s.t2e - s.t1e).collect();
-    let mut stalled = motion.outcome.status == Status::Stalled;
+    let guess: Vec<f64> = motion.spans.iter().map(|s| s.t2e - s.t1e).collect();
+    let mut t2 = guess.clone();
     let mut sweeps = 0;
+    let mut integrations = 0;
     let mut change: f64;
     let mut pass;
+    let mut cycles_ok;
+    let mut hyp = false;
     let mut flips = 0;
-    // Anderson acceleration (depth 1) of the sweep map while the outcome is stable.
-    let mut prev: Option<(Vec<f64>, Vec<f64>)> = None;
+    let mut stalled_pass: Option<Pass> = None;
     loop {
         let x = t2.clone();
-        let old_stalled = stalled;
-        pass = sweep(&mut motion, &mut t2, stalled, k);
+        let old = hyp;
+        let (p, ok, e) = sweep(&mut motion, &mut t2, k, hyp, &guess);
+        cycles_ok = ok;
+        integrations += e;
         sweeps += 1;
-        stalled = pass.stalled;
-        let same = t2.len() == x.len() && stalled == old_stalled;
-        change = if same {
+        hyp = p.stalled;
+        change = if t2.len() == x.len() && hyp == old {
             t2.iter()
                 .zip(&x)
                 .map(|(a, b)| (a - b).abs())
@@ -198,33 +405,26 @@ pub fn solve_with_legs(model: &Model, params: &SimulationParams) -> LegRun {
             flips += 1;
             f64::INFINITY
         };
-        if change <= FIXED_POINT_TOL_S || sweeps >= MAX_SWEEPS || flips > 8 {
+        if p.stalled {
+            stalled_pass = Some(p.clone());
+        }
+        pass = p;
+        if change <= FIXED_POINT_TOL_S || sweeps >= MAX_SWEEPS || flips > MAX_FLIPS {
             break;
         }
-        let fx = t2.clone();
-        let r: Vec<f64> = fx.iter().zip(&x).map(|(f, x)| f - x).collect();
-        if same {
-            if let Some((f_old, r_old)) = prev.as_ref().filter(|(f, _)| f.len() == fx.len()) {
-                let dr: Vec<f64> = r.iter().zip(r_old).map(|(a, b)| a - b).collect();
-                let den: f64 = dr.iter().map(|d| d * d).sum();
-                if den > 0.0 {
-                    let gamma = r.iter().zip(&dr).map(|(a, d)| a * d).sum::<f64>() / den;
-                    for ((t, f), fo) in t2.iter_mut().zip(&fx).zip(f_old) {
-                        *t = f - gamma * (f - fo);
-                    }
-                }
-            }
-            prev = Some((fx, r));
-        } else {
-            prev = None;
-        }
     }
-    let consistent = change <= FIXED_POINT_TOL_S;
+    let consistent = cycles_ok && change <= FIXED_POINT_TOL_S;
+    if !consistent && let Some(p) = stalled_pass {
+        // No consistent plan: the outcome alternates between a stall and a completion as the
+        // plans follow it. Reported as the stall (the run cannot be relied on to complete).
+        pass = p;
+    }
     let cycles = finish(model, &mut motion, pass, consistent);
     LegRun {
         motion,
         cycles,
         sweeps,
+        integrations,
         fixed_point_change_s: change,
         consistent,
     }
@@ -305,6 +505,8 @@ fn finish(model: &Model, motion: &mut Motion, pass: Pass, consistent: bool) -> V
             cycles_completed: completed,
         },
     };
+    motion.legs = cycles.clone();
+    motion.legs_consistent = consistent;
     cycles
 }
 

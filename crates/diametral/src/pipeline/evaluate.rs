@@ -203,7 +203,13 @@ pub fn evaluate_run(
     if verdict.not_started_by.is_some() {
         return Ok((verdict, None));
     }
-    let motion = solve_distinct(model, params);
+    // With leg mass every cycle is solved with the whole robot (cycles differ).
+    let motion = if model.robot.leg_mass_kg > 0.0 {
+        crate::motion::run_legs::solve_with_legs(model, params).motion
+    } else {
+        solve_distinct(model, params)
+    };
+    verdict.statics.simulated_apex = crate::analysis::apex::simulated_apex(&motion);
     let rep = motion.repetition;
     let mut clearance = dynamic_extrema_with(&motion, &mut ws.clearance);
     // Extremes in the cycles standing for the run's last ones: in run time and ends.

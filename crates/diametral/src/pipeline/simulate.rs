@@ -7,7 +7,7 @@ use crate::analysis::forces::analysis::{ForceAnalysis, analyze_forces, force_che
 use crate::analysis::forces::config::ForceConfig;
 use crate::error::ParamError;
 use crate::model::Model;
-use crate::motion::run::{Motion, SimulationParams, solve_with_samples};
+use crate::motion::run::{Motion, SimulationParams, fill_samples, solve_with_samples};
 use crate::pipeline::evaluate::{DesignSummary, RunOptions, Verdict, Workspace, evaluate_run};
 
 /// A checked run: the solved [`Motion`] of every cycle with its samples (its fields are
@@ -95,8 +95,15 @@ pub fn run(
     };
     // The outputs: every cycle (the same closed forms, laid out over the K cycles) and its
     // samples.
-    drop(distinct);
-    let motion = solve_with_samples(model, params);
+    let motion = if distinct.legs.is_empty() {
+        drop(distinct);
+        solve_with_samples(model, params)
+    } else {
+        // With leg mass the verdict's motion is every cycle solved: sample it.
+        let mut m = distinct;
+        fill_samples(&mut m);
+        m
+    };
     let analysis = match forces {
         Some(config) => {
             let mut a = analyze_forces(&motion, config)?;

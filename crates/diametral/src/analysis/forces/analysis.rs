@@ -35,8 +35,10 @@ pub struct ForceAnalysis {
     pub models: Vec<ModelNeeds>,
     /// Work and energy of every cycle.
     pub energy: EnergyTable,
-    /// Whether the simulated Phase II motion is consistent with the dynamics (true for
-    /// massless legs; with leg mass see `run.phase2.max_residual_moment_nm`).
+    /// Whether the simulated Phase II motion is consistent with the dynamics: true for
+    /// massless legs and for a run solved with leg mass (its residual couple is zero to the
+    /// integration's accuracy, `run.phase2.max_residual_moment_nm`); false only for a motion
+    /// without leg mass analysed with it.
     pub phase2_motion_consistent: bool,
 }
 
@@ -225,7 +227,7 @@ pub fn analyze_forces(sim: &Motion, config: &ForceConfig) -> Result<ForceAnalysi
         checks,
         models,
         energy,
-        phase2_motion_consistent: sim.model.robot.leg_mass_kg == 0.0,
+        phase2_motion_consistent: sim.model.robot.leg_mass_kg == 0.0 || !sim.legs.is_empty(),
     })
 }
 
@@ -289,7 +291,8 @@ pub fn fill_check_instant(
     if t1 <= t0 {
         return false;
     }
-    if mode == Mode::PhaseTwo && i < pts {
+    // With leg mass the Phase II instants are uniform in time (below).
+    if mode == Mode::PhaseTwo && i < pts && sim.legs.is_empty() {
         let p2 = &span.phase_two;
         let f = (i as f64 + 0.5) / pts as f64;
         let (top, falling, u) = match p2.end {

@@ -97,6 +97,10 @@ pub fn kinematics_at(sim: &Motion, mode: Mode, cycle: u32, tau: f64, out: &mut K
             let s = sim.model.phase_one.state(tau);
             fill_phase_one(sim, cycle, span.t1s, tau, &s, out);
         }
+        Mode::PhaseTwo if sim.leg_cycle(cycle).is_some() => {
+            let st = sim.phase_two_state(cycle, tau);
+            fill_phase_two_state(sim, cycle, span.t1e, tau, &st, out);
+        }
         Mode::PhaseTwo => fill_phase_two(sim, cycle, span.t1e, &span.phase_two, tau, out),
     }
 }

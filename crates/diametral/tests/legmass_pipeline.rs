@@ -1,0 +1,284 @@
+//! `simulate` and the summary evaluation with leg mass: the verdict, the samples, the events,
+//! the checks, the forces and the impulses are those of the motion with leg mass
+//! (`motion::run_legs::solve_with_legs`), tested against independent computations (the
+//! integrated Phase II itself, the momentum of `energy::momentum`, a bisection of the stall).
+mod common;
+
+use common::*;
+use diametral::energy::momentum;
+use diametral::forces::{ForceConfig, Kinematics, kinematics_at};
+use diametral::motion::run_legs::solve_with_legs;
+use diametral::simulation::{EventKind, Mode};
+use diametral::*;
+
+fn robot(leg_mass: f64) -> Robot {
+    Robot {
+        leg_mass_kg: leg_mass,
+        ..paper_robot()
+    }
+}
+
+fn params(sample_rate_hz: f64) -> SimulationParams {
+    SimulationParams {
+        cycles: 3,
+        sample_rate_hz,
+        ..SimulationParams::default()
+    }
+}
+
+fn model(mr: f64, rate: f64, im: ImpactModel) -> Model {
+    let g = Gait {
+        impact_model: im,
+        ..gait(70.0, rate)
+    };
+    Model::new(&robot(mr), &g).unwrap()
+}
+
+#[test]
+fn simulate_runs_the_motion_with_leg_mass() {
+    for (mr, rate) in [(0.5, 0.3), (2.0, 0.3), (1.0, 0.25)] {
+        let m = model(mr, rate, ImpactModel::Paper);
+        let sim = simulate(&m, &params(200.0)).unwrap();
+        let run = solve_with_legs(&m, &params(0.0));
+        assert_eq!(sim.outcome.status, run.motion.outcome.status, "M_r {mr}");
+        assert_eq!(sim.spans.len(), run.cycles.len());
+        assert_eq!(sim.legs.len(), run.cycles.len());
+        for (c, (span, lc)) in sim.spans.iter().zip(&run.cycles).enumerate() {
+            assert!(
+                (span.t2e - span.t1e - lc.phase_two.duration_s).abs() < 1e-12,
+                "cycle {c}"
+            );
+            assert_eq!(span.completed, lc.phase_two.completes());
+        }
+        // Every Phase II sample is the integrated state (beta, beta-dot), not Eq. (19).
+        let mut n2 = 0;
+        for s in sim.samples.iter().filter(|s| s.mode == Mode::PhaseTwo) {
+            let span = &sim.spans[s.cycle as usize];
+            let lc = &run.cycles[s.cycle as usize];
+            let st = lc.phase_two.state(s.t_s - span.t1e);
+            assert!((st.beta - s.beta).abs() < 1e-12, "{} {}", st.beta, s.beta);
+            assert!((st.beta_rate - s.beta_rate).abs() < 1e-12);
+            n2 += 1;
+        }
+        assert!(n2 > 20);
+        // The stall apex event is the integrated one.
+        if sim.outcome.status == Status::Stalled {
+            let c = sim.spans.len() - 1;
+            let apex = sim
+                .samples
+                .iter()
+                .find(|s| s.event == Some(EventKind::StallApex))
+                .expect("stall apex event");
+            let PhaseTwoEnd::Stall { apex_time_s, .. } = run.cycles[c].phase_two.end else {
+                panic!("not a stall")
+            };
+            assert!((apex.t_s - (sim.spans[c].t1e + apex_time_s)).abs() < 1e-12);
+            assert!(apex.beta_rate.abs() < 1e-9, "{}", apex.beta_rate);
+        }
+        // The impacts reported are the whole robot's.
+        for (rec, lc) in sim.cycles.iter().zip(&run.cycles) {
+            assert_eq!(rec.braking_loss_j, lc.braking.loss_j());
+            assert_eq!(rec.touchdown_loss_j, lc.touchdown.map(|t| t.loss_j()));
+        }
+    }
+}
+
+#[test]
+fn the_residual_couple_vanishes_on_the_motion_with_leg_mass() {
+    for mr in [0.5, 2.0] {
+        for im in [ImpactModel::Paper, ImpactModel::RigidBody] {
+            let m = model(mr, 0.3, im);
+            let (sim, an) =
+                simulate_with_forces(&m, &params(500.0), &ForceConfig::default()).unwrap();
+            assert_eq!(
+                sim.outcome.status,
+                Status::Completed,
+                "{}",
+                sim.outcome.reason
+            );
+            let an = an.unwrap();
+            assert!(an.phase2_motion_consistent);
+            let peak = an.run.phase2.max_residual_moment_nm.value;
+            assert!(peak < 1e-9, "M_r {mr} {im:?}: residual couple {peak} N m");
+            let rows = an
+                .series
+                .samples
+                .iter()
+                .map(|s| s.residual_moment_nm.abs())
+                .fold(0.0, f64::max);
+            assert!(rows < 1e-9, "M_r {mr}: rows {rows}");
+            // The residual's work vanishes with it.
+            for c in &an.energy.cycles {
+                assert!(c.phase2_residual_work_j.abs() < 1e-9, "{c:?}");
+            }
+            // Cross-check of the Phase II motion: the same analysis on the massless motion
+            // (the robot with leg mass driven by Eq. 19) leaves a couple.
+            let massless = diametral::simulation::solve_with_samples(&m, &params(500.0));
+            let a0 = diametral::forces::analyze_forces(&massless, &ForceConfig::default()).unwrap();
+            assert!(!a0.phase2_motion_consistent);
+            assert!(a0.run.phase2.max_residual_moment_nm.value > 1e-3);
+        }
+    }
+}
+
+/// The transition impulses balance the momentum of core and legs (from `energy::momentum`,
+/// an implementation independent of the impulse module's).
+#[test]
+fn transition_impulses_balance_the_whole_robots_momentum() {
+    for im in [ImpactModel::Paper, ImpactModel::RigidBody] {
+        let m = model(2.0, 0.3, im);
+        let sim = simulate(&m, &params(0.0)).unwrap();
+        assert_eq!(sim.outcome.status, Status::Completed);
+        let n = 3;
+        let p1 = &m.phase_one;
+        let mut checked = 0;
+        for t in diametral::impulses::transition_impulses(&sim) {
+            let c = t.cycle;
+            let span = &sim.spans[c as usize];
+            let lc = &sim.legs[c as usize];
+            let (mut before, mut after) = (Kinematics::new(n), Kinematics::new(n));
+            match t.kind {
+                diametral::impulses::TransitionKind::Braking => {
+                    kinematics_at(&sim, Mode::PhaseOne, c, span.t1e - span.t1s, &mut before);
+                    kinematics_at(&sim, Mode::PhaseTwo, c, 0.0, &mut after);
+                }
+                diametral::impulses::TransitionKind::Touchdown => {
+                    kinematics_at(&sim, Mode::PhaseTwo, c, span.t2e - span.t1e, &mut before);
+                    diametral::forces::fill_phase_one(
+                        &sim,
+                        c + 1,
+                        span.t2e,
+                        0.0,
+                        &p1.state(0.0),
+                        &mut after,
+                    );
+                }
+            }
+            let (h0, h1) = (momentum(&m, &before), momentum(&m, &after));
+            let dp = h1.linear_ns - h0.linear_ns;
+            let dh = h1.angular_nms - h0.angular_nms;
+            let imp = &t.impulses;
+            let contacts: Vec<_> = imp.rear.iter().chain([&imp.front]).collect();
+            let sum_n: f64 = contacts.iter().map(|c| c.normal_ns).sum();
+            let sum_t: f64 = contacts.iter().map(|c| c.tangential_ns).sum();
+            let scale = 1.0 + dp.norm();
+            assert!((sum_n - dp.y).abs() < 1e-12 * scale, "{t:?}");
+            assert!((sum_t - dp.z).abs() < 1e-12 * scale, "{t:?}");
+            let h = before.center.y;
+            let moment: f64 = contacts
+                .iter()
+                .map(|c| c.offset_z_m * c.normal_ns + h * c.tangential_ns)
+                .sum();
+            // Two contacts explain the whole angular change; braking's one contact leaves
+            // the residual, zero for the rigid-body impact (it conserves the angular
+            // momentum about Q of core and legs).
+            assert!((moment + imp.residual_nms - dh).abs() < 1e-12 * (1.0 + dh.abs()));
+            if imp.rear.is_some() || im == ImpactModel::RigidBody {
+                assert!(imp.residual_nms.abs() < 1e-12, "{t:?}");
+            }
+            // The core alone would not balance: the legs carry momentum.
+            let core = (after.velocity - before.velocity) * m.mass.mass_kg;
+            assert!((core - dp).norm() > 1e-3, "{t:?}");
+            let _ = lc;
+            checked += 1;
+        }
+        assert_eq!(checked, 6);
+    }
+}
+
+fn phase2(mr: f64, im: ImpactModel, cycles: u32, rate: f64) -> (Status, f64, bool) {
+    let m = model(mr, rate, im);
+    let p = SimulationParams {
+        cycles,
+        ..params(0.0)
+    };
+    let (v, _) = evaluate_run(
+        &m,
+        &p,
+        Some(&ForceConfig::default()),
+        &RunOptions::default(),
+        &mut Workspace::default(),
+    )
+    .unwrap();
+    let c = v
+        .values()
+        .find(|c| c.kind == CheckKind::Phase2Energy)
+        .unwrap();
+    (v.status, c.margin, c.ok)
+}
+
+/// Bisects the least rate that completes on the outcome; returns (just below, just above).
+fn threshold(mr: f64, im: ImpactModel, cycles: u32) -> (f64, f64) {
+    let (mut lo, mut hi) = (0.2, 0.4);
+    assert_eq!(phase2(mr, im, cycles, lo).0, Status::Stalled);
+    assert_eq!(phase2(mr, im, cycles, hi).0, Status::Completed);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if phase2(mr, im, cycles, mid).0 == Status::Completed {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    (lo, hi)
+}
+
+/// The simulated Phase II margin: its sign is the run's outcome, and where the stall is the
+/// Phase II's own (one cycle: the plans do not depend on the outcome) it is continuous
+/// across it: both sides tend to zero at the least rate found by bisection on the outcome.
+#[test]
+fn the_phase_two_margin_follows_the_simulated_apex_continuously() {
+    let (lo, hi) = threshold(1.0, ImpactModel::RigidBody, 1);
+    let (s_lo, m_lo, ok_lo) = phase2(1.0, ImpactModel::RigidBody, 1, lo);
+    let (s_hi, m_hi, ok_hi) = phase2(1.0, ImpactModel::RigidBody, 1, hi);
+    assert_eq!((s_lo, s_hi), (Status::Stalled, Status::Completed));
+    assert!(!ok_lo && ok_hi);
+    assert!(m_lo < 0.0 && m_hi > 0.0, "{m_lo} {m_hi}");
+    assert!(
+        m_lo.abs() < 1e-9 && m_hi.abs() < 1e-9,
+        "{m_lo} {m_hi} at {lo}"
+    );
+    // Away from the threshold the margin grows on both sides, by similar amounts.
+    let d = 2e-3;
+    let (_, a, _) = phase2(1.0, ImpactModel::RigidBody, 1, hi + d);
+    let (_, b, _) = phase2(1.0, ImpactModel::RigidBody, 1, lo - d);
+    assert!(a > 0.0 && b < 0.0, "{a} {b}");
+    assert!((a / b).abs() > 0.5 && (a / b).abs() < 2.0, "{a} {b}");
+}
+
+/// In a run of several cycles the free legs' plans depend on the outcome (a leg aimed at a
+/// touchdown that does not happen holds), and the least rate can be a fold of the plans'
+/// fixed point: both sides are consistent runs, the margin's sign is the outcome's, and it
+/// jumps (documented in `analysis::apex`).
+#[test]
+fn with_several_cycles_the_stall_is_a_consistent_switch() {
+    let (lo, hi) = threshold(1.0, ImpactModel::RigidBody, 3);
+    let (s_lo, m_lo, ok_lo) = phase2(1.0, ImpactModel::RigidBody, 3, lo);
+    let (s_hi, m_hi, ok_hi) = phase2(1.0, ImpactModel::RigidBody, 3, hi);
+    assert_eq!((s_lo, s_hi), (Status::Stalled, Status::Completed));
+    assert!(!ok_lo && m_lo < 0.0, "{m_lo}");
+    // Just above the fold the fixed point may not converge: then the check fails too.
+    assert!(ok_hi == (m_hi > 0.0), "{m_hi}");
+    assert!(
+        m_lo < -0.01,
+        "{m_lo}: the stall below the fold is not marginal"
+    );
+}
+
+/// The summary evaluation with leg mass is the full simulation's summary.
+#[test]
+fn summary_only_equals_the_full_simulation_with_leg_mass() {
+    let forces = ForceConfig::default();
+    for (mr, rate, im) in [
+        (0.5, 0.3, ImpactModel::Paper),
+        (2.0, 0.3, ImpactModel::RigidBody),
+        (1.0, 0.25, ImpactModel::Paper),
+        (1.0, 0.6, ImpactModel::RigidBody),
+    ] {
+        let m = model(mr, rate, im);
+        let (sim, an) = simulate_with_forces(&m, &params(0.0), &forces).unwrap();
+        let full = DesignSummary::of(&sim, an.as_ref());
+        let fast = diametral::evaluate::evaluate_model(&m, &params(0.0), &forces).unwrap();
+        assert_eq!(format!("{full:?}"), format!("{fast:?}"));
+    }
+}
