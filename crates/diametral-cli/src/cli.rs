@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+use diametral::CheckKind;
 use diametral::forces::ForceModel;
 
 /// Simulate circular robots with N equispaced diametral legs.
@@ -93,6 +94,37 @@ pub struct SimulateArgs {
     /// estimated before the run, and runs above 100000 samples are announced on stderr.
     #[arg(long, value_name = "N", default_value_t = crate::budget::DEFAULT_MAX_SAMPLES)]
     pub max_samples: u64,
+    /// Run the motion past these failing static checks (comma-separated names of the checks
+    /// that stop a run: theta0_range, initial_extension, core_ground_clearance, leg_travel).
+    /// The verdict stays infeasible; the allowed failures are listed as such.
+    #[arg(long, value_name = "CHECK[,CHECK...]", value_delimiter = ',', value_parser = parse_allowed)]
+    pub allow: Vec<CheckKind>,
+}
+
+/// A check `--allow` accepts: one whose failure stops the run ([`CheckKind::stops_run`]).
+fn parse_allowed(s: &str) -> Result<CheckKind, String> {
+    let stopping = || {
+        CheckKind::ALL
+            .into_iter()
+            .filter(|k| k.stops_run())
+            .map(CheckKind::name)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let kind = s.parse::<CheckKind>().map_err(|_| {
+        format!(
+            "unknown check `{s}`; checks that stop a run: {}",
+            stopping()
+        )
+    })?;
+    if !kind.stops_run() {
+        return Err(format!(
+            "`{s}` does not stop a run (the motion is simulated anyway), so it cannot be allowed; \
+             checks that stop a run: {}",
+            stopping()
+        ));
+    }
+    Ok(kind)
 }
 
 fn parse_force_model(s: &str) -> Result<ForceModel, String> {

@@ -50,8 +50,11 @@ pub fn simulate(args: &SimulateArgs) -> Result<String> {
     }
     let valid = loaded.validate()?;
     // The size of the run, before it runs: refused above --max-samples, announced if large.
+    let options = diametral::RunOptions {
+        allowed: args.allow.clone(),
+    };
     let budget = Budget {
-        estimate: diametral::budget::estimate(&valid.model, &valid.params)
+        estimate: diametral::budget::estimate_with(&valid.model, &valid.params, &options)
             .map_err(|e| InputError::new(format!("{}: {e}", loaded.source)))?,
         legs: valid.model.robot.legs,
         cycles: valid.params.cycles,
@@ -66,8 +69,14 @@ pub fn simulate(args: &SimulateArgs) -> Result<String> {
     let mut out = OutputDir::prepare(&args.out)?;
     let progress = Progress::spinner(budget.is_large(), "simulating");
     // Forces of every started run; their checks join the verdict.
-    let (sim, forces) = simulate_with_forces(&valid.model, &valid.params, &valid.forces)
-        .map_err(|e| InputError::new(format!("{}: {e}", loaded.source)))?;
+    let (sim, forces) = diametral::run(
+        &valid.model,
+        &valid.params,
+        Some(&valid.forces),
+        &options,
+        &mut diametral::Workspace::default(),
+    )
+    .map_err(|e| InputError::new(format!("{}: {e}", loaded.source)))?;
 
     progress.message("writing the outputs");
     let outputs = run_files(&sim, forces.as_ref(), &loaded)?;

@@ -4,6 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use diametral::design::suggest::{Change, Side, smallest_changes};
 use diametral::forces::ForceAnalysis;
 use diametral::simulation::Status;
 use diametral::{Check, ImpactModel, Model, Simulation};
@@ -31,6 +32,53 @@ pub fn num(x: f64) -> String {
         s
     };
     if s == "-0" { "0".to_string() } else { s }
+}
+
+/// `x` to 6 significant digits rounded up (`up`) or down, so that a printed bound of a
+/// suggested change still passes (`L >= 0.609627 m`).
+pub fn num_toward(x: f64, up: bool) -> String {
+    if !x.is_finite() || x == 0.0 {
+        return num(x);
+    }
+    let unit = 10f64.powf(x.abs().log10().floor() - 5.0);
+    let q = x / unit;
+    // Round to 1e-9 of a unit first, so that an exact 6-digit value is not pushed a unit out.
+    let q = (q * 1e9).round() / 1e9;
+    num(if up { q.ceil() } else { q.floor() } * unit)
+}
+
+/// One suggested change as text: `robot.leg_length_m >= 0.609627 m (now 0.6 m)`.
+pub fn change_text(c: &Change) -> String {
+    let up = c.side == Side::AtLeast;
+    let unit = if c.unit == "-" { "" } else { c.unit };
+    format!(
+        "{} {} {} {unit} (now {} {unit}){}",
+        c.key,
+        if up { ">=" } else { "<=" },
+        num_toward(c.value, up),
+        num(c.current),
+        if c.passes_all_static {
+            "; every static check then passes"
+        } else {
+            "; other static checks still fail"
+        }
+    )
+    .replace("  ", " ")
+    .replace(" )", ")")
+}
+
+/// The suggestions block: one line per failed static check and key.
+fn suggestion_lines(out: &mut String, changes: &[Change]) {
+    if changes.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        out,
+        "smallest single change passing each failed static check (other keys unchanged):"
+    );
+    for c in changes {
+        let _ = writeln!(out, "  {}: {}", c.check, change_text(c));
+    }
 }
 
 /// `num` with an explicit sign (for margins).
@@ -131,14 +179,20 @@ pub fn simulation(
         for c in failed {
             let _ = writeln!(
                 out,
-                "  {}: margin {} {}: {}",
+                "  {}: margin {} {}{}: {}",
                 c.name(),
                 signed(c.margin),
                 c.unit(),
+                if sim.verdict.allowed.contains(&c.kind) {
+                    " (allowed: the motion was simulated anyway)"
+                } else {
+                    ""
+                },
                 c.detail
             );
         }
     }
+    suggestion_lines(&mut out, &smallest_changes(config));
     let _ = writeln!(out, "key numbers:");
     let mut kv = |k: &str, v: String| {
         let _ = writeln!(out, "  {k:<34} {v}");
@@ -284,6 +338,7 @@ pub fn check(
             failed.join(", ")
         );
     }
+    suggestion_lines(&mut out, &smallest_changes(config));
     let o = &sim.outcome;
     let run_checks: Vec<&Check> = sim
         .checks
@@ -365,6 +420,10 @@ mod tests {
         assert_eq!(signed(10.0), "+10");
         assert_eq!(signed(-0.5), "-0.5");
         assert_eq!(num(f64::NAN), "NaN");
+        assert_eq!(num_toward(0.6096268, true), "0.609627");
+        assert_eq!(num_toward(0.6096268, false), "0.609626");
+        assert_eq!(num_toward(0.609627, true), "0.609627");
+        assert_eq!(num_toward(-1.23456789, true), "-1.23456");
     }
 
     #[test]

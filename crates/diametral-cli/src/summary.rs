@@ -7,6 +7,7 @@
 use std::io::Write;
 
 use anyhow::Result;
+use diametral::design::suggest::{Change, smallest_changes};
 use diametral::forces::ForceAnalysis;
 use diametral::simulation::Outcome;
 use diametral::{Check, Model, Simulation};
@@ -173,6 +174,12 @@ pub struct Summary<'a> {
     pub model: ModelRecord,
     /// Every check: static, dynamic, then the force checks.
     pub checks: &'a [Check],
+    /// The failing static checks the run went past (`simulate --allow`): they still fail
+    /// and the verdict is infeasible, but the motion was simulated.
+    pub allowed_checks: Vec<&'static str>,
+    /// For every failed static check, the smallest single change of a config key that
+    /// passes it (all other keys unchanged); empty when every static check passes.
+    pub suggestions: Vec<Change>,
     /// The force analysis (`null` when the run did not start): the model, per-phase and
     /// per-cycle peaks, what each force model needs, and the energy table.
     pub forces: Option<&'a ForceAnalysis>,
@@ -205,6 +212,8 @@ impl<'a> Summary<'a> {
             geometry: GeometryRecord::new(&sim.model),
             model: ModelRecord::new(&sim.model),
             checks: &sim.checks,
+            allowed_checks: sim.verdict.allowed.iter().map(|k| k.name()).collect(),
+            suggestions: smallest_changes(config),
             forces,
             cycles: &sim.cycles,
             samples: sim.samples.len(),

@@ -277,6 +277,7 @@ fn one_case(dir: &Path, text: &[u8]) -> Result<(), String> {
         out: out_dir.clone(),
         forces: None,
         max_samples: 20_000,
+        allow: Vec::new(),
     }))?;
     match code {
         EXIT_OK => {

@@ -621,3 +621,99 @@ fn report_dir_rebuilds_the_same_report() {
         .stderr(predicate::str::contains("not a diametral run"));
     assert_eq!(listing(empty.path()).len(), 0);
 }
+
+#[test]
+fn allow_runs_paper_sim2_past_its_leg_travel_and_stays_infeasible() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    // Without the allowance the paper's Simulation 2 does not start.
+    diametral()
+        .args(["simulate", "--preset", "paper-sim2", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    let s = read_json(&out.join("summary.json"));
+    assert_eq!(s["outcome"]["status"], "not_started");
+    assert_eq!(s["allowed_checks"], serde_json::json!([]));
+    // The smallest change: the least leg length, 2r + largest extension (+ least protrusion 0).
+    let l = s["suggestions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["check"] == "leg_travel" && c["key"] == "robot.leg_length_m")
+        .unwrap()
+        .clone();
+    let want = 2.0 * 0.15 + f(&s["geometry"]["max_extension_m"], "max_extension_m");
+    assert!((f(&l["value"], "value") - want).abs() < 1e-9, "{l}");
+    assert_eq!(l["side"], "at_least");
+    // With it: the motion runs and is written; the verdict stays infeasible.
+    let assert = diametral()
+        .args([
+            "simulate",
+            "--preset",
+            "paper-sim2",
+            "--allow",
+            "leg-travel",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let stdout = String::from_utf8(assert.get_output().stdout.clone()).unwrap();
+    assert!(stdout.contains("verdict: infeasible"), "{stdout}");
+    assert!(
+        stdout.contains("(allowed: the motion was simulated anyway)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("robot.leg_length_m >= 0.609627 m"),
+        "{stdout}"
+    );
+    let s = read_json(&out.join("summary.json"));
+    assert_eq!(s["feasible"], false);
+    assert_ne!(s["outcome"]["status"], "not_started");
+    assert_eq!(s["allowed_checks"], serde_json::json!(["leg_travel"]));
+    assert!(s["samples"].as_u64().unwrap() > 100);
+    let leg = s["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == "leg_travel")
+        .unwrap();
+    assert_eq!(leg["ok"], false);
+    let traj = Csv::read(&out.join("trajectory.csv"));
+    assert_eq!(traj.rows.len() as u64, s["samples"].as_u64().unwrap());
+    // Phase I from theta0 = 80 deg: the first sample's theta.
+    let theta0 = traj.floats("theta_deg")[0];
+    assert!((theta0 - 80.0).abs() < 1e-9, "{theta0}");
+    for file in ["gait.svg", "motion.svg", "forces.svg", "energy.svg"] {
+        assert!(out.join(file).is_file(), "{file}");
+    }
+    let html = fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("id=\"plot-motion\""));
+    assert!(html.contains("[allowed: the motion was simulated anyway]"));
+}
+
+#[test]
+fn allow_refuses_checks_that_do_not_stop_a_run() {
+    for (arg, says) in [
+        ("phase2_energy", "does not stop a run"),
+        ("no_such_check", "unknown check"),
+    ] {
+        let tmp = tempfile::tempdir().unwrap();
+        diametral()
+            .args([
+                "simulate",
+                "--preset",
+                "paper-sim2",
+                "--allow",
+                arg,
+                "--out",
+            ])
+            .arg(tmp.path().join("out"))
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(says).and(predicate::str::contains("leg_travel")));
+        assert!(!tmp.path().join("out").exists());
+    }
+}

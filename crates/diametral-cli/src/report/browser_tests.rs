@@ -379,3 +379,128 @@ fn the_harness_detects_script_errors() {
     assert!(!run.console_lines().is_empty());
     assert!(std::panic::catch_unwind(|| assert_clean(&run)).is_err());
 }
+
+/// The DOM of the page at `url` laid out `width` px wide and 900 px high. Headless
+/// Chromium's window is at least 500 px wide, so a narrower layout is made in an iframe of
+/// that width inside a wrapper page (in `dir`), which copies what the tests read: the body's
+/// and the root's attributes, `#js-errors` and the first failed check.
+fn dump_dom_at(b: &Browser, dir: &Path, url: &str, width: u32) -> Run {
+    if width >= 500 {
+        return b.run(
+            url,
+            &[
+                format!("--window-size={width},900"),
+                "--virtual-time-budget=3000".to_string(),
+                "--dump-dom".to_string(),
+            ],
+        );
+    }
+    let wrapper = dir.join(format!("phone-{width}.html"));
+    std::fs::write(
+        &wrapper,
+        format!(
+            "<!DOCTYPE html><html><body><iframe id=\"frame\" src=\"{url}\" \
+             style=\"width:{width}px;height:900px;border:0\"></iframe><script>\n\
+             document.getElementById('frame').addEventListener('load', function () {{\n\
+               var d = this.contentDocument;\n\
+               var copy = function (from, to) {{ for (var i = 0; i < from.attributes.length; i++) {{\n\
+                 to.setAttribute(from.attributes[i].name, from.attributes[i].value); }} }};\n\
+               copy(d.body, document.body);\n\
+               copy(d.documentElement, document.documentElement);\n\
+               ['#js-errors', '.failed-check'].forEach(function (q) {{\n\
+                 var el = d.querySelector(q);\n\
+                 if (el) {{ document.body.appendChild(document.importNode(el, true)); }} }});\n\
+             }});\n</script></body></html>"
+        ),
+    )
+    .unwrap();
+    b.run(
+        &format!("file://{}", wrapper.display()),
+        &[
+            "--window-size=1000,900".to_string(),
+            "--allow-file-access-from-files".to_string(),
+            "--virtual-time-budget=3000".to_string(),
+            "--dump-dom".to_string(),
+        ],
+    )
+}
+
+#[test]
+fn the_first_failed_check_is_on_the_first_screen() {
+    let Some(b) = browser() else { return };
+    for (name, first) in [
+        ("completed", "normal_force"),
+        ("stalled", "phase2_energy"),
+        ("not_started", "leg_travel"),
+        ("allowed", "leg_travel"),
+    ] {
+        let (dir, url) = write_report(name, |h| h);
+        for width in [1000, 420] {
+            let run = dump_dom_at(&b, dir.path(), &url, width);
+            assert_clean(&run);
+            let dom = &run.stdout;
+            assert_eq!(
+                attr(dom, "class=\"failed-check\"", "data-check").as_deref(),
+                Some(first),
+                "{name}"
+            );
+            let rect: Vec<f64> = attr(dom, "class=\"failed-check\"", "data-rect")
+                .unwrap_or_else(|| panic!("{name}: no layout of the first failed check"))
+                .split(',')
+                .map(|v| v.parse().unwrap())
+                .collect();
+            assert!(
+                rect[2] > 50.0 && rect[3] > 10.0 && rect[1] >= 0.0,
+                "{name} at {width} px: {rect:?}"
+            );
+            assert!(
+                rect[1] + rect[3] <= 900.0,
+                "{name} at {width} px: the first failed check ends at {} px, below the first 900 px",
+                rect[1] + rect[3]
+            );
+        }
+    }
+}
+
+#[test]
+fn a_phone_does_not_scroll_sideways() {
+    let Some(b) = browser() else { return };
+    for name in ["completed", "stalled", "not_started", "allowed"] {
+        let (dir, url) = write_report(name, |h| {
+            // Open every collapsed table: they must fit too.
+            h.replace("class=\"section\">", "class=\"section\" open>")
+        });
+        let run = dump_dom_at(&b, dir.path(), &url, 420);
+        assert_clean(&run);
+        let dom = &run.stdout;
+        let client: u32 = attr(dom, "<body", "data-client-width")
+            .unwrap()
+            .parse()
+            .unwrap();
+        let scroll: u32 = attr(dom, "<body", "data-scroll-width")
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(
+            (380..=420).contains(&client),
+            "{name}: viewport {client} px"
+        );
+        assert!(
+            scroll <= client,
+            "{name}: the page is {scroll} px wide in a {client} px window"
+        );
+    }
+    // The measure can fail: a 900 px wide element scrolls the page.
+    let (dir, url) = write_report("completed", |h| {
+        h.replace(
+            "</footer>",
+            "<div style=\"width:900px\">wide</div></footer>",
+        )
+    });
+    let dom = dump_dom_at(&b, dir.path(), &url, 420).stdout;
+    let scroll: u32 = attr(&dom, "<body", "data-scroll-width")
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(scroll >= 900, "{scroll}");
+}

@@ -176,7 +176,7 @@ fn kv_table(s: &mut String, id: &str, rows: &[(String, &Value, &str)]) {
 
 fn parameters(s: &mut String, run: &RunData) {
     let raw = &run.summary.raw;
-    s.push_str("<h2 id=\"parameters\">Parameters</h2>\n<div class=\"cols\">\n");
+    s.push_str("<div class=\"cols\">\n");
     let Some(config) = raw.get("config").and_then(Value::as_object) else {
         s.push_str("<p class=\"note\">The summary has no config.</p></div>\n");
         return;
@@ -206,7 +206,6 @@ fn parameters(s: &mut String, run: &RunData) {
 
 fn geometry(s: &mut String, run: &RunData) {
     let raw = &run.summary.raw;
-    s.push_str("<h2 id=\"geometry\">Derived geometry</h2>\n");
     let Some(geo) = raw.get("geometry").and_then(Value::as_object) else {
         s.push_str("<p class=\"note\">The summary has no geometry.</p>\n");
         return;
@@ -236,9 +235,62 @@ fn geometry(s: &mut String, run: &RunData) {
     s.push_str("</div>\n");
 }
 
+/// The suggestions of `summary.json` (`suggestions`), as `(check, text)` lines.
+fn suggestion_texts(run: &RunData) -> Vec<(String, String)> {
+    let Some(list) = run.summary.raw.get("suggestions").and_then(Value::as_array) else {
+        return Vec::new();
+    };
+    list.iter()
+        .filter_map(|c| {
+            let check = c.get("check")?.as_str()?.to_string();
+            let key = c.get("key")?.as_str()?;
+            let value = c.get("value")?.as_f64()?;
+            let current = c.get("current").and_then(Value::as_f64).unwrap_or(f64::NAN);
+            let up = c.get("side").and_then(Value::as_str) == Some("at_least");
+            let unit = match c.get("unit").and_then(Value::as_str) {
+                Some("-") | None => String::new(),
+                Some(u) => format!(" {u}"),
+            };
+            let all = c.get("passes_all_static").and_then(Value::as_bool) == Some(true);
+            Some((
+                check,
+                format!(
+                    "{key} {} {}{unit} (now {}{unit}){}",
+                    if up { "\u{2265}" } else { "\u{2264}" },
+                    crate::console::num_toward(value, up),
+                    num(current),
+                    if all {
+                        "; every static check then passes"
+                    } else {
+                        "; other static checks still fail"
+                    }
+                ),
+            ))
+        })
+        .collect()
+}
+
+/// The names in `allowed_checks` of `summary.json` (failed static checks the run went
+/// past).
+pub(super) fn allowed_checks(run: &RunData) -> Vec<String> {
+    run.summary
+        .raw
+        .get("allowed_checks")
+        .and_then(Value::as_array)
+        .map(|a| {
+            a.iter()
+                .filter_map(|v| v.as_str().map(str::to_string))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// The first screen: the verdict, every failed check on its own line (what, by how much,
+/// where and when), the outcome, and the smallest change passing each failed static check.
 fn verdict(s: &mut String, run: &RunData) {
     let sm = &run.summary;
-    let failed = sm.checks.iter().filter(|c| !c.ok).count();
+    let failed: Vec<_> = sm.checks.iter().filter(|c| !c.ok).collect();
+    let allowed = allowed_checks(run);
     let cls = if sm.feasible { "ok" } else { "bad" };
     let word = if sm.feasible {
         "FEASIBLE"
@@ -252,20 +304,73 @@ fn verdict(s: &mut String, run: &RunData) {
     let _ = writeln!(
         s,
         "<div id=\"verdict\" class=\"verdict {cls}\" data-feasible=\"{}\" data-status=\"{}\">\
-         <span class=\"big\">{word}</span> \u{2014} outcome <b>{}</b>{cycles}; {} of {} checks failed.\
-         <br>{}</div>",
+         <span class=\"big\">{word}</span> \u{2014} {}; outcome <b>{}</b>{cycles}.",
         sm.feasible,
         esc(&sm.outcome.status),
+        if failed.is_empty() {
+            format!("all {} checks pass", sm.checks.len())
+        } else {
+            format!("{} of {} checks failed", failed.len(), sm.checks.len())
+        },
         esc(&sm.outcome.status.replace('_', " ")),
-        failed,
-        sm.checks.len(),
+    );
+    if !failed.is_empty() {
+        s.push_str("<ul id=\"failed-checks\">\n");
+        for c in &failed {
+            let by = if c.margin.is_finite() {
+                let unit = if c.unit == "ratio" || c.unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" {}", c.unit)
+                };
+                format!(" fails by {}{unit}", num(c.margin.abs()))
+            } else {
+                " fails".to_string()
+            };
+            let when = c.worst_time_s.map_or(String::new(), |t| {
+                format!(" <span class=\"when\">(worst at t = {} s)</span>", num(t))
+            });
+            let allowed_note = if allowed.contains(&c.name) {
+                " <span class=\"allowed\">[allowed: the motion was simulated anyway]</span>"
+            } else {
+                ""
+            };
+            let _ = writeln!(
+                s,
+                "<li class=\"failed-check\" data-check=\"{0}\"><b><code>{0}</code>{by}</b>{allowed_note}: {1}{when}</li>",
+                esc(&c.name),
+                esc(&c.detail),
+            );
+        }
+        s.push_str("</ul>\n");
+    }
+    let _ = writeln!(
+        s,
+        "<div id=\"outcome\" class=\"outcome\">Outcome: {}</div>",
         esc(&sm.outcome.reason)
     );
+    let suggestions = suggestion_texts(run);
+    if !suggestions.is_empty() {
+        s.push_str(
+            "<div id=\"suggestions\">Smallest single change that passes each failed static check \
+             (all other keys unchanged):<ul>\n",
+        );
+        for (check, text) in &suggestions {
+            let _ = writeln!(
+                s,
+                "<li><code>{}</code>: <code>{}</code></li>",
+                esc(check),
+                esc(text)
+            );
+        }
+        s.push_str("</ul></div>\n");
+    }
+    s.push_str("</div>\n");
 }
 
 fn checks(s: &mut String, run: &RunData) {
     s.push_str(
-        "<h2 id=\"checks\">Checks</h2>\n<div class=\"scroll\"><table id=\"checks-table\"><thead><tr>\
+        "<div class=\"scroll\"><table id=\"checks-table\"><thead><tr>\
          <th>check</th><th>result</th><th>margin</th><th>unit</th><th>detail</th><th>worst at [s]</th>\
          </tr></thead><tbody>\n",
     );
@@ -296,7 +401,6 @@ fn checks(s: &mut String, run: &RunData) {
 
 fn cycles(s: &mut String, run: &RunData) {
     let recs = &run.summary.cycles;
-    s.push_str("<h2 id=\"cycles\">Cycles</h2>\n");
     if recs.is_empty() {
         s.push_str("<p class=\"note\">No cycle started.</p>\n");
         return;
@@ -367,7 +471,6 @@ fn figure(s: &mut String, id: &str, svg: &str, caption: &str) {
 }
 
 fn plots_section(s: &mut String, run: &RunData) -> Result<()> {
-    s.push_str("<h2 id=\"plots\">Plots</h2>\n");
     if !run.has_motion() {
         let _ = writeln!(
             s,
@@ -554,6 +657,17 @@ fn force_analysis(s: &mut String, run: &RunData) {
     s.push_str("</div>\n");
 }
 
+/// A section that the reader can fold: `<details>` with the heading as its summary.
+fn collapsible(s: &mut String, id: &str, title: &str, open: bool, body: impl FnOnce(&mut String)) {
+    let _ = writeln!(
+        s,
+        "<details id=\"{id}\" class=\"section\"{}><summary><h2>{title}</h2></summary>",
+        if open { " open" } else { "" }
+    );
+    body(s);
+    s.push_str("</details>\n");
+}
+
 fn heading(run: &RunData) -> String {
     let raw = &run.summary.raw;
     match (
@@ -612,17 +726,24 @@ pub fn render_html(run: &RunData) -> Result<String> {
     s.push_str("<pre id=\"js-errors\"></pre>\n");
     verdict(&mut s, run);
     s.push_str(
-        "<nav><a href=\"#parameters\">parameters</a><a href=\"#geometry\">geometry</a>\
-         <a href=\"#checks\">checks</a><a href=\"#cycles\">cycles</a><a href=\"#plots\">plots</a>\
-         <a href=\"#animation\">animation</a></nav>\n",
+        "<nav><a href=\"#plots\">plots</a><a href=\"#animation\">animation</a>\
+         <a href=\"#checks\">checks</a><a href=\"#cycles\">cycles</a>\
+         <a href=\"#parameters\">parameters</a><a href=\"#geometry\">geometry</a></nav>\n",
     );
-    parameters(&mut s, run);
-    geometry(&mut s, run);
-    checks(&mut s, run);
-    cycles(&mut s, run);
+    // The figures first, then the tables (collapsible; the parameters and the geometry
+    // start closed).
+    s.push_str("<h2 id=\"plots\">Plots</h2>\n");
     plots_section(&mut s, run)?;
     s.push_str("<h2 id=\"animation\">Animation</h2>\n");
     s.push_str(&animation::section(run));
+    collapsible(&mut s, "checks", "Checks", true, |s| checks(s, run));
+    collapsible(&mut s, "cycles", "Cycles", true, |s| cycles(s, run));
+    collapsible(&mut s, "parameters", "Parameters", false, |s| {
+        parameters(s, run)
+    });
+    collapsible(&mut s, "geometry", "Derived geometry", false, |s| {
+        geometry(s, run)
+    });
     let files = if run.forces.is_some() {
         "summary.json, trajectory.csv, legs.csv and forces.csv"
     } else {

@@ -23,6 +23,15 @@
     stage.setAttribute('data-rect', [r.left + window.scrollX, r.top + window.scrollY, r.width, r.height]
       .map(function (v) { return Math.round(v); }).join(','));
   }
+  // Where the first failed check is drawn, and whether the page is wider than the window.
+  var first = document.querySelector('.failed-check');
+  if (first) {
+    var f = first.getBoundingClientRect();
+    first.setAttribute('data-rect', [f.left + window.scrollX, f.top + window.scrollY, f.width, f.height]
+      .map(function (v) { return Math.round(v); }).join(','));
+  }
+  document.body.setAttribute('data-scroll-width', String(document.documentElement.scrollWidth));
+  document.body.setAttribute('data-client-width', String(document.documentElement.clientWidth));
   document.body.setAttribute('data-page-height', String(Math.ceil(document.documentElement.scrollHeight)));
   document.body.setAttribute('data-plots', String(figs.length));
   document.body.setAttribute('data-plots-ok', String(good));

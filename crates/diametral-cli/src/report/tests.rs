@@ -45,7 +45,7 @@ fn count(haystack: &str, needle: &str) -> usize {
 
 #[test]
 fn render_is_deterministic_and_the_same_from_bytes_and_from_dir() {
-    for name in ["completed", "stalled", "not_started"] {
+    for name in ["completed", "stalled", "not_started", "allowed"] {
         let a = render_html(&fixture(name)).unwrap();
         let b = render_html(&fixture(name)).unwrap();
         assert_eq!(a, b, "{name}: two renders differ");
@@ -564,4 +564,86 @@ fn force_analysis_of_the_summary_is_shown() {
     assert_eq!(run.summary.force_model(), Some("particle"));
     assert!(!plots::energy_svg(&run).unwrap().contains("actuator input"));
     render_html(&run).unwrap();
+}
+
+#[test]
+fn the_first_screen_is_the_verdict_with_every_failed_check_then_the_figures() {
+    for name in ["completed", "stalled", "not_started", "allowed"] {
+        let run = fixture(name);
+        let html = render_html(&run).unwrap();
+        let verdict = html.find("id=\"verdict\"").unwrap();
+        let verdict_end = verdict + html[verdict..].find("\n</div>\n").unwrap();
+        let boxed = &html[verdict..verdict_end];
+        // Every failed check has its own line in the verdict box, with its margin and detail.
+        let failed: Vec<_> = run.summary.checks.iter().filter(|c| !c.ok).collect();
+        assert!(!failed.is_empty(), "{name}");
+        assert_eq!(
+            count(boxed, "<li class=\"failed-check\""),
+            failed.len(),
+            "{name}"
+        );
+        for c in &failed {
+            let line = boxed
+                .split("<li class=\"failed-check\"")
+                .find(|l| l.contains(&format!("data-check=\"{}\"", c.name)))
+                .unwrap_or_else(|| panic!("{name}: no line for {}", c.name));
+            assert!(
+                line.contains(&format!("fails by {}", style::num(c.margin.abs()))),
+                "{line}"
+            );
+            assert!(line.contains(&style::esc(&c.detail)), "{line}");
+        }
+        // Figures before the tables; the parameter and geometry tables fold and start closed.
+        let first_table = html.find("id=\"checks\"").unwrap();
+        assert!(verdict < html.find("id=\"plots\"").unwrap(), "{name}");
+        assert!(html.find("id=\"plots\"").unwrap() < first_table, "{name}");
+        if let Some(fig) = html.find("<figure class=\"plot\"") {
+            assert!(fig < first_table, "{name}");
+        }
+        for id in ["parameters", "geometry"] {
+            assert!(
+                html.contains(&format!("<details id=\"{id}\" class=\"section\"><summary>")),
+                "{name}: {id}"
+            );
+        }
+        assert!(html.contains("<details id=\"checks\" class=\"section\" open>"));
+    }
+    // The failed static check of the paper's Simulation 2 comes with its smallest changes.
+    let html = render_html(&fixture("not_started")).unwrap();
+    assert!(html.contains("id=\"suggestions\""));
+    assert!(
+        html.contains("robot.leg_length_m \u{2265} 0.609627 m (now 0.6 m)"),
+        "suggestion"
+    );
+    assert!(html.contains("gait.r10_m \u{2264} 0.143716 m"));
+    // A feasible run has no failed-check list.
+    let mut v: serde_json::Value =
+        serde_json::from_slice(&read("completed", "summary.json")).unwrap();
+    v["feasible"] = serde_json::json!(true);
+    for c in v["checks"].as_array_mut().unwrap() {
+        c["ok"] = serde_json::json!(true);
+    }
+    let run = RunData::from_bytes(
+        &serde_json::to_vec(&v).unwrap(),
+        &read("completed", "trajectory.csv"),
+        &read("completed", "legs.csv"),
+        None,
+    )
+    .unwrap();
+    let html = render_html(&run).unwrap();
+    assert!(html.contains("FEASIBLE</span> \u{2014} all"));
+    assert!(!html.contains("class=\"failed-check\""));
+}
+
+#[test]
+fn an_allowed_run_draws_the_paper_sim2_motion_and_marks_the_allowance() {
+    let run = fixture("allowed");
+    assert!(run.has_motion());
+    let html = render_html(&run).unwrap();
+    assert!(html.contains("INFEASIBLE"));
+    assert!(html.contains("[allowed: the motion was simulated anyway]"));
+    assert_eq!(count(&html, "<figure class=\"plot\""), 4);
+    assert_eq!(super::html::allowed_checks(&run), ["leg_travel"]);
+    // Phase I starts at theta0 = 80 deg (the paper's Simulation 2, Fig. 9).
+    assert!((run.trajectory.theta_deg[0] - 80.0).abs() < 1e-9);
 }

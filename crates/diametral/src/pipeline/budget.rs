@@ -10,6 +10,7 @@ use crate::analysis::checks;
 use crate::error::ParamError;
 use crate::model::Model;
 use crate::motion::run::{Motion, SimulationParams, run_cycles};
+use crate::pipeline::evaluate::RunOptions;
 
 /// The size of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,9 +64,22 @@ pub fn samples_between(t0: f64, t1: f64, rate: f64) -> u64 {
 /// The size of the run [`crate::simulate`] would make of `model` with `params`, without
 /// making it (cost: the cycles' timing, no samples).
 pub fn estimate(model: &Model, params: &SimulationParams) -> Result<RunEstimate, ParamError> {
+    estimate_with(model, params, &RunOptions::default())
+}
+
+/// [`estimate`] of the run [`crate::run`] makes with `options`: a failing static check that
+/// `options` allows does not stop it.
+pub fn estimate_with(
+    model: &Model,
+    params: &SimulationParams,
+    options: &RunOptions,
+) -> Result<RunEstimate, ParamError> {
     params.validate()?;
     let statics = checks::static_checks(model);
-    if statics.iter().any(|c| !c.ok && c.kind.stops_run()) {
+    if statics
+        .iter()
+        .any(|c| !c.ok && c.kind.stops_run() && !options.allowed.contains(&c.kind))
+    {
         return Ok(RunEstimate {
             samples: 0,
             modes: 0,

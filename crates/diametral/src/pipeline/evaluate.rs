@@ -69,6 +69,9 @@ pub struct Verdict {
     pub cost_of_transport: Option<f64>,
     /// Why the run did not start (the first stopping static check), if it did not.
     pub not_started_by: Option<CheckKind>,
+    /// The failing static checks the run's options allowed ([`RunOptions::allowed`]): they
+    /// still fail (the verdict is infeasible), but did not stop the run.
+    pub allowed: Vec<CheckKind>,
 }
 
 impl Verdict {
@@ -193,6 +196,7 @@ pub fn evaluate_run(
         period_s: None,
         cost_of_transport: None,
         not_started_by: None,
+        allowed: Vec::new(),
     };
     // A failing geometric check stops the run before it starts, unless allowed.
     let stop = verdict
@@ -200,6 +204,11 @@ pub fn evaluate_run(
         .find(|c| !c.ok && c.kind.stops_run() && !options.allowed.contains(&c.kind))
         .map(|c| c.kind);
     verdict.not_started_by = stop;
+    verdict.allowed = verdict
+        .values()
+        .filter(|c| !c.ok && c.kind.stops_run() && options.allowed.contains(&c.kind))
+        .map(|c| c.kind)
+        .collect();
     if verdict.not_started_by.is_some() {
         return Ok((verdict, None));
     }
@@ -471,6 +480,7 @@ mod tests {
         .unwrap();
         assert_eq!(v.status, Status::NotStarted);
         assert_eq!(v.not_started_by, Some(CheckKind::LegTravel));
+        assert!(v.allowed.is_empty());
         assert!(m.is_none());
         // ... unless allowed: the motion runs, the check still fails.
         let options = RunOptions {
@@ -482,6 +492,8 @@ mod tests {
         assert!(v.clearance.is_some() && v.forces.is_some());
         assert_eq!(v.first_failed().map(|c| c.kind), Some(CheckKind::LegTravel));
         assert!(!v.feasible());
+        assert_eq!(v.allowed, vec![CheckKind::LegTravel]);
+        assert_eq!(v.not_started_by, None);
     }
 
     use crate::model::impact::ImpactModel;
