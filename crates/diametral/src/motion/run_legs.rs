@@ -197,6 +197,7 @@ fn consistent_cycle(
     hyp: bool,
     c: usize,
     t1s: f64,
+    slope: &mut Option<f64>,
 ) -> (LegCycle, CycleFound, usize) {
     let g_of = |cyc: &LegCycle, x: f64| {
         if cyc.phase_two.completes() {
@@ -256,6 +257,19 @@ fn consistent_cycle(
         let here = prev;
         prev = Some((x, g));
         let prev = here;
+        if let Some((xp, gp)) = prev
+            && g.is_finite()
+            && gp.is_finite()
+            && x != xp
+        {
+            *slope = Some((g - gp) / (x - xp));
+        }
+        // Without a previous point this time, the slope g' of the last solve of this cycle
+        // (a later sweep moves the root only a little): a Newton step.
+        let newton = match (prev, *slope) {
+            (None, Some(d)) if g.is_finite() && d < 0.0 => Some(x - g / d),
+            _ => None,
+        };
         x = match (lo, hi) {
             (Some((a, ga)), Some((b, gb))) => {
                 if (b - a).abs() <= FIXED_POINT_TOL_S {
@@ -285,7 +299,10 @@ fn consistent_cycle(
                         a + ga
                     }
                 }
-                _ if ga.is_finite() => (a + ga).max(a * (1.0 + 1e-9)),
+                _ if ga.is_finite() => match newton {
+                    Some(s) if s > a && s < a + 100.0 * ga => s,
+                    _ => (a + ga).max(a * (1.0 + 1e-9)),
+                },
                 _ => 2.0 * a,
             },
             (None, Some((b, gb))) => match prev {
@@ -297,7 +314,10 @@ fn consistent_cycle(
                         b + gb
                     }
                 }
-                _ => b + gb,
+                _ => match newton {
+                    Some(s) if s < b && s > b + 100.0 * gb && s > 0.0 => s,
+                    _ => b + gb,
+                },
             },
             (None, None) => unreachable!("one side is set"),
         };
@@ -329,7 +349,9 @@ fn sweep(
     k: usize,
     hyp: bool,
     guess: &[f64],
+    slopes: &mut Vec<Option<f64>>,
 ) -> (Pass, bool, usize) {
+    slopes.resize(k, None);
     let model = motion.model.clone();
     let t1 = model.phase_one.duration_s();
     let mut cycles = Vec::with_capacity(k);
@@ -348,7 +370,7 @@ fn sweep(
                 t2.push(guess_of(t2.len()));
             }
         }
-        let (cyc, found, e) = consistent_cycle(motion, &model, t2, hyp, c, t);
+        let (cyc, found, e) = consistent_cycle(motion, &model, t2, hyp, c, t, &mut slopes[c]);
         evals += e;
         t += t1 + t2[c];
         cycles.push(cyc);
@@ -388,10 +410,11 @@ pub fn solve_with_legs(model: &Model, params: &SimulationParams) -> LegRun {
     let mut hyp = false;
     let mut flips = 0;
     let mut stalled_pass: Option<Pass> = None;
+    let mut slopes = Vec::new();
     loop {
         let x = t2.clone();
         let old = hyp;
-        let (p, ok, e) = sweep(&mut motion, &mut t2, k, hyp, &guess);
+        let (p, ok, e) = sweep(&mut motion, &mut t2, k, hyp, &guess, &mut slopes);
         cycles_ok = ok;
         integrations += e;
         sweeps += 1;
