@@ -75,7 +75,7 @@ fn config_doc_key_tables_are_generated_and_fresh() {
 /// No key is documented as unused or as a later feature: every key of the table changes
 /// a result (the library's `every_result_key_changes_the_evaluation` test proves it) or is
 /// marked output-only. Checked in the key table itself, the generated docs, `show-config`,
-/// and the prose of docs/config.md and docs/output.md.
+/// the prose of docs/*.md and the READMEs, and the comments of the example configs.
 #[test]
 fn no_doc_calls_a_used_key_unused_or_later() {
     const STALE: &[&str] = &[
@@ -96,8 +96,24 @@ fn no_doc_calls_a_used_key_unused_or_later() {
         .iter()
         .map(|k| (k.path.to_string(), format!("{} {}", k.meaning, k.range())))
         .collect();
-    texts.push(("docs/config.md".into(), doc("config.md")));
-    texts.push(("docs/output.md".into(), doc("output.md")));
+    for name in ["config.md", "output.md", "model.md", "forces.md"] {
+        texts.push((format!("docs/{name}"), doc(name)));
+    }
+    let root = workspace_root();
+    for readme in ["README.md", "crates/diametral-py/README.md"] {
+        texts.push((readme.into(), fs::read_to_string(root.join(readme)).unwrap()));
+    }
+    // The example configs carry show-config's key comments: they must be today's.
+    let mut examples: Vec<_> = fs::read_dir(root.join("docs/examples"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    examples.sort();
+    assert!(!examples.is_empty(), "docs/examples holds the example configs");
+    for p in examples {
+        texts.push((p.display().to_string(), fs::read_to_string(&p).unwrap()));
+    }
     texts.push(("show-config".into(), show));
     for (what, text) in texts {
         let lower = text.to_lowercase();
