@@ -5,6 +5,8 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 use diametral::forces::ForceModel;
 
+pub use crate::config::ConfigSource;
+
 /// Simulate circular robots with N equispaced diametral legs.
 #[derive(Debug, Parser)]
 #[command(
@@ -58,19 +60,6 @@ pub struct ReportArgs {
     /// A `simulate` output directory.
     #[arg(value_name = "DIR")]
     pub dir: PathBuf,
-}
-
-/// Where the config comes from: a file or a preset, at most one; with neither, every
-/// command uses the `paper-sim1` preset.
-#[derive(Debug, Args)]
-pub struct ConfigSource {
-    /// TOML config file (see docs/config.md); with neither CONFIG nor --preset, the
-    /// `paper-sim1` preset.
-    #[arg(value_name = "CONFIG", conflicts_with = "preset")]
-    pub config: Option<PathBuf>,
-    /// Use the built-in preset NAME instead of a file (see `diametral presets`).
-    #[arg(long, value_name = "NAME")]
-    pub preset: Option<String>,
 }
 
 /// Arguments of `simulate`.

@@ -16,6 +16,7 @@ use std::fmt;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
+use clap::Args;
 use diametral::forces::ForceConfig;
 use diametral::{Model, ParamError, SimulationParams};
 use toml::de::{DeTable, DeValue};
@@ -27,6 +28,19 @@ use crate::schema::{self, KeySpec, ValueKind};
 /// A complete, effective config: the library's [`diametral::keys::Config`] (robot, gait,
 /// run parameters, forces), every default filled in.
 pub use diametral::keys::Config;
+
+/// Where the config comes from: a file or a preset, at most one; with neither, every
+/// command uses the `paper-sim1` preset.
+#[derive(Debug, Args)]
+pub struct ConfigSource {
+    /// TOML config file (see docs/config.md); with neither CONFIG nor --preset, the
+    /// `paper-sim1` preset.
+    #[arg(value_name = "CONFIG", conflicts_with = "preset")]
+    pub config: Option<PathBuf>,
+    /// Use the built-in preset NAME instead of a file (see `diametral presets`).
+    #[arg(long, value_name = "NAME")]
+    pub preset: Option<String>,
+}
 
 /// Where a config came from.
 #[derive(Debug, Clone, PartialEq, Eq)]

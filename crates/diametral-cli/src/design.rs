@@ -18,8 +18,7 @@ use diametral::periodic::periodic_report;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::cli::ConfigSource;
-use crate::config::{self, LoadedConfig, Source};
+use crate::config::{self, ConfigSource, LoadedConfig, Source};
 use crate::console::num;
 use crate::error::InputError;
 use crate::summary::{SourceRecord, Tool};
@@ -401,7 +400,7 @@ fn header(out: &mut String, source: &Source) {
 fn limits(args: &LimitsArgs) -> Result<String> {
     let scan = args.scan.as_deref().map(parse_scan).transpose()?;
     let loaded = load(&args.source)?;
-    let threads = crate::sweep::threads(args.threads)?;
+    let threads = crate::workers::threads(args.threads)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

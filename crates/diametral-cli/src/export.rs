@@ -22,8 +22,7 @@ use diametral::simulation::{EventKind, Mode};
 use diametral::{Model, Simulation};
 use serde::Serialize;
 
-use crate::cli::ConfigSource;
-use crate::config::{self, Config};
+use crate::config::{self, Config, ConfigSource};
 use crate::error::InputError;
 use crate::output::OutputSet;
 use crate::summary::{SourceRecord, Tool};

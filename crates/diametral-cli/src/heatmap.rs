@@ -12,7 +12,7 @@
 use anyhow::{Result, anyhow};
 use plotters::prelude::*;
 
-use crate::sweep::{Axis, Row};
+use diametral::sweep::{Axis, Row};
 
 /// Colour of the outline of the feasible region.
 pub const OUTLINE_COLOR: RGBColor = RGBColor(0xD6, 0x27, 0x28);

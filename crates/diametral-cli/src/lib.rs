@@ -42,6 +42,7 @@ pub mod show;
 pub mod summary;
 pub mod sweep;
 pub mod tables;
+pub mod workers;
 
 use std::io::Write;
 

@@ -10,7 +10,7 @@
 
 use std::fmt::Write as _;
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow};
@@ -22,8 +22,7 @@ use diametral::design::optimize::{
 use plotters::prelude::*;
 use serde::Serialize;
 
-use crate::cli::ConfigSource;
-use crate::config::{self, Config, LoadedConfig, Source};
+use crate::config::{self, Config, ConfigSource, LoadedConfig, Source};
 use crate::console::num;
 use crate::error::InputError;
 use crate::output::OutputSet;
@@ -355,8 +354,17 @@ pub fn plan_for(loaded: LoadedConfig, args: &OptimizeArgs) -> Result<Plan, Input
         }
     };
     let threads = match &args.threads {
-        None => rayon::current_num_threads(),
-        Some(t) => parse_int("--threads", t, 1, 256)? as usize,
+        None => crate::workers::threads(None)?,
+        Some(t) => {
+            let n = t.trim().parse::<usize>().map_err(|_| {
+                bad(
+                    "--threads",
+                    t,
+                    "must be a positive integer (at most 4 per core)",
+                )
+            })?;
+            crate::workers::threads(Some(n))?
+        }
     };
     opt::validate(&design_of(base), &options, &set_key)
         .map_err(|e| InputError::new(format!("{}: {e}", loaded.source)))?;
@@ -484,25 +492,6 @@ fn no_feasible(source: &Source, r: &Optimum) -> InputError {
         variables_text(&r.best.variables),
         failing_text(&r.best)
     ))
-}
-
-fn split_path(path: &Path) -> Result<(PathBuf, String), InputError> {
-    let name = path
-        .file_name()
-        .and_then(|n| n.to_str())
-        .filter(|n| !n.is_empty() && !n.starts_with(crate::output::TEMP_PREFIX))
-        .filter(|_| !path.to_string_lossy().ends_with(['/', '\\']))
-        .ok_or_else(|| {
-            InputError::new(format!(
-                "invalid output path `{}`: it must name a file",
-                path.display()
-            ))
-        })?;
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    Ok((dir, name.to_string()))
 }
 
 /// The optimum as a commented config file that `simulate` runs.
@@ -644,7 +633,7 @@ pub fn run(args: &OptimizeArgs) -> Result<String> {
     }
     let (csv_dir, out_name) = match &args.out {
         Some(p) => {
-            let (d, n) = split_path(p)?;
+            let (d, n) = crate::output::split_file_path(p)?;
             (Some(d), Some(n))
         }
         None => (None, None),
@@ -989,9 +978,9 @@ pub fn pareto_plan(plan: &Plan, bar: bool) -> Result<ParetoOutcome> {
 
 fn run_pareto(args: &OptimizeArgs, plan: &Plan) -> Result<String> {
     let (first, second, _) = plan.pareto.expect("pareto plan");
-    let (dir, name) = split_path(&args.pareto_out)?;
+    let (dir, name) = crate::output::split_file_path(&args.pareto_out)?;
     let svg_path = args.pareto_out.with_extension("svg");
-    let (_, svg_name) = split_path(&svg_path)?;
+    let (_, svg_name) = crate::output::split_file_path(&svg_path)?;
     if svg_name == name {
         return Err(InputError::new(format!(
             "invalid --pareto-out `{}`: the SVG would overwrite the CSV",

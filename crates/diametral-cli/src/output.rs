@@ -760,6 +760,33 @@ fn clean_stale_files(dir: &Path) {
     }
 }
 
+/// Splits a `--out FILE` path into its directory (`.` when it has none) and its file name,
+/// for the commands that write one file (`sweep`, `design optimize`): a path that ends in a
+/// separator or names no file is refused.
+pub fn split_file_path(path: &Path) -> Result<(PathBuf, String), InputError> {
+    let text = path.to_string_lossy();
+    if text.ends_with(['/', '\\']) {
+        return Err(InputError::new(format!(
+            "invalid output path `{text}`: it must name a file, not a directory"
+        )));
+    }
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .filter(|n| !n.is_empty() && !n.starts_with(TEMP_PREFIX))
+        .ok_or_else(|| {
+            InputError::new(format!(
+                "invalid output path `{}`: it must name a file",
+                path.display()
+            ))
+        })?;
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    Ok((dir, name.to_string()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -8,8 +8,8 @@
 use diametral::forces::{ForceConfig, ForceModel};
 use diametral::{Gait, ImpactModel, Profile, Robot, SimulationParams};
 
-use crate::config::Config;
 use crate::error::InputError;
+use diametral::keys::Config;
 
 /// The preset `simulate` runs when given no config.
 pub const DEFAULT_PRESET: &str = "paper-sim1";

@@ -19,7 +19,7 @@
 
 use std::fmt::Write as _;
 use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -28,17 +28,13 @@ use diametral::Status;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::cli::ConfigSource;
-use crate::config::{self, LoadedConfig};
+use crate::config::{self, ConfigSource, LoadedConfig};
 use crate::error::InputError;
 use crate::heatmap;
 use crate::output::OutputSet;
 use crate::summary::{SourceRecord, Tool};
 
 pub use diametral::sweep::{Axis, MAX_DESIGNS, METRICS, Row, SweepGrid};
-
-/// Most worker threads, per core of the machine (`--threads` above this is refused).
-pub const THREADS_PER_CORE: usize = 4;
 
 /// Result columns of `sweep.csv`, after one column per varied key.
 pub const RESULT_COLUMNS: &[&str] = &[
@@ -112,20 +108,6 @@ pub fn parse_vary(text: &str, kind: &'static str) -> Result<Axis, InputError> {
     };
     let (start, stop, step) = (num("START", a)?, num("STOP", b)?, num("STEP", c)?);
     Axis::stepped(key, start, stop, step, kind).map_err(|e| bad(e.to_string()))
-}
-
-/// The number of worker threads: `--threads N` (1 ..= [`THREADS_PER_CORE`] x the cores) or
-/// one per core.
-pub fn threads(arg: Option<usize>) -> Result<usize, InputError> {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let max = THREADS_PER_CORE * cores;
-    match arg {
-        None => Ok(rayon::current_num_threads().min(max)),
-        Some(n) if (1..=max).contains(&n) => Ok(n),
-        Some(n) => Err(InputError::new(format!(
-            "invalid --threads: {n}: must be an integer in 1..={max} (at most {THREADS_PER_CORE} per core; this machine has {cores} cores)"
-        ))),
-    }
 }
 
 /// A validated sweep, ready to run.
@@ -287,30 +269,6 @@ pub struct KeyRecord {
     pub values: usize,
 }
 
-fn split_path(path: &Path) -> Result<(PathBuf, String), InputError> {
-    let text = path.to_string_lossy();
-    if text.ends_with(['/', '\\']) {
-        return Err(InputError::new(format!(
-            "invalid output path `{text}`: it must name a file, not a directory"
-        )));
-    }
-    let name = path
-        .file_name()
-        .and_then(|n| n.to_str())
-        .filter(|n| !n.is_empty() && !n.starts_with(crate::output::TEMP_PREFIX))
-        .ok_or_else(|| {
-            InputError::new(format!(
-                "invalid output path `{}`: it must name a file",
-                path.display()
-            ))
-        })?;
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    Ok((dir, name.to_string()))
-}
-
 /// `sweep`: validate, evaluate every design, then write the CSV (and heatmap) atomically.
 pub fn run(args: &SweepArgs) -> Result<String> {
     let loaded = config::load(
@@ -353,8 +311,8 @@ pub fn run(args: &SweepArgs) -> Result<String> {
     if args.heatmap_out.is_some() && metric.is_none() {
         return Err(InputError::new("--heatmap-out needs --heatmap METRIC").into());
     }
-    let threads = threads(args.threads)?;
-    let (csv_dir, csv_name) = split_path(&args.out)?;
+    let threads = crate::workers::threads(args.threads)?;
+    let (csv_dir, csv_name) = crate::output::split_file_path(&args.out)?;
     let svg = match &metric {
         None => None,
         Some(_) => {
@@ -362,7 +320,7 @@ pub fn run(args: &SweepArgs) -> Result<String> {
                 .heatmap_out
                 .clone()
                 .unwrap_or_else(|| args.out.with_extension("svg"));
-            let (dir, name) = split_path(&path)?;
+            let (dir, name) = crate::output::split_file_path(&path)?;
             if dir == csv_dir && name == csv_name {
                 return Err(InputError::new(format!(
                     "invalid --heatmap-out `{}`: it is the CSV file too",

@@ -101,7 +101,10 @@ fn no_doc_calls_a_used_key_unused_or_later() {
     }
     let root = workspace_root();
     for readme in ["README.md", "crates/diametral-py/README.md"] {
-        texts.push((readme.into(), fs::read_to_string(root.join(readme)).unwrap()));
+        texts.push((
+            readme.into(),
+            fs::read_to_string(root.join(readme)).unwrap(),
+        ));
     }
     // The example configs carry show-config's key comments: they must be today's.
     let mut examples: Vec<_> = fs::read_dir(root.join("docs/examples"))
@@ -110,7 +113,10 @@ fn no_doc_calls_a_used_key_unused_or_later() {
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     examples.sort();
-    assert!(!examples.is_empty(), "docs/examples holds the example configs");
+    assert!(
+        !examples.is_empty(),
+        "docs/examples holds the example configs"
+    );
     for p in examples {
         texts.push((p.display().to_string(), fs::read_to_string(&p).unwrap()));
     }

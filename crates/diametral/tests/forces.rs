@@ -599,6 +599,8 @@ fn energy_balance_closes() {
     let cases = [
         paper_fast(0.0, 200.0),
         paper_fast(0.3, 200.0),
+        // Near-massless legs: the Phase II work is ~1e-9 of the energy scale.
+        paper_fast(1e-9, 200.0),
         design(3, 72.0, 0.15, 0.25, 0.0562, 0.0, 200.0),
         design(4, 75.0, 0.1, 0.3, 0.03, 0.2, 200.0),
         design(2, 60.0, 0.1, 0.3, 0.03, 0.1, 200.0),
@@ -659,6 +661,30 @@ fn energy_balance_closes() {
                 } else {
                     assert!(e.cost_of_transport.is_none() && e.touchdown_loss_j.is_none());
                 }
+            }
+        }
+    }
+}
+
+/// The energy table is continuous in the leg mass: at M_r = 1e-9 kg (found by the fuzz
+/// run, where the adaptive quadrature used to refine the tiny Phase II work through its
+/// own rounding noise up to the panel budget, ~1 s per table) every cycle's work and
+/// losses equal the massless table's to 1e-7 of the energy scale M g L.
+#[test]
+fn energy_table_is_continuous_at_vanishing_leg_mass() {
+    let (a, b) = (paper_fast(0.0, 200.0), paper_fast(1e-9, 200.0));
+    for model in [ForceModel::MinNorm, ForceModel::MinFriction] {
+        let (ta, tb) = (analysis(&a, model).energy, analysis(&b, model).energy);
+        let s = ta.weight_n * a.model.robot.leg_length_m;
+        assert_eq!(ta.cycles.len(), tb.cycles.len());
+        for (x, y) in ta.cycles.iter().zip(&tb.cycles) {
+            for (what, u, v) in [
+                ("phase1_work_j", x.phase1_work_j, y.phase1_work_j),
+                ("phase2_work_j", x.phase2_work_j, y.phase2_work_j),
+                ("braking_loss_j", x.braking_loss_j, y.braking_loss_j),
+                ("input_j", x.input_j, y.input_j),
+            ] {
+                assert!((u - v).abs() <= 1e-7 * s, "{what}: {u:e} vs {v:e}");
             }
         }
     }

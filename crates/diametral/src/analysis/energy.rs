@@ -255,6 +255,12 @@ impl Quad {
     /// integral of their absolute values; the rest (e.g. positive parts, which have kinks)
     /// ride along on the same panels. Returns the integrals and an estimate of their
     /// absolute error (the largest controlled component's, summed over panels).
+    ///
+    /// `energy_scale_j` floors the tolerance at GL_RTOL of the robot's energy scale (its
+    /// weight times the leg length): an integral far below it (the Phase II work of
+    /// near-massless legs) is accepted at that absolute accuracy instead of being refined
+    /// through its own rounding noise up to the panel budget.
+    #[allow(clippy::too_many_arguments)]
     fn integrate(
         &self,
         a: f64,
@@ -262,6 +268,7 @@ impl Quad {
         breaks: &[f64],
         dim: usize,
         controlled: usize,
+        energy_scale_j: f64,
         f: &mut impl FnMut(f64, &mut [f64]),
     ) -> (Vec<f64>, f64) {
         let mut total = vec![0.0; dim];
@@ -296,7 +303,7 @@ impl Quad {
                 stack.push((lo, hi, est, 0));
             }
         }
-        let tol = GL_RTOL * scale;
+        let tol = GL_RTOL * scale.max(energy_scale_j);
         let width = b - a;
         let (mut left, mut right) = (vec![0.0; dim], vec![0.0; dim]);
         let mut panels = 0usize;
@@ -358,6 +365,7 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
     let p1 = &model.phase_one;
     let breaks = profile_breaks(&model.gait.profile, p1.duration_s());
     let has_leg_mass = robot.leg_mass_kg > 0.0;
+    let energy_scale = weight * robot.leg_length_m;
     let mut phase1_cache: Option<(f64, f64, f64, f64)> = None;
     for (ci, span) in sim.spans.iter().enumerate() {
         let c = ci as u32;
@@ -388,14 +396,15 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
                 (w, *pos, *err)
             }
             _ => {
-                let (v, err) = quad.integrate(0.0, t1, &breaks, n + 1, n, &mut |tau, out| {
-                    kinematics_at(sim, Mode::PhaseOne, c, tau, &mut kin);
-                    solver.solve(&kin, force_model, &mut legs);
-                    for (o, l) in out.iter_mut().zip(&legs) {
-                        *o = l.power_w;
-                    }
-                    out[n] = legs.iter().map(|l| l.power_w.max(0.0)).sum();
-                });
+                let (v, err) =
+                    quad.integrate(0.0, t1, &breaks, n + 1, n, energy_scale, &mut |tau, out| {
+                        kinematics_at(sim, Mode::PhaseOne, c, tau, &mut kin);
+                        solver.solve(&kin, force_model, &mut legs);
+                        for (o, l) in out.iter_mut().zip(&legs) {
+                            *o = l.power_w;
+                        }
+                        out[n] = legs.iter().map(|l| l.power_w.max(0.0)).sum();
+                    });
                 let w = v[..n].to_vec();
                 if !has_leg_mass {
                     phase1_cache =
@@ -413,7 +422,7 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
                 PhaseTwoEnd::Stall { apex_time_s, .. } => vec![apex_time_s],
                 PhaseTwoEnd::Touchdown { .. } => Vec::new(),
             };
-            let (v, err) = quad.integrate(0.0, t2, &apex, 2, 2, &mut |tau, out| {
+            let (v, err) = quad.integrate(0.0, t2, &apex, 2, 2, energy_scale, &mut |tau, out| {
                 kinematics_at(sim, Mode::PhaseTwo, c, tau, &mut kin);
                 let f = solver.solve(&kin, force_model, &mut legs);
                 out[0] = legs.iter().map(|l| l.power_w).sum::<f64>();
