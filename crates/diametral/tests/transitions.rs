@@ -60,12 +60,16 @@ proptest! {
         let end = p1.state(p1.duration_s());
         let a = braking(ImpactModel::RigidBody, p1, &end, mass);
         let b = braking(ImpactModel::Paper, p1, &end, mass);
-        prop_assert!((a.rate_after - b.rate_after).abs() <= 1e-12 * b.rate_after.abs());
+        // The impulse solutions are exact to rounding of the state before the impact: near
+        // theta0 = 90 deg the factor cos(theta0) leaves only ~2% of the rate (the saved
+        // proptest case: f = 0.0178), so compare on the scale of the rate before.
+        let before = a.speed_before_mps / m.geometry.pivot_radius_m;
+        prop_assert!((a.rate_after - b.rate_after).abs() <= 1e-12 * (b.rate_after.abs() + before));
         let f = m.geometry.velocity_factor;
         prop_assert!((a.speed_after_mps - f * a.speed_before_mps).abs() <= 1e-12 * a.speed_before_mps);
         let c = touchdown(ImpactModel::RigidBody, p1, w, mass);
         let d = touchdown(ImpactModel::Paper, p1, w, mass);
-        prop_assert!((c.rate_after - d.rate_after).abs() <= 1e-12 * d.rate_after.abs());
+        prop_assert!((c.rate_after - d.rate_after).abs() <= 1e-12 * (d.rate_after.abs() + w));
         prop_assert!((c.speed_after_mps - f * c.speed_before_mps).abs() <= 1e-12 * c.speed_before_mps);
     }
 
