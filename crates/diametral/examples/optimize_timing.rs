@@ -56,14 +56,6 @@ fn main() {
         "evaluate_design (first failing check only): {:.1} us",
         per * 1e6
     );
-    let set_key = |d: &mut Design, key: &str, v: f64| -> Result<(), String> {
-        match key {
-            "gait.theta0_deg" => d.gait.theta0_deg = v,
-            "gait.r10_m" => d.gait.r10_m = v,
-            _ => return Err(format!("unknown key `{key}`")),
-        }
-        Ok(())
-    };
     let opts = Options {
         knots: 6,
         free: vec![
@@ -83,13 +75,14 @@ fn main() {
         ..Options::default()
     };
     let t = Instant::now();
-    let r = optimize::optimize(&design, &opts, &set_key, &|_| {}).unwrap();
+    let r = optimize::optimize(&design, &opts, &optimize::set_key, &|_| {}).unwrap();
+    let value = |v: Option<f64>| v.map_or("none feasible".to_string(), |v| format!("{v:.6} m/s"));
     println!(
-        "optimisation over 8 variables on {} threads: {:.2} s, {} evaluations; average speed {:.6} m/s (best constant rate {:.6} m/s)",
+        "optimisation over 8 variables on {} threads: {:.2} s, {} evaluations; average speed {} (best constant rate {})",
         rayon::current_num_threads(),
         t.elapsed().as_secs_f64(),
         r.evaluations,
-        r.best.value.unwrap_or(f64::NAN),
-        r.constant_rate.and_then(|c| c.value).unwrap_or(f64::NAN)
+        value(r.best.value),
+        value(r.constant_rate.and_then(|c| c.value))
     );
 }
