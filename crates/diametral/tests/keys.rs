@@ -80,6 +80,18 @@ fn every_result_key_changes_the_evaluation_and_output_keys_do_not() {
         let v = other_value(spec.path, keys::get_key(&c, spec.path));
         keys::set_key(&mut c, spec.path, v).unwrap();
         let after = fingerprint(&c);
+        // The check scan only brackets the extremes, which are then refined to the true
+        // ones: on feasible-72 nine points per mode bracket the same extremes as 64, so the
+        // evaluation is the same (it is a result key because a scan too coarse to bracket an
+        // extreme, or the clearance refinement's worst instant, can change).
+        if spec.path == "simulation.check_points_per_mode" {
+            assert_eq!(
+                after, reference,
+                "feasible-72 depends on the scan's density"
+            );
+            checked += 1;
+            continue;
+        }
         match spec.effect {
             Effect::Result => assert_ne!(after, reference, "{} = {v} changes nothing", spec.path),
             Effect::OutputOnly => assert_eq!(after, reference, "{} changes a result", spec.path),

@@ -783,7 +783,7 @@ pub const KEYS: &[KeySpec] = &[
         kind: ValueKind::Integer,
         required: false,
         profile_kinds: &[],
-        meaning: "Interior instants per mode at which the clearance and force checks are evaluated (besides the exact event instants; independent of the sample rate)",
+        meaning: "Interior instants per mode of the coarse scan of the clearance and force checks (besides the exact event instants; independent of the sample rate): it brackets their extremes, which are then refined to the true ones (the worst clearance instant, and every force extreme that can be the worst), so it changes a result only where it is too coarse to bracket one",
         unit: "-",
         default: "64",
         bounds: Some(Bounds::closed(8.0, 100_000.0)),

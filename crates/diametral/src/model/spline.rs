@@ -117,17 +117,21 @@ impl RateSpline {
     }
 
     /// The spline at normalised time `tau`; outside [0, 1] the end rates continue
-    /// unchanged (slope 0).
+    /// unchanged (slope 0). At exactly 0 and 1 the slope is the spline's own one-sided
+    /// slope (the start and the braking instant belong to Phase I: its r1-ddot there is the
+    /// limit from inside, not the zero of the continuation).
     pub fn at(&self, tau: f64) -> SplinePoint {
         let n = self.n;
-        if n == 1 || tau <= 0.0 {
+        if n == 1 || tau < 0.0 {
             return SplinePoint {
                 rate: self.v[0],
                 slope: 0.0,
                 excess: 0.0,
             };
         }
-        if tau >= 1.0 {
+        // (Within rounding of 1, as at the braking instant t = T computed as a sum, the
+        // spline's own end.)
+        if tau > 1.0 + 4.0 * f64::EPSILON {
             return SplinePoint {
                 rate: self.v[n - 1],
                 slope: 0.0,

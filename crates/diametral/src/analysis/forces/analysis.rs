@@ -4,14 +4,14 @@
 use serde::{Deserialize, Serialize};
 
 use super::config::{ForceConfig, ForceModel};
-use super::kinematics::{Kinematics, fill_phase_two_state, kinematics_at, sample_local_time};
+use super::kinematics::{Kinematics, kinematics_at, sample_local_time};
 use super::peaks::{CyclePeaks, Extreme, ModelNeeds, PhasePeaks, RunPeaks};
+use super::refine::{ModeScan, Quantity, Refiner, fill_at_param};
 use super::series::{ForceSample, ForceSeries};
 use super::solver::{ForceSolver, InstantForces, LegForce};
 use crate::analysis::check_kind::{Check, CheckKind, CheckStage, ForceMeasure, Measurements};
 use crate::analysis::energy::{self, EnergyTable};
 use crate::error::ParamError;
-use crate::motion::phase_two::PhaseTwoEnd;
 use crate::motion::run::{Mode, Motion};
 
 /// Everything the force analysis of one run produces.
@@ -68,6 +68,11 @@ pub fn analyze_forces(sim: &Motion, config: &ForceConfig) -> Result<ForceAnalysi
         .position(|m| *m == chosen)
         .unwrap_or(1);
     let pts = sim.params.check_points_per_mode as usize;
+    let mut scans = [
+        ModeScan::default(),
+        ModeScan::default(),
+        ModeScan::default(),
+    ];
     let mut sample_i = 0usize;
     for (ci, span) in sim.spans.iter().enumerate() {
         let c = ci as u32;
@@ -88,6 +93,9 @@ pub fn analyze_forces(sim: &Motion, config: &ForceConfig) -> Result<ForceAnalysi
                 sample_i += 1;
             }
             let first = sample_i - taus_from_samples;
+            for sc in scans.iter_mut() {
+                sc.begin(n, pts);
+            }
             for k in 0..(taus_from_samples + pts + 2) {
                 let (tau, row) = if k < taus_from_samples {
                     (sample_local_time(sim, first + k), true)
@@ -127,14 +135,17 @@ pub fn analyze_forces(sim: &Motion, config: &ForceConfig) -> Result<ForceAnalysi
                     });
                     continue;
                 }
+                let i = k - taus_from_samples;
                 for (mi, m) in ForceModel::ALL.iter().enumerate() {
                     if mi == chosen_idx {
                         continue;
                     }
                     let f = solver.finish(&kin, *m, &mut legs);
+                    scans[mi].record(i, &kin, &f, &legs);
                     accumulate_needs(&mut needs[mi], t, &legs, &f);
                 }
                 let f = solver.finish(&kin, chosen, &mut legs);
+                scans[chosen_idx].record(i, &kin, &f, &legs);
                 let (new_min, new_mu) = accumulate_needs(&mut needs[chosen_idx], t, &legs, &f);
                 let nd = &needs[chosen_idx];
                 if new_min {
@@ -144,6 +155,64 @@ pub fn analyze_forces(sim: &Motion, config: &ForceConfig) -> Result<ForceAnalysi
                     where_max_mu = Some((mode, c, nd.1.index.unwrap_or(0)));
                 }
                 phase_peaks[pi].add(t, &kin, &legs, &f);
+            }
+            if t1 <= t0 {
+                continue;
+            }
+            // The true extremes inside every bracket of the scan, for every model's needs
+            // and the chosen model's peaks (the verdict's `force_measure` refines the same
+            // brackets where they can be the worst, so they agree).
+            for (mi, m) in ForceModel::ALL.iter().enumerate() {
+                let is_chosen = mi == chosen_idx;
+                let qs: &[Quantity] = if is_chosen {
+                    &Quantity::ALL
+                } else {
+                    &Quantity::ALL[..3]
+                };
+                let mut refiner = Refiner {
+                    sim,
+                    cycle: c,
+                    mode,
+                    model: *m,
+                    solver: &mut solver,
+                    kin: &mut kin,
+                    legs: &mut legs[..],
+                };
+                let need = &mut needs[mi];
+                let peaks = &mut phase_peaks[pi];
+                refiner.refine(&scans[mi], qs, None, |q, comp, v, k| {
+                    let t = k.t_s;
+                    let idx = Some(comp as u32 + 1);
+                    match q {
+                        Quantity::Normal => {
+                            if need.0.down(-v, t, idx) && is_chosen {
+                                where_min_normal = Some((mode, c, comp as u32 + 1));
+                            }
+                            if is_chosen {
+                                peaks.min_normal_force_n.down(-v, t, idx);
+                            }
+                        }
+                        Quantity::Mu => {
+                            if need.1.up(v, t, idx) && is_chosen {
+                                where_max_mu = Some((mode, c, comp as u32 + 1));
+                            }
+                            if is_chosen {
+                                peaks.max_mu_required.up(v, t, idx);
+                            }
+                        }
+                        Quantity::Force => {
+                            need.2.up(v, t, idx);
+                            if is_chosen {
+                                peaks.max_actuator_force_n.up(v, t, idx);
+                                let by_leg = &mut peaks.actuator_force_by_leg_n[comp];
+                                *by_leg = by_leg.max(v);
+                            }
+                        }
+                        Quantity::Speed => {
+                            peaks.max_actuator_speed_mps.up(v, t, idx);
+                        }
+                    }
+                });
             }
         }
         let [mut p1, mut p2] = phase_peaks;
@@ -289,42 +358,23 @@ pub fn fill_check_instant(
     if t1 <= t0 {
         return false;
     }
-    if mode == Mode::PhaseTwo && i < pts {
-        let p2 = &span.phase_two;
-        let f = (i as f64 + 0.5) / pts as f64;
-        let (top, falling, u) = match p2.end {
-            PhaseTwoEnd::Touchdown { .. } => (p2.beta_end, false, f),
-            PhaseTwoEnd::Stall { apex_beta, .. } => {
-                if f < 0.5 {
-                    (apex_beta, false, 2.0 * f)
-                } else {
-                    (apex_beta, true, 2.0 - 2.0 * f)
-                }
-            }
-        };
-        let beta = p2.beta_start + (top - p2.beta_start) * u;
-        let (tau_b, st) = p2.state_at_beta(beta, falling);
-        fill_phase_two_state(sim, c, span.t1e, tau_b, &st, kin);
+    if i < pts {
+        fill_at_param(sim, c, mode, (i as f64 + 0.5) / pts as f64, kin);
         return true;
     }
-    let tau = if i < pts {
-        (t1 - t0) * (i as f64 + 0.5) / pts as f64
-    } else if i == pts {
-        0.0
-    } else {
-        t1 - t0
-    };
+    let tau = if i == pts { 0.0 } else { t1 - t0 };
     kinematics_at(sim, mode, c, tau, kin);
     true
 }
 
 /// Buffers of the force evaluation, owned by the caller (one per worker): the instant's
-/// kinematics, the solver and the leg forces.
+/// kinematics, the solver, the leg forces and the scan of a mode.
 #[derive(Debug, Clone, Default)]
 pub struct ForceWorkspace {
     kin: Option<Kinematics>,
     solver: Option<ForceSolver>,
     legs: Vec<LegForce>,
+    scan: ModeScan,
 }
 
 impl ForceWorkspace {
@@ -348,12 +398,19 @@ impl ForceWorkspace {
     }
 }
 
-/// The deciding model's force extremes over the check instants of every solved cycle of
-/// `sim`, in run times (see [`crate::motion::run::Repetition`]): what the force checks and
-/// the sweep row read. Only `config.model` is solved.
+/// The deciding model's force extremes of every solved cycle of `sim`, in run times (see
+/// [`crate::motion::run::Repetition`]): what the force checks and the sweep row read. Only
+/// `config.model` is solved. Each mode is scanned at its check instants (the exact ends and
+/// `check_points_per_mode` interior points), and every scanned extreme that can be the
+/// run's worst is refined to the true extreme inside its bracket ([`super::refine`]).
 pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace) -> ForceMeasure {
     ws.prepare(&sim.model);
-    let ForceWorkspace { kin, solver, legs } = ws;
+    let ForceWorkspace {
+        kin,
+        solver,
+        legs,
+        scan,
+    } = ws;
     let (Some(kin), Some(solver)) = (kin.as_mut(), solver.as_mut()) else {
         unreachable!("prepared above")
     };
@@ -370,12 +427,16 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
         let run_c = rep.run_cycle(c);
         let d = rep.shift(c) as usize;
         for mode in [Mode::PhaseOne, Mode::PhaseTwo] {
+            scan.begin(n, pts);
+            let mut any = false;
             for i in 0..pts + 2 {
                 if !fill_check_instant(sim, c, mode, i, kin) {
                     break;
                 }
+                any = true;
                 let t = rep.run_time(c, kin.t_s);
                 let f = solver.solve(kin, chosen, legs);
+                scan.record(i, kin, &f, legs);
                 for (j, ct) in f.contacts.iter().enumerate() {
                     let Some(ct) = ct else { continue };
                     let idx = Some(j as u32 + 1);
@@ -398,6 +459,46 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                     speed.up(m.rate_mps.abs(), t, leg);
                 }
             }
+            if !any {
+                continue;
+            }
+            // The true extremes inside the brackets that can beat the worst so far.
+            let mut thresholds = [-acc.0.value, acc.1.value, acc.2.value, speed.value];
+            let mut refiner = Refiner {
+                sim,
+                cycle: c,
+                mode,
+                model: chosen,
+                solver: &mut *solver,
+                kin: &mut *kin,
+                legs: &mut legs[..],
+            };
+            refiner.refine(
+                scan,
+                &Quantity::ALL,
+                Some(&mut thresholds),
+                |q, comp, v, k| {
+                    let t = rep.run_time(c, k.t_s);
+                    match q {
+                        Quantity::Normal => {
+                            if acc.0.down(-v, t, Some(comp as u32 + 1)) {
+                                where_min_normal = Some((mode, run_c, comp as u32 + 1));
+                            }
+                        }
+                        Quantity::Mu => {
+                            if acc.1.up(v, t, Some(comp as u32 + 1)) {
+                                where_max_mu = Some((mode, run_c, comp as u32 + 1));
+                            }
+                        }
+                        Quantity::Force => {
+                            acc.2.up(v, t, Some(((comp + d) % n) as u32 + 1));
+                        }
+                        Quantity::Speed => {
+                            speed.up(v, t, Some(((comp + d) % n) as u32 + 1));
+                        }
+                    }
+                },
+            );
         }
     }
     let lifted = acc.3;

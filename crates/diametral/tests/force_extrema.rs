@@ -1,0 +1,228 @@
+//! The force checks' worst values against a dense brute-force scan: every mode of every
+//! cycle of the full run sampled at 20,000 instants uniform in *time* (the checks scan
+//! Phase II uniformly in beta, and solve only the distinct cycles), then the best dense
+//! sample refined by a plain golden-section search between its neighbours (the dense
+//! optimum). The verdict's refined extremes must be within 1e-9 (relative) of the dense
+//! optimum and never less extreme than any dense sample.
+
+use diametral::forces::{ForceSolver, Kinematics, LegForce, kinematics_at};
+use diametral::simulation::{Mode, Motion, solve};
+use diametral::*;
+
+const DENSE: usize = 20_000;
+
+/// The four quantities of the force checks at one instant, as numbers to maximise: the
+/// least normal force negated, the largest friction ratio (contacts with n > 0), the largest
+/// |F_m| and the largest |p-dot|.
+#[allow(clippy::too_many_arguments)]
+fn quantities(
+    m: &Motion,
+    solver: &mut ForceSolver,
+    model: ForceModel,
+    mode: Mode,
+    c: u32,
+    tau: f64,
+    kin: &mut Kinematics,
+    legs: &mut [LegForce],
+) -> [f64; 4] {
+    kinematics_at(m, mode, c, tau, kin);
+    let f = solver.solve(kin, model, legs);
+    let mut q = [f64::NEG_INFINITY; 4];
+    for ct in f.contacts.iter().flatten() {
+        q[0] = q[0].max(-ct.normal_n);
+        if ct.normal_n > 0.0 {
+            q[1] = q[1].max(ct.mu_required);
+        }
+    }
+    for (l, lm) in legs.iter().zip(&kin.legs) {
+        q[2] = q[2].max(l.axial_n.abs());
+        q[3] = q[3].max(lm.rate_mps.abs());
+    }
+    q
+}
+
+/// Per quantity: (largest dense sample, dense optimum).
+fn dense(m: &Motion, model: ForceModel) -> [(f64, f64); 4] {
+    let n = m.model.robot.legs as usize;
+    let mut kin = Kinematics::new(n);
+    let mut legs = vec![LegForce::default(); n];
+    let mut solver = ForceSolver::new(&m.model);
+    // Per quantity: best value and where (cycle, mode, tau, step).
+    let mut best = [(f64::NEG_INFINITY, 0u32, Mode::PhaseOne, 0.0f64, 0.0f64); 4];
+    for (ci, span) in m.spans.iter().enumerate() {
+        let c = ci as u32;
+        for (mode, dur) in [
+            (Mode::PhaseOne, span.t1e - span.t1s),
+            (Mode::PhaseTwo, span.t2e - span.t1e),
+        ] {
+            if dur <= 0.0 {
+                continue;
+            }
+            let h = dur / DENSE as f64;
+            for i in 0..=DENSE {
+                let tau = if i == DENSE { dur } else { i as f64 * h };
+                let q = quantities(m, &mut solver, model, mode, c, tau, &mut kin, &mut legs);
+                for k in 0..4 {
+                    if q[k] > best[k].0 {
+                        best[k] = (q[k], c, mode, tau, h);
+                    }
+                }
+            }
+        }
+    }
+    let mut out = [(0.0, 0.0); 4];
+    for k in 0..4 {
+        let (v, c, mode, tau, h) = best[k];
+        let span = m.spans[c as usize];
+        let dur = match mode {
+            Mode::PhaseOne => span.t1e - span.t1s,
+            Mode::PhaseTwo => span.t2e - span.t1e,
+        };
+        // Golden section on the aggregate between the neighbouring dense samples.
+        let mut f = |x: f64| quantities(m, &mut solver, model, mode, c, x, &mut kin, &mut legs)[k];
+        let (mut a, mut b) = ((tau - h).max(0.0), (tau + h).min(dur));
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        let mut x1 = b - g * (b - a);
+        let mut x2 = a + g * (b - a);
+        let (mut f1, mut f2) = (f(x1), f(x2));
+        for _ in 0..80 {
+            if f1 >= f2 {
+                b = x2;
+                x2 = x1;
+                f2 = f1;
+                x1 = b - g * (b - a);
+                f1 = f(x1);
+            } else {
+                a = x1;
+                x1 = x2;
+                f1 = f2;
+                x2 = a + g * (b - a);
+                f2 = f(x2);
+            }
+        }
+        out[k] = (v, v.max(f1).max(f2));
+    }
+    out
+}
+
+/// A small deterministic generator (64-bit LCG, top bits).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+#[test]
+fn refined_force_extremes_equal_the_dense_optimum() {
+    let mut rng = Lcg(0x5eed_f0c3);
+    let models = [
+        ForceModel::Particle,
+        ForceModel::MinNorm,
+        ForceModel::MinFriction,
+    ];
+    let mut cases = 0;
+    let mut attempts = 0;
+    while cases < 14 && attempts < 200 {
+        attempts += 1;
+        let legs = 2 + (rng.next() * 5.0) as u32;
+        let (lo, hi) = theta0_range_deg(legs);
+        let rate = rng.range(0.15, 0.7);
+        let profile = match (rng.next() * 4.0) as u32 {
+            0 => Profile::ConstantRate { rate_mps: rate },
+            1 => Profile::Smooth {
+                start_rate_mps: rng.range(0.0, 1.0) * rate,
+                end_rate_mps: rate,
+                duration_s: None,
+            },
+            2 => Profile::ConstantAcceleration {
+                start_rate_mps: rate,
+                acceleration_mps2: rng.range(-0.3, 2.0) * rate,
+            },
+            _ => Profile::Spline {
+                rates_mps: (0..4).map(|_| rng.range(0.5, 1.5) * rate).collect(),
+            },
+        };
+        let robot = Robot {
+            legs,
+            leg_length_m: rng.range(0.9, 1.4),
+            core_inertia_kgm2: Some(rng.range(0.02, 0.1)),
+            leg_mass_kg: if rng.next() < 0.3 {
+                rng.range(0.05, 0.4)
+            } else {
+                0.0
+            },
+            ..Robot::default()
+        };
+        let gait = Gait {
+            theta0_deg: rng.range(lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo)),
+            profile,
+            ..Gait::default()
+        };
+        let Ok(model) = Model::new(&robot, &gait) else {
+            continue;
+        };
+        let params = SimulationParams {
+            cycles: 2 + (rng.next() * 2.0) as u32,
+            sample_rate_hz: 0.0,
+            check_points_per_mode: 64,
+        };
+        let config = ForceConfig {
+            model: models[cases % 3],
+            max_actuator_force_n: Some(1e6),
+            max_actuator_speed_mps: Some(1e6),
+        };
+        let (verdict, Some(_)) = evaluate_run(
+            &model,
+            &params,
+            Some(&config),
+            &RunOptions::default(),
+            &mut Workspace::default(),
+        )
+        .unwrap() else {
+            continue;
+        };
+        let f = verdict.forces.unwrap();
+        let full = solve(&model, &params);
+        let d = dense(&full, config.model);
+        let got = [
+            -f.min_normal_force_n.value,
+            f.max_mu_required.value,
+            f.max_actuator_force_n.value,
+            f.max_actuator_speed_mps.value,
+        ];
+        let label = format!("{robot:?} {gait:?} {params:?} {:?}", config.model);
+        for k in 0..4 {
+            // The friction ratio is unbounded where a normal force reaches zero: compared
+            // only when every contact stays loaded.
+            if k == 1 && (d[0].1 > -1e-3 || f.nonpositive_normal_instants > 0) {
+                continue;
+            }
+            let (sample, optimum) = d[k];
+            let scale = optimum.abs().max(1e-3);
+            assert!(
+                got[k] >= sample - 1e-12 * scale,
+                "quantity {k}: {} below a dense sample {sample}: {label}",
+                got[k]
+            );
+            assert!(
+                (got[k] - optimum).abs() <= 1e-9 * scale,
+                "quantity {k}: {} vs dense optimum {optimum} ({:e}): {label}",
+                got[k],
+                (got[k] - optimum) / scale
+            );
+        }
+        cases += 1;
+    }
+    assert_eq!(
+        cases, 14,
+        "only {cases} runs started in {attempts} attempts"
+    );
+}
