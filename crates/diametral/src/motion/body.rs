@@ -200,6 +200,31 @@ pub fn fill_phase_one_with(
     s: &PhaseOneState,
     out: &mut Kinematics,
 ) {
+    fill_phase_one_inner(model, Some(schedule), cycle, t1s, tau, s, out);
+}
+
+/// [`fill_phase_one_with`] without the free legs (their entries of `out.legs` are left as
+/// they were): all the inverse dynamics of massless legs needs.
+pub fn fill_phase_one_contacts(
+    model: &Model,
+    cycle: u32,
+    t1s: f64,
+    tau: f64,
+    s: &PhaseOneState,
+    out: &mut Kinematics,
+) {
+    fill_phase_one_inner(model, None, cycle, t1s, tau, s, out);
+}
+
+fn fill_phase_one_inner(
+    model: &Model,
+    schedule: Option<&LegSchedule>,
+    cycle: u32,
+    t1s: f64,
+    tau: f64,
+    s: &PhaseOneState,
+    out: &mut Kinematics,
+) {
     let g = &model.geometry;
     let n = model.robot.legs as usize;
     let n_ends = 2 * n;
@@ -242,8 +267,10 @@ pub fn fill_phase_one_with(
                 accel_mps2: s.r2_accel,
             };
             reference(e, front < n, travel)
-        } else {
+        } else if let Some(schedule) = schedule {
             free_leg_motion(&schedule.legs[leg], t, travel, g.max_extension_m)
+        } else {
+            continue;
         };
     }
 }

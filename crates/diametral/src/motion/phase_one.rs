@@ -25,6 +25,8 @@ pub struct PhaseOne {
     pub profile: BoundProfile,
     /// Core radius r [m].
     pub core_radius_m: f64,
+    /// sin and cos of phi.
+    sin_cos_phi: (f64, f64),
 }
 
 /// The kinematic state during Phase I.
@@ -63,6 +65,7 @@ impl PhaseOne {
             geometry,
             profile,
             core_radius_m,
+            sin_cos_phi: geometry.phi_rad.sin_cos(),
         }
     }
 
@@ -84,10 +87,15 @@ impl PhaseOne {
         let rho = self.core_radius_m + r1;
         let u = (rho / two_r).clamp(-1.0, 1.0);
         let theta = std::f64::consts::PI - g.phi_rad - u.asin();
-        let (s, c) = (g.phi_rad + theta).sin_cos();
+        // phi + theta = pi - asin(u): sin = u, cos = -w with w = sqrt(1 - u^2); and
+        // theta = pi - (phi + asin u): sin(theta) = sin(phi) w + cos(phi) u,
+        // cos(theta) = sin(phi) u - cos(phi) w (no further trigonometric calls).
+        let w = ((1.0 - u) * (1.0 + u)).sqrt();
+        let (s, c) = (u, -w);
         let theta_rate = r1_rate / (two_r * c);
         let theta_accel = (r1_accel + two_r * s * theta_rate * theta_rate) / (two_r * c);
-        let (st, ct) = theta.sin_cos();
+        let (sphi, cphi) = self.sin_cos_phi;
+        let (st, ct) = (sphi * w + cphi * u, sphi * u - cphi * w);
         let r2 = two_r * st - self.core_radius_m;
         let r2_rate = two_r * ct * theta_rate;
         let r2_accel = two_r * (ct * theta_accel - st * theta_rate * theta_rate);

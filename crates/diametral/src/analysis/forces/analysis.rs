@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::config::{ForceConfig, ForceModel};
 use super::kinematics::{Kinematics, kinematics_at, sample_local_time};
 use super::peaks::{CyclePeaks, Extreme, ModelNeeds, PhasePeaks, RunPeaks};
-use super::refine::{ModeScan, Quantity, Refiner, fill_at_param};
+use super::refine::{ModeScan, Quantity, Refiner, fill_at_param_with, time_at_param};
 use super::series::{ForceSample, ForceSeries};
 use super::solver::{ForceSolver, InstantForces, LegForce};
 use crate::analysis::check_kind::{Check, CheckKind, CheckStage, ForceMeasure, Measurements};
@@ -94,7 +94,7 @@ pub fn analyze_forces(sim: &Motion, config: &ForceConfig) -> Result<ForceAnalysi
             }
             let first = sample_i - taus_from_samples;
             for sc in scans.iter_mut() {
-                sc.begin(n, pts);
+                sc.begin(n, pts, false);
             }
             for k in 0..(taus_from_samples + pts + 2) {
                 let (tau, row) = if k < taus_from_samples {
@@ -177,10 +177,11 @@ pub fn analyze_forces(sim: &Motion, config: &ForceConfig) -> Result<ForceAnalysi
                     solver: &mut solver,
                     kin: &mut kin,
                     legs: &mut legs[..],
+                    lean: false,
                 };
                 let need = &mut needs[mi];
                 let peaks = &mut phase_peaks[pi];
-                refiner.refine(&scans[mi], qs, None, |q, comp, v, k| {
+                refiner.refine(&scans[mi], qs, None, |q, comp, v, _, k| {
                     let t = k.t_s;
                     let idx = Some(comp as u32 + 1);
                     match q {
@@ -349,6 +350,19 @@ pub fn fill_check_instant(
     i: usize,
     kin: &mut Kinematics,
 ) -> bool {
+    fill_check_instant_with(sim, c, mode, i, kin, false)
+}
+
+/// [`fill_check_instant`]; with `lean` the interior instants are those of
+/// [`fill_at_param_with`]'s lean form (massless legs: no free legs, no Phase II time).
+pub fn fill_check_instant_with(
+    sim: &Motion,
+    c: u32,
+    mode: Mode,
+    i: usize,
+    kin: &mut Kinematics,
+    lean: bool,
+) -> bool {
     let span = &sim.spans[c as usize];
     let pts = sim.params.check_points_per_mode as usize;
     let (t0, t1) = match mode {
@@ -359,12 +373,23 @@ pub fn fill_check_instant(
         return false;
     }
     if i < pts {
-        fill_at_param(sim, c, mode, (i as f64 + 0.5) / pts as f64, kin);
+        fill_at_param_with(sim, c, mode, (i as f64 + 0.5) / pts as f64, kin, lean);
         return true;
     }
     let tau = if i == pts { 0.0 } else { t1 - t0 };
     kinematics_at(sim, mode, c, tau, kin);
     true
+}
+
+/// The parameter in [0, 1] of check instant `i` (see [`fill_check_instant`]).
+fn check_param(i: usize, pts: usize) -> f64 {
+    if i < pts {
+        (i as f64 + 0.5) / pts as f64
+    } else if i == pts {
+        0.0
+    } else {
+        1.0
+    }
 }
 
 /// Buffers of the force evaluation, owned by the caller (one per worker): the instant's
@@ -398,11 +423,81 @@ impl ForceWorkspace {
     }
 }
 
-/// The deciding model's force extremes of every solved cycle of `sim`, in run times (see
+/// The worst value of a quantity found so far and where: a badness to maximise (the
+/// normal force negated) at parameter `s` of `mode` of solved cycle `c`, or at a known run
+/// time.
+#[derive(Debug, Clone, Copy)]
+struct Best {
+    v: f64,
+    index: u32,
+    at: At,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum At {
+    None,
+    Param { c: u32, mode: Mode, s: f64 },
+    RunTime { c: u32, mode: Mode, t: f64 },
+}
+
+impl Best {
+    const NONE: Best = Best {
+        v: f64::NEG_INFINITY,
+        index: 0,
+        at: At::None,
+    };
+
+    /// Takes `v` when strictly worse (or the first), as [`Extreme`] does.
+    fn offer(&mut self, v: f64, index: u32, at: At) -> bool {
+        let better = v > self.v || matches!(self.at, At::None);
+        if better {
+            *self = Best { v, index, at };
+        }
+        better
+    }
+
+    /// The extreme in run time (`sign` -1 for a minimum), and its mode and run cycle.
+    fn extreme(&self, sim: &Motion, sign: f64) -> (Extreme, Option<(Mode, u32)>) {
+        let rep = sim.repetition;
+        let (t, place) = match self.at {
+            At::None => {
+                let mut e = if sign > 0.0 {
+                    Extreme::max()
+                } else {
+                    Extreme::min()
+                };
+                e.index = None;
+                return (e, None);
+            }
+            At::Param { c, mode, s } => (
+                rep.run_time(c, time_at_param(sim, c, mode, s)),
+                (mode, rep.run_cycle(c)),
+            ),
+            At::RunTime { c, mode, t } => (t, (mode, rep.run_cycle(c))),
+        };
+        (
+            Extreme {
+                value: sign * self.v,
+                time_s: Some(t),
+                index: Some(self.index),
+            },
+            Some(place),
+        )
+    }
+}
+
+/// The deciding model's force extremes of `sim`, in run times (see
 /// [`crate::motion::run::Repetition`]): what the force checks and the sweep row read. Only
 /// `config.model` is solved. Each mode is scanned at its check instants (the exact ends and
 /// `check_points_per_mode` interior points), and every scanned extreme that can be the
 /// run's worst is refined to the true extreme inside its bracket ([`super::refine`]).
+///
+/// With massless legs the contact forces and the contact legs' rates of every cycle are
+/// those of cycle 0 with the legs' roles rotated (every cycle repeats the same core motion,
+/// and a free leg carries no force), so only cycle 0 is scanned, its lifted instants
+/// counted once per run cycle; the free legs' largest rate is the closed-form peak of their
+/// rest-to-rest quintics, 15/8 |p1 - p0| / (t1 - t0) at the middle of each move. With leg
+/// mass every solved cycle is scanned.
 pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace) -> ForceMeasure {
     ws.prepare(&sim.model);
     let ForceWorkspace {
@@ -418,52 +513,64 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
     let chosen = config.model;
     let rep = sim.repetition;
     let pts = sim.params.check_points_per_mode as usize;
-    let mut acc = (Extreme::min(), Extreme::max(), Extreme::max(), 0u32);
-    let mut speed = Extreme::max();
-    let mut where_min_normal = None;
-    let mut where_max_mu = None;
-    for ci in 0..sim.spans.len() {
+    let lean = sim.model.robot.leg_mass_kg == 0.0;
+    let scanned = if lean {
+        sim.spans.len().min(1)
+    } else {
+        sim.spans.len()
+    };
+    // Cycles of the run each scanned instant stands for.
+    let run_cycles = if rep.solved < rep.cycles {
+        rep.cycles
+    } else {
+        sim.spans.len() as u32
+    };
+    // Normal (negated), friction ratio, |F_m|, |p-dot|.
+    let mut best = [Best::NONE; 4];
+    let mut lifted = 0u32;
+    for ci in 0..scanned {
         let c = ci as u32;
-        let run_c = rep.run_cycle(c);
         let d = rep.shift(c) as usize;
+        let times = if lean { run_cycles } else { rep.multiplicity(c) };
+        let leg_of = |k: usize| ((k + d) % n) as u32 + 1;
         for mode in [Mode::PhaseOne, Mode::PhaseTwo] {
-            scan.begin(n, pts);
+            scan.begin(n, pts, lean);
             let mut any = false;
             for i in 0..pts + 2 {
-                if !fill_check_instant(sim, c, mode, i, kin) {
+                if !fill_check_instant_with(sim, c, mode, i, kin, lean) {
                     break;
                 }
                 any = true;
-                let t = rep.run_time(c, kin.t_s);
+                let at = At::Param {
+                    c,
+                    mode,
+                    s: check_param(i, pts),
+                };
                 let f = solver.solve(kin, chosen, legs);
                 scan.record(i, kin, &f, legs);
                 for (j, ct) in f.contacts.iter().enumerate() {
                     let Some(ct) = ct else { continue };
-                    let idx = Some(j as u32 + 1);
-                    if acc.0.down(ct.normal_n, t, idx) {
-                        where_min_normal = Some((mode, run_c, j as u32 + 1));
-                    }
+                    best[0].offer(-ct.normal_n, j as u32 + 1, at);
                     if ct.normal_n > 0.0 {
-                        if acc.1.up(ct.mu_required, t, idx) {
-                            where_max_mu = Some((mode, run_c, j as u32 + 1));
-                        }
+                        best[1].offer(ct.mu_required, j as u32 + 1, at);
                     } else {
-                        // The left-out cycles repeat the steady one: its instants count for
-                        // them too.
-                        acc.3 += rep.multiplicity(c);
+                        // Every cycle the instant stands for has it.
+                        lifted += times;
                     }
                 }
                 for (k, (l, m)) in legs.iter().zip(&kin.legs).enumerate() {
-                    let leg = Some(((k + d) % n) as u32 + 1);
-                    acc.2.up(l.axial_n.abs(), t, leg);
-                    speed.up(m.rate_mps.abs(), t, leg);
+                    best[2].offer(l.axial_n.abs(), leg_of(k), at);
+                    let contact = kin.contacts.iter().flatten().any(|ct| ct.leg == k);
+                    if !lean || contact {
+                        best[3].offer(m.rate_mps.abs(), leg_of(k), at);
+                    }
                 }
             }
             if !any {
                 continue;
             }
             // The true extremes inside the brackets that can beat the worst so far.
-            let mut thresholds = [-acc.0.value, acc.1.value, acc.2.value, speed.value];
+            let mut thresholds = [best[0].v, best[1].v, best[2].v, best[3].v];
             let mut refiner = Refiner {
                 sim,
                 cycle: c,
@@ -472,46 +579,77 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                 solver: &mut *solver,
                 kin: &mut *kin,
                 legs: &mut legs[..],
+                lean,
             };
             refiner.refine(
                 scan,
                 &Quantity::ALL,
                 Some(&mut thresholds),
-                |q, comp, v, k| {
-                    let t = rep.run_time(c, k.t_s);
+                |q, comp, v, s, _| {
+                    let at = At::Param { c, mode, s };
                     match q {
-                        Quantity::Normal => {
-                            if acc.0.down(-v, t, Some(comp as u32 + 1)) {
-                                where_min_normal = Some((mode, run_c, comp as u32 + 1));
-                            }
-                        }
-                        Quantity::Mu => {
-                            if acc.1.up(v, t, Some(comp as u32 + 1)) {
-                                where_max_mu = Some((mode, run_c, comp as u32 + 1));
-                            }
-                        }
-                        Quantity::Force => {
-                            acc.2.up(v, t, Some(((comp + d) % n) as u32 + 1));
-                        }
-                        Quantity::Speed => {
-                            speed.up(v, t, Some(((comp + d) % n) as u32 + 1));
-                        }
-                    }
+                        Quantity::Normal => best[0].offer(v, comp as u32 + 1, at),
+                        Quantity::Mu => best[1].offer(v, comp as u32 + 1, at),
+                        Quantity::Force => best[2].offer(v, leg_of(comp), at),
+                        Quantity::Speed => best[3].offer(v, leg_of(comp), at),
+                    };
                 },
             );
         }
     }
-    let lifted = acc.3;
+    if lean {
+        // The free legs' moves (every one lies inside the run), in run time.
+        for (k, segs) in sim.schedule.legs.iter().enumerate() {
+            for seg in segs {
+                let crate::motion::schedule::Segment::Move { t0, t1, p0, p1 } = *seg else {
+                    continue;
+                };
+                if t1 <= t0 {
+                    continue;
+                }
+                let mid = 0.5 * (t0 + t1);
+                let Some(c) = sim
+                    .spans
+                    .iter()
+                    .position(|sp| mid < sp.t2e)
+                    .map(|c| c as u32)
+                else {
+                    continue;
+                };
+                let span = &sim.spans[c as usize];
+                let mode = if mid < span.t1e {
+                    Mode::PhaseOne
+                } else {
+                    Mode::PhaseTwo
+                };
+                let d = rep.shift(c) as usize;
+                let at = At::RunTime {
+                    c,
+                    mode,
+                    t: rep.run_time(c, mid),
+                };
+                best[3].offer(
+                    1.875 * (p1 - p0).abs() / (t1 - t0),
+                    ((k + d) % n) as u32 + 1,
+                    at,
+                );
+            }
+        }
+    }
+    let (min_normal, normal_at) = best[0].extreme(sim, -1.0);
+    let (max_mu, mu_at) = best[1].extreme(sim, 1.0);
+    let (max_force, _) = best[2].extreme(sim, 1.0);
+    let (max_speed, _) = best[3].extreme(sim, 1.0);
     ForceMeasure {
         model: chosen,
-        min_normal_force_n: acc.0,
-        min_normal_at: where_min_normal,
-        max_mu_required: acc.1,
-        max_mu_at: where_max_mu,
+        min_normal_force_n: min_normal,
+        min_normal_at: normal_at.map(|(m, c)| (m, c, min_normal.index.unwrap_or(0))),
+        max_mu_required: max_mu,
+        max_mu_at: mu_at.map(|(m, c)| (m, c, max_mu.index.unwrap_or(0))),
         nonpositive_normal_instants: lifted,
         mu_available: sim.model.robot.friction_coefficient,
-        max_actuator_force_n: acc.2,
-        max_actuator_speed_mps: speed,
+        max_actuator_force_n: max_force,
+        max_actuator_speed_mps: max_speed,
         force_limit_n: config.max_actuator_force_n,
         speed_limit_mps: config.max_actuator_speed_mps,
     }

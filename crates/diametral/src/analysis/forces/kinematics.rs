@@ -4,7 +4,8 @@
 use crate::math::vec2::Vec2;
 use crate::motion::body::reference;
 pub use crate::motion::body::{
-    ContactPoint, Kinematics, LegMotion, fill_phase_one_with, free_leg_motion,
+    ContactPoint, Kinematics, LegMotion, fill_phase_one_contacts, fill_phase_one_with,
+    free_leg_motion,
 };
 use crate::motion::phase_one::PhaseOneState;
 use crate::motion::phase_two::{PhaseTwo, PhaseTwoState};
@@ -45,6 +46,32 @@ pub fn fill_phase_two_state(
     st: &PhaseTwoState,
     out: &mut Kinematics,
 ) {
+    fill_phase_two_inner(sim, cycle, t1e, tau, st, out, true);
+}
+
+/// [`fill_phase_two_state`] without the free legs (their entries of `out.legs` are left as
+/// they were): all the inverse dynamics of massless legs needs. `tau` may be NaN (the time
+/// is then unknown: `out.t_s` is NaN).
+pub fn fill_phase_two_contacts(
+    sim: &Motion,
+    cycle: u32,
+    t1e: f64,
+    tau: f64,
+    st: &PhaseTwoState,
+    out: &mut Kinematics,
+) {
+    fill_phase_two_inner(sim, cycle, t1e, tau, st, out, false);
+}
+
+fn fill_phase_two_inner(
+    sim: &Motion,
+    cycle: u32,
+    t1e: f64,
+    tau: f64,
+    st: &PhaseTwoState,
+    out: &mut Kinematics,
+    free_legs: bool,
+) {
     let model = &sim.model;
     let g = &model.geometry;
     let n = model.robot.legs as usize;
@@ -82,8 +109,10 @@ pub fn fill_phase_two_state(
                 accel_mps2: 0.0,
             };
             reference(e, pivot < n, travel)
-        } else {
+        } else if free_legs {
             free_leg_motion(&sim.schedule.legs[leg], t, travel, g.max_extension_m)
+        } else {
+            continue;
         };
     }
 }

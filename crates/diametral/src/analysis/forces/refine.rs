@@ -30,7 +30,11 @@
 //! rise, and the fall back after a stall), mapped to [0, 1].
 
 use super::config::ForceModel;
-use super::kinematics::{Kinematics, fill_phase_two_state, kinematics_at};
+use super::kinematics::{
+    Kinematics, fill_phase_one_contacts, fill_phase_two_contacts, fill_phase_two_state,
+    kinematics_at,
+};
+use crate::motion::phase_two::PhaseTwoState;
 use super::solver::{ForceSolver, InstantForces, LegForce};
 use crate::motion::phase_two::PhaseTwoEnd;
 use crate::motion::run::{Mode, Motion};
@@ -70,14 +74,20 @@ impl Quantity {
 /// How bad component `comp` of quantity `q` is at one instant, as a number to maximise:
 /// the normal force negated; -inf where the quantity does not apply (no such contact, or
 /// the friction ratio of a contact whose normal force is not positive).
+/// With `lean` (massless legs, free legs not filled) a free leg's speed is left out (-inf):
+/// the free legs' quintics are taken in closed form instead.
 fn badness(
     q: Quantity,
     comp: usize,
     kin: &Kinematics,
     f: &InstantForces,
     legs: &[LegForce],
+    lean: bool,
 ) -> f64 {
     match q {
+        Quantity::Speed if lean && !kin.contacts.iter().flatten().any(|c| c.leg == comp) => {
+            f64::NEG_INFINITY
+        }
         Quantity::Normal => f.contacts[comp].map_or(f64::NEG_INFINITY, |c| -c.normal_n),
         Quantity::Mu => match f.contacts[comp] {
             Some(c) if c.normal_n > 0.0 => c.mu_required,
@@ -93,15 +103,18 @@ fn badness(
 #[derive(Debug, Clone, Default)]
 pub struct ModeScan {
     legs: usize,
+    lean: bool,
     width: usize,
     pts: usize,
     vals: Vec<f64>,
 }
 
 impl ModeScan {
-    /// Starts the scan of a mode with `pts` interior points for `legs` legs.
-    pub fn begin(&mut self, legs: usize, pts: usize) {
+    /// Starts the scan of a mode with `pts` interior points for `legs` legs (`lean`: the
+    /// free legs' speeds are left out, see [`fill_at_param_with`]).
+    pub fn begin(&mut self, legs: usize, pts: usize, lean: bool) {
         self.legs = legs;
+        self.lean = lean;
         self.pts = pts;
         self.width = pts + 2;
         self.vals.clear();
@@ -155,7 +168,7 @@ impl ModeScan {
         for q in Quantity::ALL {
             for comp in 0..self.components(q) {
                 let s = self.slot(q, comp);
-                self.vals[s * self.width + m] = badness(q, comp, kin, f, legs);
+                self.vals[s * self.width + m] = badness(q, comp, kin, f, legs, self.lean);
             }
         }
     }
@@ -166,24 +179,77 @@ impl ModeScan {
 /// over the top, or after a stall the rise to the apex for `s < 1/2` and the fall back
 /// after (the check scan's parameterisation).
 pub fn fill_at_param(sim: &Motion, c: u32, mode: Mode, s: f64, kin: &mut Kinematics) {
+    fill_at_param_with(sim, c, mode, s, kin, false);
+}
+
+/// The beta of parameter `s` in Phase II of cycle `c`, and whether it is on the fall back.
+fn phase_two_param(p2: &crate::motion::phase_two::PhaseTwo, s: f64) -> (f64, bool) {
+    let (top, falling, u) = match p2.end {
+        PhaseTwoEnd::Touchdown { .. } => (p2.beta_end, false, s),
+        PhaseTwoEnd::Stall { apex_beta, .. } => {
+            if s < 0.5 {
+                (apex_beta, false, 2.0 * s)
+            } else {
+                (apex_beta, true, 2.0 - 2.0 * s)
+            }
+        }
+    };
+    (p2.beta_start + (top - p2.beta_start) * u, falling)
+}
+
+/// [`fill_at_param`]; with `lean` only what the inverse dynamics of massless legs needs:
+/// the free legs are left out and a Phase II instant's time is not computed (`kin.t_s` is
+/// NaN; see [`time_at_param`]).
+pub fn fill_at_param_with(
+    sim: &Motion,
+    c: u32,
+    mode: Mode,
+    s: f64,
+    kin: &mut Kinematics,
+    lean: bool,
+) {
     let span = &sim.spans[c as usize];
     match mode {
-        Mode::PhaseOne => kinematics_at(sim, mode, c, (span.t1e - span.t1s) * s, kin),
+        Mode::PhaseOne => {
+            let tau = (span.t1e - span.t1s) * s;
+            if lean {
+                let st = sim.model.phase_one.state(tau);
+                fill_phase_one_contacts(&sim.model, c, span.t1s, tau, &st, kin);
+            } else {
+                kinematics_at(sim, mode, c, tau, kin);
+            }
+        }
         Mode::PhaseTwo => {
             let p2 = &span.phase_two;
-            let (top, falling, u) = match p2.end {
-                PhaseTwoEnd::Touchdown { .. } => (p2.beta_end, false, s),
-                PhaseTwoEnd::Stall { apex_beta, .. } => {
-                    if s < 0.5 {
-                        (apex_beta, false, 2.0 * s)
-                    } else {
-                        (apex_beta, true, 2.0 - 2.0 * s)
-                    }
-                }
-            };
-            let beta = p2.beta_start + (top - p2.beta_start) * u;
-            let (tau, st) = p2.state_at_beta(beta, falling);
-            fill_phase_two_state(sim, c, span.t1e, tau, &st, kin);
+            let (beta, falling) = phase_two_param(p2, s);
+            if lean {
+                let rate = p2.rate_at(beta);
+                let st = PhaseTwoState {
+                    beta,
+                    beta_rate: if falling { -rate } else { rate },
+                    beta_accel: -p2.k * beta.cos(),
+                };
+                fill_phase_two_contacts(sim, c, span.t1e, f64::NAN, &st, kin);
+            } else {
+                let (tau, st) = p2.state_at_beta(beta, falling);
+                fill_phase_two_state(sim, c, span.t1e, tau, &st, kin);
+            }
+        }
+    }
+}
+
+/// The time [s] (of the solved motion) of parameter `s` of `mode` of cycle `c`: `s = 0` and
+/// `s = 1` are the mode's exact ends.
+pub fn time_at_param(sim: &Motion, c: u32, mode: Mode, s: f64) -> f64 {
+    let span = &sim.spans[c as usize];
+    match mode {
+        Mode::PhaseOne => span.t1s + (span.t1e - span.t1s) * s,
+        Mode::PhaseTwo if s <= 0.0 => span.t1e,
+        Mode::PhaseTwo if s >= 1.0 => span.t1e + (span.t2e - span.t1e),
+        Mode::PhaseTwo => {
+            let p2 = &span.phase_two;
+            let (beta, falling) = phase_two_param(p2, s);
+            span.t1e + p2.time_at_beta(beta, falling)
         }
     }
 }
@@ -204,15 +270,18 @@ pub struct Refiner<'a> {
     pub kin: &'a mut Kinematics,
     /// Leg forces buffer (N entries).
     pub legs: &'a mut [LegForce],
+    /// Massless legs: the lean instants of [`fill_at_param_with`] (no free legs, no Phase II
+    /// time), and no free legs' speeds.
+    pub lean: bool,
 }
 
 impl Refiner<'_> {
     /// Badness of component `comp` of `q` at parameter `s`; leaves the instant in `kin`.
     fn eval(&mut self, q: Quantity, comp: usize, s: f64) -> f64 {
-        fill_at_param(self.sim, self.cycle, self.mode, s, self.kin);
+        fill_at_param_with(self.sim, self.cycle, self.mode, s, self.kin, self.lean);
         if q.needs_forces() {
             let f = self.solver.solve(self.kin, self.model, self.legs);
-            badness(q, comp, self.kin, &f, self.legs)
+            badness(q, comp, self.kin, &f, self.legs, self.lean)
         } else {
             badness(
                 q,
@@ -223,6 +292,7 @@ impl Refiner<'_> {
                     residual_moment_nm: 0.0,
                 },
                 self.legs,
+                self.lean,
             )
         }
     }
@@ -230,14 +300,15 @@ impl Refiner<'_> {
     /// Refines the scanned extremes of the quantities `qs`: for every bracket that can
     /// matter (see the module docs; with `thresholds` `None` every bracket, else those that
     /// can reach `thresholds[q]`, which is raised by each refined value), the true extreme
-    /// inside it is offered to `offer(q, comp, badness, kin)` with `kin` at its instant.
+    /// inside it is offered to `offer(q, comp, badness, s, kin)` with its parameter `s` and
+    /// `kin` at its instant.
     /// Offers are never less extreme than the bracket's scan value.
     pub fn refine(
         &mut self,
         scan: &ModeScan,
         qs: &[Quantity],
         mut thresholds: Option<&mut [f64; 4]>,
-        mut offer: impl FnMut(Quantity, usize, f64, &Kinematics),
+        mut offer: impl FnMut(Quantity, usize, f64, f64, &Kinematics),
     ) {
         let w = scan.width;
         if w < 3 {
@@ -310,7 +381,7 @@ impl Refiner<'_> {
                     if q == Quantity::Normal && fx >= 0.0 {
                         unloaded[comp] = true;
                     }
-                    offer(q, comp, fx, self.kin);
+                    offer(q, comp, fx, x, self.kin);
                 }
             }
         }
