@@ -190,7 +190,12 @@ fn refined_force_extremes_equal_the_dense_optimum() {
             continue;
         };
         let f = verdict.forces.unwrap();
-        let full = solve(&model, &params);
+        // Every cycle of the run (with leg mass: the motion solved with the legs' inertia).
+        let full = if robot.leg_mass_kg > 0.0 {
+            diametral::motion::run_legs::solve_with_legs(&model, &params).motion
+        } else {
+            solve(&model, &params)
+        };
         let d = dense(&full, config.model);
         let got = [
             -f.min_normal_force_n.value,

@@ -177,7 +177,8 @@ impl ModeScan {
 /// Fills `kin` with the state of `mode` of cycle `c` at parameter `s` in (0, 1): time
 /// `s * duration` in Phase I; in Phase II beta `beta_start + s (beta_end - beta_start)`
 /// over the top, or after a stall the rise to the apex for `s < 1/2` and the fall back
-/// after (the check scan's parameterisation).
+/// after (the check scan's parameterisation); with leg mass (a motion solved with it)
+/// time `s * duration` in Phase II too.
 pub fn fill_at_param(sim: &Motion, c: u32, mode: Mode, s: f64, kin: &mut Kinematics) {
     fill_at_param_with(sim, c, mode, s, kin, false);
 }
@@ -219,6 +220,10 @@ pub fn fill_at_param_with(
                 kinematics_at(sim, mode, c, tau, kin);
             }
         }
+        // With leg mass Phase II is the integrated motion: uniform in time.
+        Mode::PhaseTwo if sim.leg_cycle(c).is_some() => {
+            kinematics_at(sim, mode, c, (span.t2e - span.t1e) * s, kin)
+        }
         Mode::PhaseTwo => {
             let p2 = &span.phase_two;
             let (beta, falling) = phase_two_param(p2, s);
@@ -246,6 +251,7 @@ pub fn time_at_param(sim: &Motion, c: u32, mode: Mode, s: f64) -> f64 {
         Mode::PhaseOne => span.t1s + (span.t1e - span.t1s) * s,
         Mode::PhaseTwo if s <= 0.0 => span.t1e,
         Mode::PhaseTwo if s >= 1.0 => span.t1e + (span.t2e - span.t1e),
+        Mode::PhaseTwo if sim.leg_cycle(c).is_some() => span.t1e + (span.t2e - span.t1e) * s,
         Mode::PhaseTwo => {
             let p2 = &span.phase_two;
             let (beta, falling) = phase_two_param(p2, s);
