@@ -290,16 +290,22 @@ fn sweep_rows_equal_single_simulate_runs() {
                 assert_eq!(cell("average_speed_mps"), "", "{ctx}");
             }
         }
-        // The force columns are the run's peaks from the summary.
+        // The force columns are the run's peaks from the summary, equal to rounding: the
+        // verdict refines only the brackets that can hold the worst value, the outputs every
+        // bracket, and two brackets around one peak may give it to within an ulp.
         if let Some(forces) = s["forces"].as_object() {
             let peak = forces["run"]["all"]["max_actuator_force_n"]["value"].as_f64();
-            assert_eq!(
-                cell("peak_actuator_force_n").parse::<f64>().ok(),
-                peak,
-                "{ctx}"
-            );
+            let got = cell("peak_actuator_force_n").parse::<f64>().ok();
+            assert_eq!(got.is_some(), peak.is_some(), "{ctx}");
+            if let (Some(a), Some(b)) = (got, peak) {
+                assert!((a - b).abs() <= 1e-12 * b.abs(), "{ctx}: {a} vs {b}");
+            }
             let mu = forces["run"]["all"]["max_mu_required"]["value"].as_f64();
-            assert_eq!(cell("max_mu_required").parse::<f64>().ok(), mu, "{ctx}");
+            let got = cell("max_mu_required").parse::<f64>().ok();
+            assert_eq!(got.is_some(), mu.is_some(), "{ctx}");
+            if let (Some(a), Some(b)) = (got, mu) {
+                assert!((a - b).abs() <= 1e-12 * b.abs(), "{ctx}: {a} vs {b}");
+            }
             let cot = forces["energy"]["cost_of_transport"].as_f64();
             assert_eq!(cell("cost_of_transport").parse::<f64>().ok(), cot, "{ctx}");
         } else {

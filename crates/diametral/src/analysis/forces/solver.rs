@@ -99,13 +99,6 @@ struct LegScratch {
     t: f64,
 }
 
-/// The axis u of a contact leg (towards its reference end): along the lever X - C from the
-/// centre to the contact end, reversed when the contact end is the leg's other end.
-fn contact_axis(c: &ContactPoint) -> Vec2 {
-    let dir = c.lever * (1.0 / c.lever.dot(c.lever).sqrt());
-    if c.reference_end { dir } else { -dir }
-}
-
 /// Reusable inverse-dynamics solver (no allocation per instant).
 #[derive(Debug, Clone)]
 pub struct ForceSolver {
@@ -182,18 +175,12 @@ impl ForceSolver {
         if self.skip_massless {
             // Massless legs: free legs carry nothing, and only the contact legs' axes are
             // needed (the leg-mass terms below would all be exact zeros).
-            // A contact leg's axis points along the lever X - C from the centre to its
-            // contact end (reversed for the leg's other end): no trigonometry needed.
             for c in kin.contacts.iter().flatten() {
-                self.scratch[c.leg].u = contact_axis(c);
+                self.scratch[c.leg].u = Vec2::polar(kin.angle_rad + c.leg as f64 * self.phi);
             }
         } else {
             for (k, (s, lm)) in self.scratch.iter_mut().zip(&kin.legs).enumerate() {
-                // (The contact legs' axes as in the massless shortcut, bit for bit.)
-                s.u = match kin.contacts.iter().flatten().find(|c| c.leg == k) {
-                    Some(c) => contact_axis(c),
-                    None => Vec2::polar(kin.angle_rad + k as f64 * self.phi),
-                };
+                s.u = Vec2::polar(kin.angle_rad + k as f64 * self.phi);
                 s.b = Vec2::default();
                 s.t = 0.0;
                 // Leg centre x = C + d u:
