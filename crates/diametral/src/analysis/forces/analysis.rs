@@ -533,7 +533,11 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
     for ci in 0..scanned {
         let c = ci as u32;
         let d = rep.shift(c) as usize;
-        let times = if lean { run_cycles } else { rep.multiplicity(c) };
+        let times = if lean {
+            run_cycles
+        } else {
+            rep.multiplicity(c)
+        };
         let leg_of = |k: usize| ((k + d) % n) as u32 + 1;
         for mode in [Mode::PhaseOne, Mode::PhaseTwo] {
             scan.begin(n, pts, lean);

@@ -34,9 +34,9 @@ use super::kinematics::{
     Kinematics, fill_phase_one_contacts, fill_phase_two_contacts, fill_phase_two_state,
     kinematics_at,
 };
-use crate::motion::phase_two::PhaseTwoState;
 use super::solver::{ForceSolver, InstantForces, LegForce};
 use crate::motion::phase_two::PhaseTwoEnd;
+use crate::motion::phase_two::PhaseTwoState;
 use crate::motion::run::{Mode, Motion};
 
 /// A quantity of the force checks.
