@@ -164,7 +164,7 @@ pub fn run_files(
     out.extend(
         figures
             .into_iter()
-            .map(|(name, svg)| (name.to_string(), svg.into_bytes())),
+            .map(|(name, bytes)| (name.to_string(), bytes)),
     );
     debug_assert!(out.iter().map(|(n, _)| n).eq(files.iter()));
     Ok(out)
@@ -252,8 +252,8 @@ pub fn rebuild_report(dir: &std::path::Path) -> Result<String> {
         }
     }
     out.write(report::REPORT_FILE, |w| Ok(w.write_all(html.as_bytes())?))?;
-    for (name, svg) in &figures {
-        out.write(name, |w| Ok(w.write_all(svg.as_bytes())?))?;
+    for (name, bytes) in &figures {
+        out.write(name, |w| Ok(w.write_all(bytes)?))?;
     }
     out.commit()
         .with_context(|| format!("cannot write the report to `{}`", dir.display()))?;

@@ -22,11 +22,15 @@ fn default_run_writes_paper_sim1_into_out() {
     assert_eq!(
         listing(&out),
         [
+            "energy.png",
             "energy.svg",
             "forces.csv",
+            "forces.png",
             "forces.svg",
+            "gait.png",
             "gait.svg",
             "legs.csv",
+            "motion.png",
             "motion.svg",
             "report.html",
             "summary.json",
@@ -607,10 +611,15 @@ fn report_dir_rebuilds_the_same_report() {
         .success();
     let first = fs::read(tmp.path().join("report.html")).unwrap();
     let gait = fs::read(tmp.path().join("gait.svg")).unwrap();
+    let png = fs::read(tmp.path().join("forces.png")).unwrap();
     fs::remove_file(tmp.path().join("report.html")).unwrap();
+    fs::remove_file(tmp.path().join("forces.png")).unwrap();
     diametral().arg("report").arg(tmp.path()).assert().success();
     assert_eq!(fs::read(tmp.path().join("report.html")).unwrap(), first);
     assert_eq!(fs::read(tmp.path().join("gait.svg")).unwrap(), gait);
+    // The PNGs are rendered in Rust, the same bytes from `simulate` and from `report`.
+    assert_eq!(fs::read(tmp.path().join("forces.png")).unwrap(), png);
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     // a directory that is not a run is invalid input
     let empty = tempfile::tempdir().unwrap();
     diametral()
@@ -686,7 +695,16 @@ fn allow_runs_paper_sim2_past_its_leg_travel_and_stays_infeasible() {
     // Phase I from theta0 = 80 deg: the first sample's theta.
     let theta0 = traj.floats("theta_deg")[0];
     assert!((theta0 - 80.0).abs() < 1e-9, "{theta0}");
-    for file in ["gait.svg", "motion.svg", "forces.svg", "energy.svg"] {
+    for file in [
+        "gait.svg",
+        "motion.svg",
+        "forces.svg",
+        "energy.svg",
+        "gait.png",
+        "motion.png",
+        "forces.png",
+        "energy.png",
+    ] {
         assert!(out.join(file).is_file(), "{file}");
     }
     let html = fs::read_to_string(out.join("report.html")).unwrap();

@@ -150,8 +150,18 @@
       text += ' \u2014 Phase II stall at \u03b2 = ' + fmt(stall.beta, 2) + '\u00b0 (t = ' + fmt(stall.t, 3) +
         ' s): falling back';
     }
+    // A force check failing now (the shaded intervals of the force plot).
+    var failing = null;
+    var fails = D.fails || [];
+    for (var q = 0; q < fails.length; q++) {
+      if (t >= fails[q].t0 && t <= fails[q].t1) { failing = fails[q]; break; }
+    }
+    if (failing !== null) {
+      text += ' \u2014 force check fails: ' + failing.what;
+    }
     status.textContent = text;
-    status.className = stalled ? 'status alert' : 'status';
+    status.className = (stalled || failing !== null) ? 'status alert' : 'status';
+    svg.setAttribute('data-failing', failing !== null ? '1' : '0');
     timeLabel.textContent = 't = ' + fmt(t, 3) + ' s';
     scrub.value = String(t);
     svg.setAttribute('data-t', fmt(t, 4));

@@ -334,6 +334,24 @@ fn data_json(run: &RunData, st: &Stage) -> String {
             coord(tr.beta_deg[e.first_row], 3)
         );
     }
+    // The intervals where a force check fails at the samples (as the force plot shades
+    // them): the status line says so while the time is inside one.
+    s.push_str("],\"fails\":[");
+    if let Some(f) = &run.forces {
+        let spans = super::data::force_failures(f, robot.friction_coefficient);
+        for (k, (t0, t1, what)) in spans.iter().enumerate() {
+            if k > 0 {
+                s.push(',');
+            }
+            let _ = write!(
+                s,
+                "{{\"t0\":{},\"t1\":{},\"what\":{}}}",
+                coord(*t0, 7),
+                coord(*t1, 7),
+                json_str(what)
+            );
+        }
+    }
     s.push_str("]}");
     s
 }

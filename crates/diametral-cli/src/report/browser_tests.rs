@@ -504,3 +504,22 @@ fn a_phone_does_not_scroll_sideways() {
         .unwrap();
     assert!(scroll >= 900, "{scroll}");
 }
+
+#[test]
+fn the_animation_says_when_a_force_check_fails() {
+    let Some(b) = browser() else { return };
+    let (_dir, url) = write_report("allowed", |h| h);
+    let run = b.dump_dom(&format!("{url}#t=0.1"));
+    assert_clean(&run);
+    let status = text_of(&run.stdout, "id=\"status\"");
+    assert!(status.contains("force check fails: "), "{status}");
+    assert_eq!(
+        attr(&run.stdout, "id=\"anim-svg\"", "data-failing").as_deref(),
+        Some("1")
+    );
+    // Between the shaded intervals it does not (Phase I of cycle 0 passes at t = 0.4 s).
+    let run = b.dump_dom(&format!("{url}#t=0.4"));
+    assert_clean(&run);
+    let status = text_of(&run.stdout, "id=\"status\"");
+    assert!(!status.contains("force check fails"), "{status}");
+}

@@ -339,6 +339,9 @@ pub struct Trajectory {
     pub kinetic: Vec<f64>,
     /// Potential energy \[J\].
     pub potential: Vec<f64>,
+    /// Speed of C, hypot(`center_vz_mps`, `center_vy_mps`) \[m/s\] (NaN when the file has no
+    /// velocity columns).
+    pub speed: Vec<f64>,
 }
 
 /// A stretch of samples in one mode of one cycle.
@@ -392,6 +395,15 @@ impl Trajectory {
             r2: t.floats("r2_m")?,
             kinetic: t.floats("kinetic_j")?,
             potential: t.floats("potential_j")?,
+            speed: match (t.index("center_vz_mps"), t.index("center_vy_mps")) {
+                (Some(a), Some(b)) => t
+                    .floats_at(a)?
+                    .into_iter()
+                    .zip(t.floats_at(b)?)
+                    .map(|(vz, vy)| vz.hypot(vy))
+                    .collect(),
+                _ => vec![f64::NAN; t.rows.len()],
+            },
         };
         if let Some(i) = traj.t.iter().position(|x| !x.is_finite()) {
             bail!("row {}: `t_s` is not a finite number", i + 2);
@@ -519,6 +531,9 @@ pub struct ContactForces {
     pub normal: Vec<f64>,
     /// Friction coefficient required to hold the contact.
     pub mu_required: Vec<f64>,
+    /// Signed friction ratio tangential / normal (the paper's mu in Fig. 8; NaN without the
+    /// `contact{j}_mu_signed` column).
+    pub mu_signed: Vec<f64>,
 }
 
 /// `forces.csv`.
@@ -576,6 +591,7 @@ impl Forces {
                     tangential: column(format!("contact{j}_tangential_N"))?,
                     normal: column(format!("contact{j}_normal_N"))?,
                     mu_required: column(format!("contact{j}_mu_required"))?,
+                    mu_signed: column(format!("contact{j}_mu_signed"))?,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
@@ -596,4 +612,96 @@ pub fn contact_ends(phase: u32, cycle: u32, ends: usize) -> Vec<usize> {
     } else {
         vec![c % ends, (c + 1) % ends]
     }
+}
+
+/// The actuator force along the contact end of contact `j` (1 rear, 2 front) at every row of
+/// `forces.csv`, positive when it pushes that end outwards (against the ground): the paper's
+/// F_m1 and F_m2 of Fig. 8. `legK_force_N` drives leg K's reference end K outwards, so the
+/// force on end e (0-based) is `+F` of leg e + 1 for e < N and `-F` of leg e + 1 - N
+/// otherwise. NaN where there is no such contact (the rear one in Phase II). `None` when the
+/// rows of `forces.csv` and `trajectory.csv` differ.
+pub fn contact_end_force(run: &RunData, j: usize) -> Option<Vec<f64>> {
+    let f = run.forces.as_ref()?;
+    let tr = &run.trajectory;
+    if f.t.len() != tr.len() {
+        return None;
+    }
+    let n = run.summary.robot.legs;
+    let ends = 2 * n;
+    let leg = |k: usize| f.legs.iter().find(|(i, _)| *i == k).map(|(_, v)| v);
+    Some(
+        (0..tr.len())
+            .map(|i| {
+                let c = tr.cycle[i] as usize;
+                let end = match (tr.phase[i], j) {
+                    (1, 1) => c % ends,
+                    (_, 2) => (c + 1) % ends,
+                    _ => return f64::NAN,
+                };
+                let (k, sign) = if end < n {
+                    (end + 1, 1.0)
+                } else {
+                    (end + 1 - n, -1.0)
+                };
+                leg(k).map_or(f64::NAN, |v| sign * v[i])
+            })
+            .collect(),
+    )
+}
+
+/// The time intervals `[t0, t1]` of `forces.csv` in which a force check fails at the
+/// samples: a contact's normal force is negative (lift-off, hop) or its required friction
+/// exceeds `mu_available`; with what fails, for the plots' shading and the animation.
+pub fn force_failures(f: &Forces, mu_available: Option<f64>) -> Vec<(f64, f64, String)> {
+    let n = f.t.len();
+    let what = |i: usize| -> Option<String> {
+        let mut out = Vec::new();
+        for c in &f.contacts {
+            let name = match c.index {
+                1 => "rear".to_string(),
+                2 => "front".to_string(),
+                j => format!("contact {j}"),
+            };
+            let normal = c.normal[i];
+            if normal < 0.0 {
+                out.push(format!("{name} normal force < 0"));
+            } else if let Some(mu) = mu_available
+                && normal > 0.0
+                && c.mu_required[i] > mu
+            {
+                out.push(format!("{name} needs \u{3bc} > {}", super::style::num(mu)));
+            }
+        }
+        (!out.is_empty()).then(|| out.join(", "))
+    };
+    let mut spans: Vec<(f64, f64, String)> = Vec::new();
+    let mut i = 0;
+    while i < n {
+        let Some(w) = what(i) else {
+            i += 1;
+            continue;
+        };
+        let start = i;
+        while i + 1 < n && what(i + 1).as_deref() == Some(w.as_str()) {
+            i += 1;
+        }
+        // From the first failing sample to the last; an isolated sample gets the half
+        // intervals to its neighbours so that it shows.
+        let mut t0 = f.t[start];
+        let mut t1 = f.t[i];
+        if t1 <= t0 {
+            if start > 0 {
+                t0 = 0.5 * (f.t[start - 1] + f.t[start]);
+            }
+            if i + 1 < n {
+                t1 = 0.5 * (f.t[i] + f.t[i + 1]);
+            }
+        }
+        match spans.last_mut() {
+            Some(last) if last.2 == w && t0 <= last.1 => last.1 = t1,
+            _ => spans.push((t0, t1, w)),
+        }
+        i += 1;
+    }
+    spans
 }

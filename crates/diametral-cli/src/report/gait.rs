@@ -225,9 +225,14 @@ pub fn gait_svg(run: &RunData) -> Result<String> {
 
     // The centre path over the drawn cycles: solid in Phase I, dashed in Phase II.
     for seg in tr.segments() {
-        let rows: Vec<usize> = (0..=last_row)
+        let mut rows: Vec<usize> = (0..=last_row)
             .filter(|&i| tr.phase[i] == seg.phase && tr.cycle[i] == seg.cycle)
             .collect();
+        // A stalled Phase II falls back along the arc it rose on: drawn once, up to the
+        // apex (two dashed strokes over each other would look solid).
+        if let Some(k) = rows.iter().position(|&i| tr.event[i] == "stall_apex") {
+            rows.truncate(k + 1);
+        }
         if rows.len() < 2 {
             continue;
         }
@@ -290,6 +295,14 @@ pub fn gait_svg(run: &RunData) -> Result<String> {
 
 fn robot_group(s: &mut String, v: &View, run: &RunData, p: &Pose, e: &Event, k: usize) {
     let colour = style::pose_colour(&e.kind);
+    // The fall back ends at the braking pose: drawn dashed and unfilled over it, so that both
+    // show.
+    let fall = e.kind == "fall_back";
+    let dash = if fall {
+        " stroke-dasharray=\"5 4\""
+    } else {
+        ""
+    };
     let r_px = coord(run.summary.robot.core_radius_m * v.scale, 2);
     let _ = writeln!(
         s,
@@ -302,7 +315,7 @@ fn robot_group(s: &mut String, v: &View, run: &RunData, p: &Pose, e: &Event, k: 
         let _ = writeln!(
             s,
             "<line class=\"leg{}\" x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"{}\" \
-             stroke-linecap=\"round\" opacity=\"{}\"/>",
+             stroke-linecap=\"{}\" opacity=\"{}\"{dash}/>",
             if contact { " contact-leg" } else { "" },
             v.x(root.0),
             v.y(root.1),
@@ -310,17 +323,20 @@ fn robot_group(s: &mut String, v: &View, run: &RunData, p: &Pose, e: &Event, k: 
             v.y(tip.1),
             colour.hex(),
             if contact { 3.5 } else { 2.5 },
+            if fall { "butt" } else { "round" },
             if contact { "0.95" } else { "0.6" }
         );
     }
     let _ = writeln!(
         s,
-        "<circle class=\"core\" cx=\"{}\" cy=\"{}\" r=\"{r_px}\" fill=\"{}\" fill-opacity=\"0.10\" stroke=\"{}\" \
-         stroke-width=\"1.8\"/>",
+        "<circle class=\"core\" cx=\"{}\" cy=\"{}\" r=\"{r_px}\" fill=\"{}\" fill-opacity=\"{}\" stroke=\"{}\" \
+         stroke-width=\"{}\"{dash}/>",
         v.x(p.center.0),
         v.y(p.center.1),
         colour.hex(),
-        colour.hex()
+        if fall { "0" } else { "0.10" },
+        colour.hex(),
+        if fall { "2.2" } else { "1.8" },
     );
     for &end in &p.contacts {
         let tip = p.tips[end];
@@ -351,7 +367,7 @@ fn legend(s: &mut String, poses: &[(Pose, &Event)]) {
             "braking" => "braking (Phase I \u{2192} II)",
             "touchdown" => "touchdown (Phase II \u{2192} I)",
             "stall_apex" => "Phase II stall (apex)",
-            "fall_back" => "fall back",
+            "fall_back" => "fall back (dashed)",
             "end" => "end of run",
             other => other,
         };

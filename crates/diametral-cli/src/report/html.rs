@@ -512,8 +512,10 @@ fn plots_section(s: &mut String, run: &RunData) -> Result<()> {
         "plot-motion",
         &plots::motion_svg(run)?,
         "Motion trajectories (cf. Figs. 7 and 9). Blue bands: Phase I (two contacts); orange bands: \
-         Phase II (one contact). Vertical lines: B = braking (dashed), T = touchdown, red = stall and \
-         fall back; the number is the cycle.",
+         Phase II (one contact). Vertical lines: B = braking (dashed), T = touchdown, red = stall, purple = \
+         fall back; the number is the cycle. The angle panel's dashed line is \u{3b2} = 90\u{b0}, the apex Phase II \
+         must pass; the speed panel shows |v_C| with its impulsive drops at braking and touchdown, and the \
+         speeds the corrected Eq. 5 needs: before braking (red) and after it (pink, \u{3c1} times the least \u{3b2}-dot).",
     );
     match plots::forces_svg(run)? {
         Some(svg) => {
@@ -521,9 +523,13 @@ fn plots_section(s: &mut String, run: &RunData) -> Result<()> {
                 s,
                 "plot-forces",
                 &svg,
-                "Forces and required friction (cf. Fig. 8): actuator force of every leg, tangential (dashed) \
-                 and normal ground force of every contact, and the friction coefficient each contact needs \
-                 (gaps: no such contact, or beyond the axis where the normal force vanishes).",
+                "Forces and friction in the paper's convention (Fig. 8): the actuator force at the rear \
+                 (F_m1, end P) and the front (F_m2, end Q, the Phase II pivot) contact end, positive when it pushes \
+                 the end against the ground; the normal and tangential (dashed) ground force of each contact; the \
+                 signed friction ratios \u{3bc}1, \u{3bc}2 = tangential / normal with the available friction as \
+                 \u{b1}\u{3bc} lines (gaps: no such contact, or beyond the axis where a normal force vanishes). Red \
+                 shading: a force check fails there (a normal force below zero, or more friction needed than \
+                 available); the animation's status line says so at those times.",
             );
             force_analysis(s, run);
         }
@@ -666,6 +672,53 @@ fn collapsible(s: &mut String, id: &str, title: &str, open: bool, body: impl FnO
     );
     body(s);
     s.push_str("</details>\n");
+}
+
+/// One line naming the run for a standalone figure: config or preset, key parameters,
+/// allowed failures and the tool version.
+pub fn run_label(run: &RunData) -> String {
+    let sm = &run.summary;
+    let raw = &sm.raw;
+    let f = |p: &str| raw.pointer(p).map_or("?".to_string(), value_text);
+    let allowed = allowed_checks(run);
+    format!(
+        "{} \u{b7} N = {}, r = {} m, L = {} m, \u{3b8}0 = {} deg, r1,0 = {} m, {}, {} impacts{} \u{b7} {} \u{b7} {} {}",
+        heading(run),
+        sm.robot.legs,
+        num(sm.robot.core_radius_m),
+        num(sm.robot.leg_length_m),
+        f("/config/gait/theta0_deg"),
+        f("/config/gait/r10_m"),
+        profile_text(raw),
+        f("/config/gait/impact_model").replace('_', " "),
+        if allowed.is_empty() {
+            String::new()
+        } else {
+            format!(" \u{b7} allowed: {}", allowed.join(", "))
+        },
+        if sm.feasible {
+            "feasible"
+        } else {
+            "infeasible"
+        },
+        sm.tool_name,
+        sm.tool_version
+    )
+}
+
+/// The profile in words: its kind and, for a constant rate, the rate.
+fn profile_text(raw: &Value) -> String {
+    let kind = raw
+        .pointer("/config/gait/profile/kind")
+        .and_then(Value::as_str)
+        .unwrap_or("?");
+    match raw
+        .pointer("/config/gait/profile/rate_mps")
+        .and_then(Value::as_f64)
+    {
+        Some(v) => format!("{} {} m/s", kind.replace('_', " "), num(v)),
+        None => kind.replace('_', " "),
+    }
 }
 
 fn heading(run: &RunData) -> String {

@@ -44,10 +44,21 @@ impl Glyph {
     }
 }
 
-/// A horizontal reference line.
+/// A horizontal reference line (dashed; no legend entry when `label` is empty).
 struct HLine {
     label: String,
     y: f64,
+    colour: Colour,
+}
+
+impl HLine {
+    fn new(label: impl Into<String>, y: f64) -> Self {
+        Self {
+            label: label.into(),
+            y,
+            colour: style::MUTED,
+        }
+    }
 }
 
 /// One panel of a time plot.
@@ -57,6 +68,20 @@ struct Panel {
     hlines: Vec<HLine>,
     /// Fixed y range; `None` fits the data.
     y_range: Option<(f64, f64)>,
+    /// Time intervals shaded as failing (a force check fails there), with the legend text.
+    shade: Option<(Vec<(f64, f64)>, String)>,
+}
+
+impl Panel {
+    fn new(y_desc: impl Into<String>, series: Vec<Series>) -> Self {
+        Self {
+            y_desc: y_desc.into(),
+            series,
+            hlines: Vec::new(),
+            y_range: None,
+            shade: None,
+        }
+    }
 }
 
 /// Time-plot context: the mode stretches and switches of the run.
@@ -188,7 +213,7 @@ fn draw_timeline(chart: &mut Chart<'_, '_>, tl: &Timeline, (y0, y1): (f64, f64))
 fn draw_switches(chart: &mut Chart<'_, '_>, tl: &Timeline, (y0, y1): (f64, f64)) -> Result<()> {
     let crowded = tl.marked_events().count() > MAX_SWITCH_LINES;
     for (e, mark) in tl.marked_events() {
-        if crowded && mark.colour != style::ALERT {
+        if crowded && !matches!(e.kind.as_str(), "stall_apex" | "fall_back") {
             continue;
         }
         let st = ShapeStyle::from(&mark.colour.rgb()).stroke_width(1);
@@ -202,17 +227,58 @@ fn draw_switches(chart: &mut Chart<'_, '_>, tl: &Timeline, (y0, y1): (f64, f64))
     Ok(())
 }
 
-/// Draws one series (gaps where values are missing or out of range).
-fn draw_series(chart: &mut Chart<'_, '_>, s: &Series, (y0, y1): (f64, f64)) -> Result<()> {
-    let st = ShapeStyle::from(&s.colour.rgb()).stroke_width(style::SERIES_WIDTH);
-    for run in finite_runs(&s.points, y0, y1) {
-        if s.dashed {
-            chart.draw_series(DashedLineSeries::new(run, 7, 5, st))?;
-        } else {
-            chart.draw_series(LineSeries::new(run, st))?;
-        }
+/// The map from data to pixel coordinates of `chart`, in fractions of a pixel (plotters
+/// rounds to whole pixels; its plotting area spans `x0 ..= x1 - 1` and `y1 - 1 ..= y0`).
+fn pixel_map(
+    chart: &Chart<'_, '_>,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> impl Fn(f64, f64) -> (f64, f64) + use<> {
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    let (bx0, bx1) = (f64::from(xr.start), f64::from(xr.end - 1));
+    let (by0, by1) = (f64::from(yr.end - 1), f64::from(yr.start));
+    move |x, y| {
+        (
+            bx0 + (bx1 - bx0) * (x - x0) / (x1 - x0),
+            by0 + (by1 - by0) * (y - y0) / (y1 - y0),
+        )
     }
-    Ok(())
+}
+
+/// One series as SVG polylines with fractional coordinates (gaps where values are missing
+/// or out of range), for [`splice`].
+fn series_svg(chart: &Chart<'_, '_>, s: &Series, xr: (f64, f64), yr: (f64, f64)) -> String {
+    let map = pixel_map(chart, xr, yr);
+    let mut out = String::new();
+    for run in finite_runs(&s.points, yr.0, yr.1) {
+        let mut pts = String::new();
+        for (k, &(x, y)) in run.iter().enumerate() {
+            let (px, py) = map(x, y);
+            if k > 0 {
+                pts.push(' ');
+            }
+            pts.push_str(&format!("{},{}", style::coord(px, 2), style::coord(py, 2)));
+        }
+        out.push_str(&format!(
+            "<polyline class=\"series\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" \
+             stroke-linejoin=\"round\" stroke-linecap=\"round\"{} points=\"{pts}\"/>\n",
+            s.colour.hex(),
+            style::SERIES_WIDTH,
+            if s.dashed {
+                " stroke-dasharray=\"7 5\""
+            } else {
+                ""
+            }
+        ));
+    }
+    out
+}
+
+/// Inserts `extra` (SVG elements) before the closing tag of `svg`.
+fn splice(svg: &mut String, extra: &str) {
+    if let Some(i) = svg.rfind("</svg>") {
+        svg.insert_str(i, extra);
+    }
 }
 
 /// The legend of a panel, in the column right of it (`x` = left edge of that column).
@@ -318,8 +384,8 @@ fn draw_header(
             "braking" | "touchdown" => format!("{}{}", m.label, e.cycle),
             _ => m.label.to_string(),
         };
-        let colour = if m.colour == style::ALERT {
-            style::ALERT
+        let colour = if matches!(e.kind.as_str(), "stall_apex" | "fall_back") {
+            m.colour
         } else {
             style::MUTED
         };
@@ -340,6 +406,7 @@ fn time_plot(title: &str, tl: &Timeline, panels: &[Panel], x_desc: &str) -> Resu
     }
     let height = style::HEADER_HEIGHT + style::PANEL_HEIGHT * panels.len() as u32 + 20;
     let mut buf = String::new();
+    let mut overlay = String::new();
     {
         let root =
             SVGBackend::with_string(&mut buf, (style::PLOT_WIDTH, height)).into_drawing_area();
@@ -360,6 +427,17 @@ fn time_plot(title: &str, tl: &Timeline, panels: &[Panel], x_desc: &str) -> Resu
                 .y_label_area_size(style::Y_LABEL_WIDTH)
                 .build_cartesian_2d(tl.span.0..tl.span.1, yr.0..yr.1)?;
             draw_timeline(&mut chart, tl, yr)?;
+            if let Some((spans, _)) = &panel.shade {
+                chart.draw_series(spans.iter().map(|&(t0, t1)| {
+                    Rectangle::new(
+                        [(t0, yr.0), (t1, yr.1)],
+                        style::ALERT.rgb().mix(0.22).filled(),
+                    )
+                }))?;
+            }
+            let (span, yr_) = (tl.span, yr);
+            let x_fmt = move |x: &f64| style::tick(*x, span);
+            let y_fmt = move |y: &f64| style::tick(*y, yr_);
             let mut mesh = chart.configure_mesh();
             mesh.light_line_style(TRANSPARENT)
                 .bold_line_style(style::GRID.rgb().mix(0.8))
@@ -369,29 +447,41 @@ fn time_plot(title: &str, tl: &Timeline, panels: &[Panel], x_desc: &str) -> Resu
                 .y_desc(panel.y_desc.clone())
                 .x_labels(10)
                 .y_labels(6)
-                .x_label_formatter(&|x| style::num(*x))
-                .y_label_formatter(&|y| style::num(*y));
+                .x_label_formatter(&x_fmt)
+                .y_label_formatter(&y_fmt);
             if k == last {
                 mesh.x_desc(x_desc);
             }
             mesh.draw()?;
             draw_switches(&mut chart, tl, yr)?;
             let mut legend = Vec::new();
+            let mut lines = 0;
             for h in &panel.hlines {
-                let st = ShapeStyle::from(&style::MUTED.rgb()).stroke_width(1);
+                if !(h.y >= yr.0 && h.y <= yr.1) {
+                    continue;
+                }
+                let st = ShapeStyle::from(&h.colour.rgb()).stroke_width(1);
                 chart.draw_series(std::iter::once(DashedPathElement::new(
                     vec![(tl.span.0, h.y), (tl.span.1, h.y)],
                     6,
                     4,
                     st,
                 )))?;
-                legend.push((h.label.clone(), style::MUTED, Glyph::Dashed));
+                if !h.label.is_empty() {
+                    legend.push((h.label.clone(), h.colour, Glyph::Dashed));
+                    lines += 1;
+                }
             }
             for s in &panel.series {
-                draw_series(&mut chart, s, yr)?;
+                overlay.push_str(&series_svg(&chart, s, tl.span, yr));
                 legend.push((s.label.clone(), s.colour, Glyph::line(s.dashed)));
             }
-            legend.rotate_left(panel.hlines.len());
+            legend.rotate_left(lines);
+            if let Some((spans, label)) = &panel.shade
+                && !spans.is_empty()
+            {
+                legend.push((label.clone(), style::ALERT_SHADE, Glyph::Bar));
+            }
             if k == 0 {
                 switch_px = tl
                     .marked_events()
@@ -403,11 +493,43 @@ fn time_plot(title: &str, tl: &Timeline, panels: &[Panel], x_desc: &str) -> Resu
         draw_header(&header, title, Some((tl, &switch_px)))?;
         root.present()?;
     }
+    splice(&mut buf, &overlay);
     Ok(buf)
 }
 
-/// The motion trajectories against time (the paper's Figs. 7 and 9): theta and beta \[deg\],
-/// r1 and r2 \[m\], the height of the centre \[m\] (with h) and its forward position \[m\].
+/// The speeds the corrected Eq. 5 asks for, from the summary: the least speed of C before
+/// braking (the static `phase2_energy` check: the first cycle's speed before braking minus
+/// the check's margin) and the least speed after braking, rho times the least beta-dot
+/// (`model.required_beta_rate_radps` times `geometry.pivot_radius_m`).
+pub fn eq5_thresholds(run: &RunData) -> (Option<f64>, Option<f64>) {
+    let sm = &run.summary;
+    let before = sm
+        .checks
+        .iter()
+        .find(|c| c.name == "phase2_energy")
+        .filter(|c| c.margin.is_finite())
+        .and_then(|c| {
+            let v = sm
+                .cycles
+                .first()?
+                .get("speed_before_braking_mps")?
+                .as_f64()?;
+            Some(v - c.margin)
+        });
+    let after = match (
+        super::data::f64_at(&sm.raw, "/model/required_beta_rate_radps"),
+        sm.geometry("pivot_radius_m"),
+    ) {
+        (Some(w), Some(rho)) => Some(w * rho),
+        _ => None,
+    };
+    (before, after)
+}
+
+/// The motion trajectories against time (the paper's Figs. 7 and 9): theta and beta \[deg\]
+/// with the 90 deg line (the Phase II apex beta must pass), r1 and r2 \[m\], the height of the
+/// centre \[m\] (with h), its forward position \[m\] and its speed \[m/s\] with the Eq. 5
+/// thresholds (the impulsive drops at braking and touchdown are the vertical steps).
 pub fn motion_svg(run: &RunData) -> Result<String> {
     if !run.has_motion() {
         bail!("the run has no samples to plot");
@@ -415,51 +537,72 @@ pub fn motion_svg(run: &RunData) -> Result<String> {
     let tr = &run.trajectory;
     let rows = plot_rows(run);
     let tl = Timeline::of(run);
-    let mut height = Panel {
-        y_desc: "centre height y_C [m]".into(),
-        series: vec![series_of(run, &rows, "y_C", 0, &tr.y)],
-        hlines: Vec::new(),
-        y_range: None,
-    };
+    let mut angle = Panel::new(
+        "angle [deg]",
+        vec![
+            series_of(run, &rows, "\u{3b8} (rear leg)", 0, &tr.theta_deg),
+            series_of(run, &rows, "\u{3b2} (front leg)", 1, &tr.beta_deg),
+        ],
+    );
+    angle
+        .hlines
+        .push(HLine::new("\u{3b2} = 90\u{b0} (Phase II apex)", 90.0));
+    let mut height = Panel::new(
+        "centre height y_C [m]",
+        vec![series_of(run, &rows, "y_C", 0, &tr.y)],
+    );
     if let Some(h) = run.summary.geometry("transition_height_m") {
-        height.hlines.push(HLine {
-            label: format!("h = {} m", style::num(h)),
-            y: h,
-        });
+        height
+            .hlines
+            .push(HLine::new(format!("h = {} m", style::num(h)), h));
     }
-    let panels = [
-        Panel {
-            y_desc: "angle [deg]".into(),
-            series: vec![
-                series_of(run, &rows, "\u{3b8} (rear leg)", 0, &tr.theta_deg),
-                series_of(run, &rows, "\u{3b2} (front leg)", 1, &tr.beta_deg),
-            ],
-            hlines: Vec::new(),
-            y_range: None,
-        },
-        Panel {
-            y_desc: "extension [m]".into(),
-            series: vec![
+    let mut panels = vec![
+        angle,
+        Panel::new(
+            "extension [m]",
+            vec![
                 series_of(run, &rows, "r1 (rear end)", 0, &tr.r1),
                 series_of(run, &rows, "r2 (front end)", 1, &tr.r2),
             ],
-            hlines: Vec::new(),
-            y_range: None,
-        },
+        ),
         height,
-        Panel {
-            y_desc: "forward position z_C [m]".into(),
-            series: vec![series_of(run, &rows, "z_C", 2, &tr.z)],
-            hlines: Vec::new(),
-            y_range: None,
-        },
+        Panel::new(
+            "forward position z_C [m]",
+            vec![series_of(run, &rows, "z_C", 2, &tr.z)],
+        ),
     ];
+    if tr.speed.iter().any(|v| v.is_finite()) {
+        let mut speed = Panel::new(
+            "speed |v_C| [m/s]",
+            vec![series_of(run, &rows, "|v_C|", 6, &tr.speed)],
+        );
+        let (before, after) = eq5_thresholds(run);
+        if let Some(v) = before {
+            speed.hlines.push(HLine {
+                label: format!("Eq. 5: > {v:.3} m/s at B"),
+                y: v,
+                colour: style::ALERT,
+            });
+        }
+        if let Some(v) = after {
+            speed.hlines.push(HLine {
+                label: format!("> {v:.3} m/s after B"),
+                y: v,
+                colour: style::series(3),
+            });
+        }
+        panels.push(speed);
+    }
     time_plot("Motion trajectories", &tl, &panels, "time t [s]")
 }
 
-/// The forces and required friction (the paper's Fig. 8): actuator force of every leg \[N\],
-/// tangential and normal ground force of every contact \[N\], and the friction coefficient each
-/// contact requires (with the available one). `None` if the run has no `forces.csv`.
+/// The forces and required friction in the paper's convention (Fig. 8): the actuator force
+/// at the rear and the front contact end (F_m1, F_m2, positive when it pushes that end
+/// outwards against the ground) \[N\], the tangential and normal ground force of both
+/// contacts \[N\], and the signed friction ratios mu_1, mu_2 = tangential / normal with the
+/// available friction as +-mu lines; where a force check fails at the samples (a normal
+/// force below zero, or more friction needed than available) the time is shaded. `None` if
+/// the run has no `forces.csv`.
 pub fn forces_svg(run: &RunData) -> Result<Option<String>> {
     let Some(f) = &run.forces else {
         return Ok(None);
@@ -469,94 +612,134 @@ pub fn forces_svg(run: &RunData) -> Result<Option<String>> {
     }
     let n = f.t.len();
     let step = n.div_ceil(MAX_POINTS).max(1);
+    // Every sample next to a sign change stays, so that thinning does not move a shaded edge.
     let rows: Vec<usize> = (0..n).filter(|&i| i % step == 0 || i + 1 == n).collect();
     let pts = |ys: &[f64]| rows.iter().map(|&i| (f.t[i], ys[i])).collect::<Vec<_>>();
     let tl = Timeline::of(run);
-    let legs = Panel {
-        y_desc: "actuator force [N]".into(),
-        series: f
-            .legs
-            .iter()
-            .enumerate()
-            .map(|(i, (k, ys))| Series {
-                label: format!("leg {k}"),
-                colour: style::series(i),
-                dashed: false,
-                points: pts(ys),
-            })
-            .collect(),
-        hlines: Vec::new(),
-        y_range: None,
+    let mu_avail = run.summary.robot.friction_coefficient;
+    let failures = super::data::force_failures(f, mu_avail);
+    let shade = || {
+        Some((
+            failures.iter().map(|&(a, b, _)| (a, b)).collect::<Vec<_>>(),
+            "a force check fails".to_string(),
+        ))
     };
+    let name = |j: usize| match j {
+        1 => "rear".to_string(),
+        2 => "front".to_string(),
+        j => format!("contact {j}"),
+    };
+    // Actuator forces: at the contact ends when the files allow it, else per leg.
+    let mut actuators = match (
+        super::data::contact_end_force(run, 1),
+        super::data::contact_end_force(run, 2),
+    ) {
+        (Some(rear), Some(front)) => Panel::new(
+            "actuator force [N]",
+            vec![
+                Series {
+                    label: "F_m1 (rear end P)".into(),
+                    colour: style::series(0),
+                    dashed: false,
+                    points: pts(&rear),
+                },
+                Series {
+                    label: "F_m2 (front end Q)".into(),
+                    colour: style::series(1),
+                    dashed: false,
+                    points: pts(&front),
+                },
+            ],
+        ),
+        _ => Panel::new(
+            "actuator force [N]",
+            f.legs
+                .iter()
+                .enumerate()
+                .map(|(i, (k, ys))| Series {
+                    label: format!("leg {k}"),
+                    colour: style::series(i),
+                    dashed: false,
+                    points: pts(ys),
+                })
+                .collect(),
+        ),
+    };
+    actuators.shade = shade();
     let mut contact_series = Vec::new();
     for (i, c) in f.contacts.iter().enumerate() {
-        let name = match c.index {
-            1 => "rear".to_string(),
-            2 => "front".to_string(),
-            j => format!("contact {j}"),
-        };
         contact_series.push(Series {
-            label: format!("{name}: normal"),
+            label: format!("{}: normal", name(c.index)),
             colour: style::series(i),
             dashed: false,
             points: pts(&c.normal),
         });
         contact_series.push(Series {
-            label: format!("{name}: tangential"),
+            label: format!("{}: tangential", name(c.index)),
             colour: style::series(i),
             dashed: true,
             points: pts(&c.tangential),
         });
     }
-    let contacts = Panel {
-        y_desc: "ground force [N]".into(),
-        series: contact_series,
-        hlines: Vec::new(),
-        y_range: None,
+    let mut contacts = Panel::new("ground force [N]", contact_series);
+    contacts.hlines.push(HLine::new("", 0.0));
+    contacts.shade = shade();
+    // Signed friction ratios (the paper's mu_1, mu_2); older files without them: |mu|.
+    let signed = f
+        .contacts
+        .iter()
+        .any(|c| c.mu_signed.iter().any(|v| v.is_finite()));
+    let values = |c: &super::data::ContactForces| {
+        if signed {
+            c.mu_signed.clone()
+        } else {
+            c.mu_required.clone()
+        }
     };
-    let mu_avail = run.summary.robot.friction_coefficient;
-    let mut mu_max: f64 = mu_avail.map_or(1.0, |m| m * 1.15);
+    let mut top: f64 = mu_avail.map_or(1.0, |m| m * 1.15);
     for c in &f.contacts {
-        for &m in &c.mu_required {
+        for m in values(c) {
             if m.is_finite() {
-                mu_max = mu_max.max(m * 1.08);
+                top = top.max(m.abs() * 1.08);
             }
         }
     }
-    // Required friction grows without bound as a normal force vanishes: cap the axis.
+    // The ratio grows without bound as a normal force vanishes: cap the axis.
     let cap = mu_avail.map_or(3.0, |m| (3.0 * m).max(1.0));
-    let mu_top = mu_max.min(cap);
-    let mu = Panel {
-        y_desc: "friction required \u{3bc}".into(),
-        series: f
-            .contacts
+    let top = top.min(cap);
+    let mut mu = Panel::new(
+        if signed {
+            "friction ratio T / N"
+        } else {
+            "friction required |\u{3bc}|"
+        },
+        f.contacts
             .iter()
             .enumerate()
             .map(|(i, c)| Series {
-                label: match c.index {
-                    1 => "rear \u{3bc}".to_string(),
-                    2 => "front \u{3bc}".to_string(),
-                    j => format!("contact {j} \u{3bc}"),
-                },
+                label: format!("\u{3bc}{} ({})", c.index, name(c.index)),
                 colour: style::series(i),
                 dashed: false,
-                points: pts(&c.mu_required),
+                points: pts(&values(c)),
             })
             .collect(),
-        hlines: mu_avail
-            .map(|m| HLine {
-                label: format!("available \u{3bc} = {}", style::num(m)),
-                y: m,
-            })
-            .into_iter()
-            .collect(),
-        y_range: Some((0.0, mu_top)),
-    };
+    );
+    if let Some(m) = mu_avail {
+        mu.hlines.push(HLine::new(
+            format!("\u{b1} available \u{3bc} = {}", style::num(m)),
+            m,
+        ));
+        if signed {
+            mu.hlines.push(HLine::new("", -m));
+        }
+    }
+    mu.y_range = Some(if signed { (-top, top) } else { (0.0, top) });
+    mu.shade = shade();
     let title = match run.summary.force_model() {
-        Some(m) => format!("Forces and required friction (model: {m})"),
-        None => "Forces and required friction".to_string(),
+        Some(m) => format!("Forces and friction (model: {m})"),
+        None => "Forces and friction".to_string(),
     };
-    time_plot(&title, &tl, &[legs, contacts, mu], "time t [s]").map(Some)
+    time_plot(&title, &tl, &[actuators, contacts, mu], "time t [s]").map(Some)
 }
 
 /// Energy flows of one cycle \[J\].
@@ -637,16 +820,14 @@ pub fn energy_svg(run: &RunData) -> Result<String> {
     let rows = plot_rows(run);
     let tl = Timeline::of(run);
     let total = tr.total_energy();
-    let panel = Panel {
-        y_desc: "energy [J]".into(),
-        series: vec![
+    let panel = Panel::new(
+        "energy [J]",
+        vec![
             series_of(run, &rows, "kinetic", 0, &tr.kinetic),
             series_of(run, &rows, "potential M g y_C", 1, &tr.potential),
             series_of(run, &rows, "total", 6, &total),
         ],
-        hlines: Vec::new(),
-        y_range: None,
-    };
+    );
     let mut top = time_plot("Energy", &tl, &[panel], "time t [s]")?;
     let bars = cycle_bars(&cycle_energies(run))?;
     // Stack the two SVGs into one document.
@@ -741,7 +922,7 @@ fn cycle_bars(cycles: &[CycleEnergy]) -> Result<String> {
                     String::new()
                 }
             })
-            .y_label_formatter(&|y| style::num(*y))
+            .y_label_formatter(&|y| style::tick(*y, (lo - pad, hi + pad)))
             .draw()?;
         chart.draw_series(std::iter::once(PathElement::new(
             vec![(-0.5, 0.0), (k - 0.5, 0.0)],

@@ -53,6 +53,10 @@ pub const PHASE1_BAND: Colour = Colour(0xdc, 0xea, 0xf7);
 pub const PHASE2_BAND: Colour = Colour(0xfb, 0xe6, 0xd2);
 /// Failed checks, stalls.
 pub const ALERT: Colour = Colour(0xc0, 0x1c, 0x28);
+/// Shading of the intervals where a check fails: [`ALERT`] at 22 % over white.
+pub const ALERT_SHADE: Colour = Colour(0xf1, 0xcd, 0xd0);
+/// The fall back after a stall (distinct from the stall's [`ALERT`]).
+pub const FALL_BACK: Colour = Colour(0x6a, 0x3d, 0x9a);
 /// Passed checks, feasible verdicts.
 pub const GOOD: Colour = Colour(0x1a, 0x7f, 0x37);
 /// Ground.
@@ -103,7 +107,7 @@ pub fn event_mark(kind: &str) -> Option<EventMark> {
             "touchdown (Phase II \u{2192} I)",
         ),
         "stall_apex" => (ALERT, false, "stall", "Phase II stall (apex)"),
-        "fall_back" => (ALERT, true, "fall back", "fall back onto the rear end"),
+        "fall_back" => (FALL_BACK, true, "fall back", "fall back onto the rear end"),
         _ => return None,
     };
     Some(EventMark {
@@ -120,7 +124,8 @@ pub fn pose_colour(kind: &str) -> Colour {
         "start" => SERIES[0],
         "braking" => SERIES[1],
         "touchdown" => SERIES[2],
-        "stall_apex" | "fall_back" => ALERT,
+        "stall_apex" => ALERT,
+        "fall_back" => FALL_BACK,
         _ => SERIES[5],
     }
 }
@@ -148,6 +153,16 @@ pub fn num(x: f64) -> String {
     }
     let decimals = (5.0 - mag).clamp(0.0, 12.0) as usize;
     trim(format!("{x:.decimals$}"))
+}
+
+/// An axis tick label: [`num`], with a value within 1e-9 of the axis span of zero written
+/// as `0` (a tick computed as `k * step` can land at `-1.1e-16` instead of 0).
+pub fn tick(x: f64, (lo, hi): (f64, f64)) -> String {
+    if x.abs() <= 1e-9 * (hi - lo).abs() {
+        "0".to_string()
+    } else {
+        num(x)
+    }
 }
 
 /// `num` with an explicit sign (margins).

@@ -376,9 +376,14 @@ fn plots_have_units_shaded_phases_and_every_switch_marked() {
     let forces = plots::forces_svg(&run).unwrap().unwrap();
     for label in [
         "actuator force [N]",
+        "F_m1 (rear end P)",
+        "F_m2 (front end Q)",
         "ground force [N]",
-        "friction required",
-        "available",
+        "friction ratio T / N",
+        "\u{3bc}1 (rear)",
+        "\u{3bc}2 (front)",
+        "\u{b1} available \u{3bc} = 0.8",
+        "a force check fails",
     ] {
         assert!(forces.contains(label), "{label}");
     }
@@ -464,24 +469,67 @@ fn numbers_are_formatted_in_one_style() {
 }
 
 #[test]
-fn figure_files_are_the_page_figures() {
+fn figure_files_are_the_page_figures_with_a_run_label_and_a_png_each() {
     let run = fixture("completed");
     let html = render_html(&run).unwrap();
     let files = figure_files(&run).unwrap();
     let names: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
     assert_eq!(
         names,
-        ["gait.svg", "motion.svg", "forces.svg", "energy.svg"]
+        [
+            "gait.svg",
+            "gait.png",
+            "motion.svg",
+            "motion.png",
+            "forces.svg",
+            "forces.png",
+            "energy.svg",
+            "energy.png"
+        ]
     );
-    for (name, svg) in &files {
+    let label = super::html::run_label(&run);
+    assert!(
+        label.contains("configs/completed.toml") && label.contains("diametral 0.1.0"),
+        "{label}"
+    );
+    let page_svgs = [
+        gait_svg(&run).unwrap(),
+        plots::motion_svg(&run).unwrap(),
+        plots::forces_svg(&run).unwrap().unwrap(),
+        plots::energy_svg(&run).unwrap(),
+    ];
+    for (k, pair) in files.chunks(2).enumerate() {
+        let (name, svg) = (&pair[0].0, std::str::from_utf8(&pair[0].1).unwrap());
         assert!(
             svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
             "{name}"
         );
+        // The page's drawing, whole, plus the run label under it.
         assert!(
-            html.contains(svg.trim()),
+            html.contains(page_svgs[k].trim()),
             "{name} differs from the page's figure"
         );
+        assert!(svg.contains(page_svgs[k].trim()), "{name}");
+        assert!(svg.contains("class=\"run-label\""), "{name}");
+        for part in label.split(" \u{b7} ") {
+            assert!(svg.contains(&style::esc(part)), "{name}: {part}");
+        }
+        // The PNG: a valid image of the SVG's size (times PNG_SCALE), not blank.
+        let (pname, png) = (&pair[1].0, &pair[1].1);
+        assert_eq!(*pname, name.replace(".svg", ".png"));
+        let (w, h) = svg_size(svg);
+        let img = decode_png(png);
+        assert_eq!(
+            (img.0, img.1),
+            (w * super::png::PNG_SCALE, h * super::png::PNG_SCALE),
+            "{pname}"
+        );
+        let dark = img
+            .2
+            .chunks(4)
+            .filter(|p| p[0] < 100 && p[1] < 100 && p[2] < 100)
+            .count();
+        assert!(dark > 2000, "{pname}: {dark} dark pixels");
     }
     assert!(figure_files(&fixture("not_started")).unwrap().is_empty());
     assert_eq!(super::figure_names(true, true), names);
@@ -495,6 +543,27 @@ fn figure_files_are_the_page_figures() {
         .map(|(n, _)| *n)
         .collect();
     assert_eq!(names, super::figure_names(true, false));
+}
+
+/// Width and height of an SVG document's root.
+fn svg_size(svg: &str) -> (u32, u32) {
+    let head = &svg[..svg.find('>').unwrap()];
+    let get = |k: &str| -> u32 {
+        let i = head.find(&format!(" {k}=\"")).unwrap() + k.len() + 3;
+        head[i..i + head[i..].find('"').unwrap()].parse().unwrap()
+    };
+    (get("width"), get("height"))
+}
+
+/// Width, height and RGBA pixels of a PNG.
+fn decode_png(bytes: &[u8]) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    let mut reader = decoder.read_info().unwrap();
+    let mut data = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut data).unwrap();
+    data.truncate(info.buffer_size());
+    assert_eq!(info.color_type, png::ColorType::Rgba);
+    (info.width, info.height, data)
 }
 
 #[test]
@@ -646,4 +715,222 @@ fn an_allowed_run_draws_the_paper_sim2_motion_and_marks_the_allowance() {
     assert_eq!(super::html::allowed_checks(&run), ["leg_travel"]);
     // Phase I starts at theta0 = 80 deg (the paper's Simulation 2, Fig. 9).
     assert!((run.trajectory.theta_deg[0] - 80.0).abs() < 1e-9);
+}
+
+#[test]
+fn fig7_has_the_speed_panel_with_the_eq5_thresholds_and_the_90_degree_line() {
+    let run = fixture("stalled");
+    let svg = plots::motion_svg(&run).unwrap();
+    assert!(svg.contains("speed |v_C| [m/s]"));
+    assert!(svg.contains("\u{3b2} = 90\u{b0} (Phase II apex)"));
+    let (before, after) = plots::eq5_thresholds(&run);
+    let (before, after) = (before.unwrap(), after.unwrap());
+    // Independent: the printed numbers of the energy check and of the stall's reason.
+    let detail = &run
+        .summary
+        .checks
+        .iter()
+        .find(|c| c.name == "phase2_energy")
+        .unwrap()
+        .detail;
+    let printed = |text: &str, after_word: &str| -> f64 {
+        let i = text.find(after_word).unwrap() + after_word.len();
+        text[i..]
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    assert!(
+        (before - printed(detail, "must exceed ")).abs() < 1e-6,
+        "{before} vs {detail}"
+    );
+    // Phase II: v = rho beta-dot, so the least speed after braking is the speed after
+    // braking times needed / actual beta-dot.
+    let reason = &run.summary.outcome.reason;
+    let (have, need) = (
+        printed(reason, "after braking "),
+        printed(reason, "needs > "),
+    );
+    let v_after = run.summary.cycles[0]["speed_after_braking_mps"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        (after - v_after * need / have).abs() < 1e-5,
+        "{after} vs {reason}"
+    );
+    assert!(svg.contains(&format!("{before:.3} m/s at B")));
+    // The speed is |v_C| of the file: it drops at braking (the impulsive loss).
+    let tr = &run.trajectory;
+    let b = tr
+        .events()
+        .into_iter()
+        .find(|e| e.kind == "braking")
+        .unwrap();
+    assert!(tr.speed[b.last_row] < tr.speed[b.first_row] - 0.1);
+    let v0 = run.summary.cycles[0]["speed_before_braking_mps"]
+        .as_f64()
+        .unwrap();
+    assert!((tr.speed[b.first_row] - v0).abs() < 1e-6);
+}
+
+#[test]
+fn fig8_forces_are_the_contact_end_forces_of_the_paper() {
+    // Massless legs: the ground force on a contact end has, along the leg (from the end to
+    // C), exactly the actuator force pushing that end out. In Phase I the rear leg points
+    // at theta from the ground (C = P + (r + r1)(cos, sin) theta), the front leg at beta
+    // from the other side (C = Q + (r + r2)(-cos, sin) beta).
+    for name in ["completed", "stalled", "allowed"] {
+        let run = fixture(name);
+        let f = run.forces.as_ref().unwrap();
+        let tr = &run.trajectory;
+        let rear = super::data::contact_end_force(&run, 1).unwrap();
+        let front = super::data::contact_end_force(&run, 2).unwrap();
+        let (mut checked, mut scale) = (0, 0.0f64);
+        for i in 0..tr.len() {
+            let (th, be) = (tr.theta_deg[i].to_radians(), tr.beta_deg[i].to_radians());
+            let c1 = &f.contacts[0];
+            let c2 = &f.contacts[1];
+            if tr.phase[i] == 1 && tr.event[i].is_empty() {
+                let along1 = c1.tangential[i] * th.cos() + c1.normal[i] * th.sin();
+                let along2 = -c2.tangential[i] * be.cos() + c2.normal[i] * be.sin();
+                scale = scale.max(along1.abs()).max(along2.abs());
+                assert!(
+                    (rear[i] - along1).abs() < 1e-6 * (1.0 + along1.abs()),
+                    "{name} row {i}: {} vs {along1}",
+                    rear[i]
+                );
+                assert!(
+                    (front[i] - along2).abs() < 1e-6 * (1.0 + along2.abs()),
+                    "{name} row {i}: {} vs {along2}",
+                    front[i]
+                );
+                checked += 1;
+            }
+            if tr.phase[i] == 2 {
+                assert!(rear[i].is_nan(), "{name}: no rear contact in Phase II");
+                assert!(front[i].is_finite());
+            }
+        }
+        assert!(checked > 10 && scale > 1.0, "{name}: {checked}");
+    }
+}
+
+#[test]
+fn failing_force_intervals_cover_exactly_the_failing_samples() {
+    let run = fixture("allowed");
+    let f = run.forces.as_ref().unwrap();
+    let mu = run.summary.robot.friction_coefficient;
+    let spans = super::data::force_failures(f, mu);
+    assert!(!spans.is_empty());
+    let inside = |t: f64| spans.iter().any(|&(a, b, _)| t >= a && t <= b);
+    let mut failing = 0;
+    for i in 0..f.t.len() {
+        let fails = f
+            .contacts
+            .iter()
+            .any(|c| c.normal[i] < 0.0 || (c.normal[i] > 0.0 && c.mu_required[i] > mu.unwrap()));
+        if fails {
+            failing += 1;
+            assert!(
+                inside(f.t[i]),
+                "failing sample at t = {} not shaded",
+                f.t[i]
+            );
+        } else if !spans.iter().any(|&(a, b, _)| f.t[i] > a && f.t[i] < b) {
+            continue;
+        } else {
+            // A passing sample strictly inside a span can only be one of two rows at an
+            // event instant (the same time as a failing row).
+            assert!(
+                f.t.iter().enumerate().any(|(j, &t)| j != i && t == f.t[i]),
+                "t = {}",
+                f.t[i]
+            );
+        }
+    }
+    assert!(failing > 10);
+    // The animation gets the same intervals.
+    let html = render_html(&run).unwrap();
+    assert!(html.contains("\"fails\":[{\"t0\":"));
+    assert!(
+        plots::forces_svg(&run)
+            .unwrap()
+            .unwrap()
+            .contains("a force check fails")
+    );
+}
+
+#[test]
+fn plots_use_fractional_coordinates_and_no_tick_reads_minus_zero_point_something_e16() {
+    assert_eq!(style::tick(-1.1102230246251565e-16, (-0.6, 1.1)), "0");
+    assert_eq!(style::tick(0.2, (-0.6, 1.1)), "0.2");
+    for name in ["completed", "stalled", "allowed"] {
+        let run = fixture(name);
+        let svgs = [
+            plots::motion_svg(&run).unwrap(),
+            plots::forces_svg(&run).unwrap().unwrap(),
+            plots::energy_svg(&run).unwrap(),
+        ];
+        for svg in &svgs {
+            // No tick label printed in scientific notation near zero.
+            for bad in ["e-16<", "e-17<", "e-15<", "e-18<"] {
+                assert!(!svg.contains(bad), "{name}: {bad}");
+            }
+            // Series are polylines with fractional pixel coordinates.
+            let line = svg
+                .split("<polyline class=\"series\"")
+                .nth(1)
+                .expect("a series");
+            let pts = line.split("points=\"").nth(1).unwrap();
+            let pts = &pts[..pts.find('"').unwrap()];
+            let fractional = pts.split([' ', ',']).filter(|v| v.contains('.')).count();
+            assert!(
+                fractional * 2 > pts.split([' ', ',']).count(),
+                "{name}: {}",
+                &pts[..80.min(pts.len())]
+            );
+        }
+    }
+}
+
+#[test]
+fn a_stall_is_drawn_distinguishably_in_the_gait_diagram() {
+    let run = fixture("stalled");
+    let svg = gait_svg(&run).unwrap();
+    // The fall back (onto the braking pose) is dashed and unfilled, in its own colour.
+    let fall = svg.split("data-event=\"fall_back\"").nth(1).unwrap();
+    let fall = &fall[..fall.find("</g>").unwrap()];
+    assert!(fall.contains("stroke-dasharray") && fall.contains("fill-opacity=\"0\""));
+    assert!(fall.contains(&style::FALL_BACK.hex()));
+    assert_ne!(
+        style::event_mark("fall_back").unwrap().colour,
+        style::event_mark("stall_apex").unwrap().colour
+    );
+    // The Phase II path is drawn once, up to the apex: it ends at the stall apex's centre.
+    let path = svg.split("class=\"center-path phase2\"").nth(1).unwrap();
+    let d = path.split("d=\"").nth(1).unwrap();
+    let d = &d[..d.find('"').unwrap()];
+    let last = d.rsplit('L').next().unwrap();
+    let apex = run
+        .trajectory
+        .events()
+        .into_iter()
+        .find(|e| e.kind == "stall_apex")
+        .unwrap();
+    let start = run
+        .trajectory
+        .events()
+        .into_iter()
+        .find(|e| e.kind == "braking")
+        .unwrap();
+    let xs: Vec<f64> = d
+        .split(['M', 'L'])
+        .filter(|p| !p.is_empty())
+        .map(|p| p.split(' ').next().unwrap().parse().unwrap())
+        .collect();
+    // Monotone forward (the return along the same arc is not drawn again).
+    assert!(xs.windows(2).all(|w| w[1] >= w[0] - 1e-9), "{last}");
+    assert!(run.trajectory.z[apex.first_row] > run.trajectory.z[start.first_row]);
 }
