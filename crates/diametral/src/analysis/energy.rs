@@ -255,6 +255,12 @@ impl Quad {
     /// integral of their absolute values; the rest (e.g. positive parts, which have kinks)
     /// ride along on the same panels. Returns the integrals and an estimate of their
     /// absolute error (the largest controlled component's, summed over panels).
+    ///
+    /// `energy_scale_j` floors the tolerance at GL_RTOL of the robot's energy scale (its
+    /// weight times the leg length): an integral far below it (the Phase II work of
+    /// near-massless legs) is accepted at that absolute accuracy instead of being refined
+    /// through its own rounding noise up to the panel budget.
+    #[allow(clippy::too_many_arguments)]
     fn integrate(
         &self,
         a: f64,
@@ -262,6 +268,7 @@ impl Quad {
         breaks: &[f64],
         dim: usize,
         controlled: usize,
+        energy_scale_j: f64,
         f: &mut impl FnMut(f64, &mut [f64]),
     ) -> (Vec<f64>, f64) {
         let mut total = vec![0.0; dim];
@@ -296,7 +303,7 @@ impl Quad {
                 stack.push((lo, hi, est, 0));
             }
         }
-        let tol = GL_RTOL * scale;
+        let tol = GL_RTOL * scale.max(energy_scale_j);
         let width = b - a;
         let (mut left, mut right) = (vec![0.0; dim], vec![0.0; dim]);
         let mut panels = 0usize;
@@ -358,6 +365,7 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
     let p1 = &model.phase_one;
     let breaks = profile_breaks(&model.gait.profile, p1.duration_s());
     let has_leg_mass = robot.leg_mass_kg > 0.0;
+    let energy_scale = weight * robot.leg_length_m;
     let mut phase1_cache: Option<(f64, f64, f64, f64)> = None;
     for (ci, span) in sim.spans.iter().enumerate() {
         let c = ci as u32;
@@ -371,7 +379,8 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
         let e1e = at(Mode::PhaseOne, t1, &mut kin);
         let e2s = at(Mode::PhaseTwo, 0.0, &mut kin);
         let e2e = at(Mode::PhaseTwo, t2, &mut kin);
-        let stall_apex = match span.phase_two.end {
+        let p2_end = sim.phase_two_end(c);
+        let stall_apex = match p2_end {
             PhaseTwoEnd::Stall { apex_time_s, .. } if apex_time_s.is_finite() => {
                 Some(at(Mode::PhaseTwo, apex_time_s, &mut kin))
             }
@@ -388,14 +397,15 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
                 (w, *pos, *err)
             }
             _ => {
-                let (v, err) = quad.integrate(0.0, t1, &breaks, n + 1, n, &mut |tau, out| {
-                    kinematics_at(sim, Mode::PhaseOne, c, tau, &mut kin);
-                    solver.solve(&kin, force_model, &mut legs);
-                    for (o, l) in out.iter_mut().zip(&legs) {
-                        *o = l.power_w;
-                    }
-                    out[n] = legs.iter().map(|l| l.power_w.max(0.0)).sum();
-                });
+                let (v, err) =
+                    quad.integrate(0.0, t1, &breaks, n + 1, n, energy_scale, &mut |tau, out| {
+                        kinematics_at(sim, Mode::PhaseOne, c, tau, &mut kin);
+                        solver.solve(&kin, force_model, &mut legs);
+                        for (o, l) in out.iter_mut().zip(&legs) {
+                            *o = l.power_w;
+                        }
+                        out[n] = legs.iter().map(|l| l.power_w.max(0.0)).sum();
+                    });
                 let w = v[..n].to_vec();
                 if !has_leg_mass {
                     phase1_cache =
@@ -409,11 +419,14 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
         let (mut w2, mut wres) = (0.0, 0.0);
         if has_leg_mass && t2 > 0.0 {
             // A stall's apex is a breakpoint: beta-dot from the energy integral is noisy there.
-            let apex = match span.phase_two.end {
-                PhaseTwoEnd::Stall { apex_time_s, .. } => vec![apex_time_s],
+            let apex = match p2_end {
+                PhaseTwoEnd::Stall { apex_time_s, .. } if apex_time_s.is_finite() => {
+                    vec![apex_time_s]
+                }
+                PhaseTwoEnd::Stall { .. } => Vec::new(),
                 PhaseTwoEnd::Touchdown { .. } => Vec::new(),
             };
-            let (v, err) = quad.integrate(0.0, t2, &apex, 2, 2, &mut |tau, out| {
+            let (v, err) = quad.integrate(0.0, t2, &apex, 2, 2, energy_scale, &mut |tau, out| {
                 kinematics_at(sim, Mode::PhaseTwo, c, tau, &mut kin);
                 let f = solver.solve(&kin, force_model, &mut legs);
                 out[0] = legs.iter().map(|l| l.power_w).sum::<f64>();
@@ -453,12 +466,16 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
         let mut e_final = e2e.total_j;
         let mut losses = braking_loss;
         let mut jump = 0.0;
-        if let PhaseTwoEnd::Touchdown { beta_rate, .. } = span.phase_two.end {
-            let td = touchdown(model.gait.impact_model, p1, beta_rate, model.mass);
+        if let PhaseTwoEnd::Touchdown { beta_rate, .. } = p2_end {
+            // theta-dot the impact leaves: the whole robot's (leg mass) or Eq. (4)'s.
+            let rate_after = match sim.leg_cycle(c).and_then(|lc| lc.touchdown) {
+                Some(td) => td.rate_after,
+                None => touchdown(model.gait.impact_model, p1, beta_rate, model.mass).rate_after,
+            };
             let theta0 = model.geometry.theta0_rad;
             let left = p1.state_from_extension(
                 model.geometry.min_extension_m,
-                p1.extension_per_theta(theta0) * td.rate_after,
+                p1.extension_per_theta(theta0) * rate_after,
                 0.0,
             );
             fill_phase_one(sim, c + 1, span.t2e, 0.0, &left, &mut kin);
