@@ -197,12 +197,15 @@ def test_gil_is_released_during_an_optimisation(base):
     t = threading.Thread(target=count)
     t.start()
     time.sleep(0.01)
+    # Repeat the optimisation until it has run long enough to tell a released
+    # GIL from a held one, whatever the speed of this machine and of the engine
+    # (one run took 0.08 s in CI, below the window the assertion needs).
     start = time.perf_counter()
-    diametral.design.optimize(base, knots=3, starts=2, max_evaluations=150, threads=1)
+    while time.perf_counter() - start < 0.3:
+        diametral.design.optimize(base, knots=3, starts=2, max_evaluations=150, threads=1)
     end = time.perf_counter()
     done.set()
     t.join()
     during = [x for x in ticks if start < x < end]
-    assert end - start > 0.1
     # A thread blocked by the GIL would tick at most a few times.
     assert len(during) >= 0.25 * (end - start) / 0.002, (len(during), end - start)

@@ -125,16 +125,18 @@ def test_gil_is_released_during_a_sweep():
     t = threading.Thread(target=count)
     t.start()
     time.sleep(0.01)
+    # Repeat the sweep until it has run long enough to tell a released GIL from a
+    # held one, whatever the speed of this machine and of the engine.
     start = time.perf_counter()
-    res = diametral.sweep(cfg, vary=vary, threads=1)
+    while time.perf_counter() - start < 0.3:
+        res = diametral.sweep(cfg, vary=vary, threads=1)
+        assert res.designs == 1000
     end = time.perf_counter()
     done.set()
     t.join()
-    assert res.designs == 1000
     during = [x for x in ticks if start < x < end]
-    # The sweep takes a good fraction of a second; a thread blocked by the GIL would tick
-    # at most a few times (the interpreter's switch interval is 5 ms).
-    assert end - start > 0.1
+    # A thread blocked by the GIL would tick at most a few times (the interpreter's
+    # switch interval is 5 ms).
     assert len(during) >= 0.25 * (end - start) / 0.002, (len(during), end - start)
 
 
