@@ -68,8 +68,9 @@ pub struct SweepArgs {
     /// The CSV file to write (atomically, when every design is done).
     #[arg(long, value_name = "FILE.csv", default_value = "sweep.csv")]
     pub out: PathBuf,
-    /// Also write an SVG map of METRIC (a numeric result column) over the first two varied
-    /// keys, with the feasible region outlined.
+    /// Also write an SVG of METRIC (a numeric result column) over the first two varied
+    /// keys (every design with a value coloured, infeasible ones hatched, the feasible
+    /// region outlined) and a map of each design's first failing check.
     #[arg(long, value_name = "METRIC")]
     pub heatmap: Option<String>,
     /// Where to write the heatmap (default: the CSV path with extension .svg).
@@ -365,7 +366,18 @@ pub fn run(args: &SweepArgs) -> Result<String> {
     csv_set.stage(&csv_name, |w| write_csv(&plan.axes, &rows, w))?;
     let mut svg_set = None;
     if let (Some(m), Some((dir, name))) = (&metric, &svg) {
-        let text = heatmap::render(&plan.axes, &rows, m)?;
+        // The title names the base config by its file name (not the path it was given by,
+        // so the map is the same from any directory) or the preset.
+        let label = match &source {
+            config::Source::File(path) => format!(
+                "config `{}`",
+                path.file_name()
+                    .unwrap_or(path.as_os_str())
+                    .to_string_lossy()
+            ),
+            other => other.to_string(),
+        };
+        let text = heatmap::render(&plan.axes, &rows, m, &label)?;
         if *dir == csv_dir {
             csv_set.stage(name, |w| Ok(w.write_all(text.as_bytes())?))?;
         } else {

@@ -377,10 +377,10 @@ fn sweep_is_deterministic_across_thread_counts_and_writes_a_heatmap() {
         "the third key is held at its first value"
     );
     // The outline of the feasible region: red cell edges.
-    assert!(
-        svg.matches(r##"stroke="#D62728""##).count() >= 2,
-        "no outline in the heatmap"
-    );
+    let outline = elements(&svg, "path", "outline");
+    assert_eq!(outline.len(), 1, "no outline in the heatmap");
+    assert_eq!(outline[0]["stroke"], "#D62728");
+    assert!(outline[0]["d"].matches('M').count() >= 2);
 
     // An explicit --heatmap-out in another directory.
     diametral()
@@ -403,6 +403,197 @@ fn sweep_is_deterministic_across_thread_counts_and_writes_a_heatmap() {
         .assert()
         .success();
     assert_eq!(listing(&tmp.path().join("maps")), ["period.svg"]);
+}
+
+/// The elements `<TAG class="CLASS" ...>` of `svg` (class first), each as its attribute map.
+fn elements(svg: &str, tag: &str, class: &str) -> Vec<std::collections::BTreeMap<String, String>> {
+    let open = format!("<{tag} ");
+    let want = format!("class=\"{class}\"");
+    svg.split(open.as_str())
+        .skip(1)
+        .map(|e| &e[..e.find('>').unwrap()])
+        .filter(|e| e.starts_with(&want))
+        .map(|e| {
+            e.trim_end_matches('/')
+                .split("\" ")
+                .filter_map(|a| {
+                    let (k, v) = a.trim().split_once("=\"")?;
+                    Some((k.to_string(), v.trim_end_matches('"').to_string()))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn sweep_map_colours_every_design_with_a_value_and_names_each_first_failing_check() {
+    let tmp = tempfile::tempdir().unwrap();
+    let example =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/feasible-72.toml");
+    // theta0 from 58 deg (invalid below 60 for N = 3) to 80 (leg travel fails): feasible,
+    // invalid, not started, stalled and force failures in one map.
+    diametral()
+        .arg("sweep")
+        .arg(&example)
+        .args([
+            "--vary",
+            "gait.theta0_deg=58:80:2",
+            "--vary",
+            "gait.profile.rate_mps=0.15:0.30:0.01",
+            "--heatmap",
+            "average_speed_mps",
+            "--out",
+            "map.csv",
+        ])
+        .current_dir(tmp.path())
+        .assert()
+        .success();
+    let csv = Csv::read(&tmp.path().join("map.csv"));
+    let svg = fs::read_to_string(tmp.path().join("map.svg")).unwrap();
+    let (cx, cy) = (csv.col("gait.theta0_deg"), csv.col("gait.profile.rate_mps"));
+    let (cfeas, cstat, cfirst, cspeed) = (
+        csv.col("feasible"),
+        csv.col("status"),
+        csv.col("first_failed_check"),
+        csv.col("average_speed_mps"),
+    );
+    let key = |r: &Vec<String>| (r[cx].clone(), r[cy].clone());
+    let by_key = |els: Vec<std::collections::BTreeMap<String, String>>| {
+        els.into_iter()
+            .map(|e| ((e["data-x"].clone(), e["data-y"].clone()), e))
+            .collect::<std::collections::BTreeMap<_, _>>()
+    };
+
+    // Metric map: a coloured cell for exactly the designs with a finite value, carrying it.
+    let with_value: Vec<&Vec<String>> = csv
+        .rows
+        .iter()
+        .filter(|r| r[cspeed].parse::<f64>().is_ok_and(f64::is_finite))
+        .collect();
+    let coloured = by_key(elements(&svg, "rect", "cell value"));
+    let infeasible_with_value = with_value.iter().filter(|r| r[cfeas] == "false").count();
+    assert!(
+        infeasible_with_value > 20,
+        "infeasible designs with a value are coloured too ({infeasible_with_value})"
+    );
+    assert_eq!(coloured.len(), with_value.len());
+    for r in &with_value {
+        assert_eq!(coloured[&key(r)]["data-value"], r[cspeed], "{:?}", key(r));
+    }
+    let grey = elements(&svg, "rect", "cell none");
+    assert_eq!(coloured.len() + grey.len(), csv.rows.len());
+
+    // Hatches: exactly the infeasible designs (invalid ones included).
+    let hatched = by_key(elements(&svg, "rect", "hatch"));
+    let infeasible: Vec<_> = csv
+        .rows
+        .iter()
+        .filter(|r| r[cfeas] == "false")
+        .map(key)
+        .collect();
+    assert_eq!(hatched.len(), infeasible.len());
+    assert!(infeasible.iter().all(|k| hatched.contains_key(k)));
+    assert!(infeasible.len() < csv.rows.len(), "a feasible design too");
+    // The outline: one segment per pair of neighbouring cells of which one is feasible.
+    let feasible: std::collections::BTreeSet<_> = csv
+        .rows
+        .iter()
+        .filter(|r| r[cfeas] == "true")
+        .map(|r| (r[cx].parse::<f64>().unwrap(), r[cy].parse::<f64>().unwrap()))
+        .map(|(x, y)| ((x * 1e6).round() as i64, (y * 1e6).round() as i64))
+        .collect();
+    let (dx, dy) = (2_000_000, 10_000);
+    let (x_end, y_end) = (80_000_000, 300_000);
+    let edges: usize = feasible
+        .iter()
+        .map(|&(x, y)| {
+            [(x - dx, y), (x + dx, y), (x, y - dy), (x, y + dy)]
+                .into_iter()
+                .filter(|&(nx, ny)| {
+                    (58_000_000..=x_end).contains(&nx)
+                        && (150_000..=y_end).contains(&ny)
+                        && !feasible.contains(&(nx, ny))
+                })
+                .count()
+        })
+        .sum();
+    let outline = elements(&svg, "path", "outline");
+    assert_eq!(outline[0]["d"].matches('M').count(), edges);
+    assert!(edges > 0);
+
+    // Check map: each cell's category is the CSV's first failing check.
+    let cells = by_key(elements(&svg, "rect", "check-cell"));
+    assert_eq!(cells.len(), csv.rows.len());
+    let mut seen = std::collections::BTreeSet::new();
+    for r in &csv.rows {
+        let want = match (r[cfeas].as_str(), r[cstat].as_str()) {
+            ("true", _) => "feasible",
+            (_, "invalid") => "invalid",
+            _ => r[cfirst].as_str(),
+        };
+        assert_eq!(cells[&key(r)]["data-check"], want, "{:?}", key(r));
+        seen.insert(want.to_string());
+    }
+    for c in [
+        "feasible",
+        "invalid",
+        "leg_travel",
+        "phase2_energy",
+        "touchdown_impulse",
+    ] {
+        assert!(seen.contains(c), "the grid has {c}: {seen:?}");
+    }
+    // The legend names each category present once, with its count, in the check order.
+    let legend: Vec<String> = elements(&svg, "g", "legend-entry")
+        .into_iter()
+        .map(|e| e["data-check"].clone())
+        .collect();
+    assert_eq!(
+        legend
+            .iter()
+            .cloned()
+            .collect::<std::collections::BTreeSet<_>>(),
+        seen
+    );
+    assert_eq!(legend.len(), seen.len());
+    let order: Vec<&str> = diametral::CheckKind::ALL.iter().map(|k| k.name()).collect();
+    let pos: Vec<usize> = legend
+        .iter()
+        .filter_map(|c| order.iter().position(|o| o == c))
+        .collect();
+    assert!(pos.windows(2).all(|w| w[0] < w[1]), "{legend:?}");
+    for c in &seen {
+        let n = cells.values().filter(|e| e["data-check"] == *c).count();
+        assert!(
+            svg.contains(&format!(">{c} ({n})</text>")),
+            "legend count of {c}"
+        );
+    }
+
+    // Axis titles with units from the key table; the config named in the title.
+    assert!(svg.contains(">gait.theta0_deg [deg]</text>"));
+    assert!(svg.contains(">gait.profile.rate_mps [m/s]</text>"));
+    assert!(svg.contains("Sweep of config `feasible-72.toml`"));
+    // The same map from the same command, byte for byte.
+    let again = tmp.path().join("again");
+    fs::create_dir(&again).unwrap();
+    diametral()
+        .arg("sweep")
+        .arg(&example)
+        .args([
+            "--vary",
+            "gait.theta0_deg=58:80:2",
+            "--vary",
+            "gait.profile.rate_mps=0.15:0.30:0.01",
+            "--heatmap",
+            "average_speed_mps",
+            "--out",
+            "map.csv",
+        ])
+        .current_dir(&again)
+        .assert()
+        .success();
+    assert_eq!(fs::read_to_string(again.join("map.svg")).unwrap(), svg);
 }
 
 #[test]
