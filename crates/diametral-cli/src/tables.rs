@@ -42,6 +42,9 @@ pub const TRAJECTORY_COLUMNS: &[&str] = &[
     "potential_j",
 ];
 
+// The row is `t_s, phase, cycle, event` and then `trajectory_numbers`.
+const _: () = assert!(TRAJECTORY_COLUMNS.len() == 4 + 16);
+
 /// Columns of `legs.csv` for `legs` legs: `t_s, phase, cycle`, then `leg1_m ..= legN_m`,
 /// then `leg1_rate_mps ..= legN_rate_mps`.
 pub fn legs_columns(legs: usize) -> Vec<String> {
@@ -96,6 +99,30 @@ impl<'w> Rows<'w> {
     }
 }
 
+/// The numbers of `trajectory.csv`'s row for `s` after `t_s, phase, cycle, event`, in the
+/// order of [`TRAJECTORY_COLUMNS`] (the one place that order is written: the Python
+/// package's arrays use it too).
+pub fn trajectory_numbers(s: &Sample) -> [f64; 16] {
+    [
+        s.center.z,
+        s.center.y,
+        s.velocity.z,
+        s.velocity.y,
+        s.acceleration.z,
+        s.acceleration.y,
+        s.core_angle_rad.to_degrees(),
+        s.core_spin.to_degrees(),
+        s.theta.to_degrees(),
+        s.theta_rate.to_degrees(),
+        s.beta.to_degrees(),
+        s.beta_rate.to_degrees(),
+        s.r1,
+        s.r2,
+        s.kinetic_j,
+        s.potential_j,
+    ]
+}
+
 fn sample_prefix(rows: &mut Rows<'_>, s: &Sample) {
     rows.field(s.t_s);
     rows.field(s.mode.number());
@@ -109,24 +136,7 @@ pub fn write_trajectory(sim: &Simulation, w: &mut dyn Write) -> Result<()> {
     for s in &sim.samples {
         sample_prefix(&mut rows, s);
         rows.field(s.event.map_or("", |e| e.name()));
-        for v in [
-            s.center.z,
-            s.center.y,
-            s.velocity.z,
-            s.velocity.y,
-            s.acceleration.z,
-            s.acceleration.y,
-            s.core_angle_rad.to_degrees(),
-            s.core_spin.to_degrees(),
-            s.theta.to_degrees(),
-            s.theta_rate.to_degrees(),
-            s.beta.to_degrees(),
-            s.beta_rate.to_degrees(),
-            s.r1,
-            s.r2,
-            s.kinetic_j,
-            s.potential_j,
-        ] {
+        for v in trajectory_numbers(s) {
             rows.field(v);
         }
         rows.end_row()?;

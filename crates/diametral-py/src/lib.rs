@@ -374,28 +374,9 @@ impl NativeRun {
                     },
                 };
                 codes.push(code as u8);
-                // The order of tables::write_trajectory.
-                let row = [
-                    s.t_s,
-                    f64::from(s.mode.number()),
-                    f64::from(s.cycle),
-                    s.center.z,
-                    s.center.y,
-                    s.velocity.z,
-                    s.velocity.y,
-                    s.acceleration.z,
-                    s.acceleration.y,
-                    s.core_angle_rad.to_degrees(),
-                    s.core_spin.to_degrees(),
-                    s.theta.to_degrees(),
-                    s.theta_rate.to_degrees(),
-                    s.beta.to_degrees(),
-                    s.beta_rate.to_degrees(),
-                    s.r1,
-                    s.r2,
-                    s.kinetic_j,
-                    s.potential_j,
-                ];
+                // The columns of tables::TRAJECTORY_COLUMNS but `event`, in its order.
+                let prefix = [s.t_s, f64::from(s.mode.number()), f64::from(s.cycle)];
+                let row = prefix.into_iter().chain(tables::trajectory_numbers(s));
                 for (c, v) in cols.iter_mut().zip(row) {
                     c.push(v);
                 }
@@ -845,11 +826,13 @@ fn optimize_plan(
         .map_err(|e| ConfigError::new_err(python_names(e.message())))
 }
 
-/// `design optimize` of `config`, with the GIL released. Returns (the `--json` record as
-/// JSON, the optimum as the config file `--out` writes, the CLI's message when no feasible
-/// design was found).
+/// `design optimize` of `config`, with the GIL released; with `pareto` = (FIRST, SECOND,
+/// POINTS) `design optimize --pareto FIRST,SECOND --pareto-points POINTS`. Returns the
+/// `--json` record as JSON, then for an optimisation the optimum as the config file `--out`
+/// writes and the CLI's message when no feasible design was found, for a front its CSV and
+/// its SVG.
 #[pyfunction]
-#[pyo3(signature = (config, objective, knots, free, margins, apex_margin, periodic, rate_bounds, starts, max_evaluations, seed, threads))]
+#[pyo3(signature = (config, objective, knots, free, margins, apex_margin, periodic, rate_bounds, starts, max_evaluations, seed, threads, pareto=None))]
 #[allow(clippy::too_many_arguments)]
 fn optimize(
     py: Python<'_>,
@@ -865,7 +848,9 @@ fn optimize(
     max_evaluations: i64,
     seed: i64,
     threads: Option<i64>,
+    pareto: Option<(String, String, i64)>,
 ) -> PyResult<(String, String, Option<String>)> {
+    let front = pareto.is_some();
     let settings = OptimizeSettings {
         objective,
         knots,
@@ -878,59 +863,18 @@ fn optimize(
         max_evaluations,
         seed,
         threads,
-        pareto: None,
+        pareto,
     };
     let plan = guard(|| optimize_plan(config, settings))?;
     py.detach(move || {
         guard(|| {
-            let o = diametral_cli::optimize::optimize_plan(&plan, false).map_err(cli_error)?;
-            Ok((json(&o.record)?, o.config_text, o.no_feasible))
-        })
-    })
-}
-
-/// `design optimize --pareto FIRST,SECOND --pareto-points POINTS` of `config`, with the GIL
-/// released. Returns (the `--json` record as JSON, the front's CSV, its SVG).
-#[pyfunction]
-#[pyo3(signature = (config, first, second, points, objective, knots, free, margins, apex_margin, periodic, rate_bounds, starts, max_evaluations, seed, threads))]
-#[allow(clippy::too_many_arguments)]
-fn pareto(
-    py: Python<'_>,
-    config: &NativeConfig,
-    first: String,
-    second: String,
-    points: i64,
-    objective: String,
-    knots: i64,
-    free: Vec<(String, f64, f64)>,
-    margins: Vec<(String, f64)>,
-    apex_margin: Option<f64>,
-    periodic: bool,
-    rate_bounds: (f64, f64),
-    starts: i64,
-    max_evaluations: i64,
-    seed: i64,
-    threads: Option<i64>,
-) -> PyResult<(String, String, String)> {
-    let settings = OptimizeSettings {
-        objective,
-        knots,
-        free,
-        margins,
-        apex_margin,
-        periodic,
-        rate_bounds,
-        starts,
-        max_evaluations,
-        seed,
-        threads,
-        pareto: Some((first, second, points)),
-    };
-    let plan = guard(|| optimize_plan(config, settings))?;
-    py.detach(move || {
-        guard(|| {
-            let o = diametral_cli::optimize::pareto_plan(&plan, false).map_err(cli_error)?;
-            Ok((json(&o.record)?, o.csv, o.svg))
+            if front {
+                let o = diametral_cli::optimize::pareto_plan(&plan, false).map_err(cli_error)?;
+                Ok((json(&o.record)?, o.csv, Some(o.svg)))
+            } else {
+                let o = diametral_cli::optimize::optimize_plan(&plan, false).map_err(cli_error)?;
+                Ok((json(&o.record)?, o.config_text, o.no_feasible))
+            }
         })
     })
 }
@@ -978,7 +922,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(limits, m)?)?;
     m.add_function(wrap_pyfunction!(periodic, m)?)?;
     m.add_function(wrap_pyfunction!(optimize, m)?)?;
-    m.add_function(wrap_pyfunction!(pareto, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     Ok(())
 }

@@ -7,6 +7,8 @@ import csv
 import json
 import os
 import subprocess
+import threading
+import time
 from pathlib import Path
 from typing import Dict, List
 
@@ -81,3 +83,31 @@ def cli_error(p: subprocess.CompletedProcess) -> str:
 
 def load_json(path: Path):
     return json.loads(path.read_text())
+
+
+def assert_releases_gil(call, seconds: float = 0.3) -> None:
+    """Runs ``call()`` repeatedly for ``seconds`` while a second Python thread ticks every
+    millisecond, and asserts that it ticked throughout: a call that held the GIL would let
+    it tick only between calls. Repeating the call makes the window independent of how
+    fast the machine and the engine are."""
+    ticks = []
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    time.sleep(0.01)
+    start = time.perf_counter()
+    calls = 0
+    while time.perf_counter() - start < seconds:
+        call()
+        calls += 1
+    end = time.perf_counter()
+    done.set()
+    t.join()
+    during = [x for x in ticks if start < x < end]
+    assert len(during) >= 0.25 * (end - start) / 0.002, (len(during), end - start, calls)

@@ -5,14 +5,12 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import threading
-import time
 
 import numpy as np
 import pytest
 
 import diametral
-from conftest import EXAMPLES, cli_error, read_csv_columns, run_cli
+from conftest import EXAMPLES, assert_releases_gil, cli_error, read_csv_columns, run_cli
 
 # feasible-72: the paper's robot at theta0 = 72 deg, feasible at a constant rate (four-legs
 # has no feasible constant rate once the touchdown impulses are checked).
@@ -186,26 +184,6 @@ def test_pareto_equals_the_cli(cli, tmp_path, base):
 
 
 def test_gil_is_released_during_an_optimisation(base):
-    ticks = []
-    done = threading.Event()
-
-    def count():
-        while not done.is_set():
-            ticks.append(time.perf_counter())
-            time.sleep(0.001)
-
-    t = threading.Thread(target=count)
-    t.start()
-    time.sleep(0.01)
-    # Repeat the optimisation until it has run long enough to tell a released
-    # GIL from a held one, whatever the speed of this machine and of the engine
-    # (one run took 0.08 s in CI, below the window the assertion needs).
-    start = time.perf_counter()
-    while time.perf_counter() - start < 0.3:
-        diametral.design.optimize(base, knots=3, starts=2, max_evaluations=150, threads=1)
-    end = time.perf_counter()
-    done.set()
-    t.join()
-    during = [x for x in ticks if start < x < end]
-    # A thread blocked by the GIL would tick at most a few times.
-    assert len(during) >= 0.25 * (end - start) / 0.002, (len(during), end - start)
+    assert_releases_gil(
+        lambda: diametral.design.optimize(base, knots=3, starts=2, max_evaluations=150, threads=1)
+    )

@@ -3,14 +3,12 @@
 from __future__ import annotations
 
 import math
-import threading
-import time
 
 import numpy as np
 import pytest
 
 import diametral
-from conftest import EXAMPLES, as_float, read_csv_columns, run_cli
+from conftest import EXAMPLES, as_float, assert_releases_gil, read_csv_columns, run_cli
 
 BASE = "four-legs"
 # Grids that cross the feasible region are around feasible-72 (four-legs has no feasible
@@ -114,30 +112,11 @@ def test_invalid_designs_are_rows_not_errors():
 def test_gil_is_released_during_a_sweep():
     cfg = diametral.preset(BASE)
     vary = {"gait.theta0_deg": np.linspace(70, 80, 40), "gait.profile.rate_mps": np.linspace(0.1, 0.3, 25)}
-    ticks = []
-    done = threading.Event()
 
-    def count():
-        while not done.is_set():
-            ticks.append(time.perf_counter())
-            time.sleep(0.001)
+    def sweep():
+        assert diametral.sweep(cfg, vary=vary, threads=1).designs == 1000
 
-    t = threading.Thread(target=count)
-    t.start()
-    time.sleep(0.01)
-    # Repeat the sweep until it has run long enough to tell a released GIL from a
-    # held one, whatever the speed of this machine and of the engine.
-    start = time.perf_counter()
-    while time.perf_counter() - start < 0.3:
-        res = diametral.sweep(cfg, vary=vary, threads=1)
-        assert res.designs == 1000
-    end = time.perf_counter()
-    done.set()
-    t.join()
-    during = [x for x in ticks if start < x < end]
-    # A thread blocked by the GIL would tick at most a few times (the interpreter's
-    # switch interval is 5 ms).
-    assert len(during) >= 0.25 * (end - start) / 0.002, (len(during), end - start)
+    assert_releases_gil(sweep)
 
 
 @pytest.mark.parametrize(

@@ -67,21 +67,5 @@ def optimize(
     max_evaluations: int,
     seed: int,
     threads: Optional[int],
+    pareto: Optional[Tuple[str, str, int]] = None,
 ) -> Tuple[str, str, Optional[str]]: ...
-def pareto(
-    config: NativeConfig,
-    first: str,
-    second: str,
-    points: int,
-    objective: str,
-    knots: int,
-    free: Sequence[Tuple[str, float, float]],
-    margins: Sequence[Tuple[str, float]],
-    apex_margin: Optional[float],
-    periodic: bool,
-    rate_bounds: Tuple[float, float],
-    starts: int,
-    max_evaluations: int,
-    seed: int,
-    threads: Optional[int],
-) -> Tuple[str, str, str]: ...

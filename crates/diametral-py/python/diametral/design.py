@@ -276,8 +276,8 @@ def pareto(
         raise TypeError("objectives must be a pair of objective names (str)")
     settings = _settings(config, knots, free, margins, apex_margin, periodic, rate_bounds,
                          starts, max_evaluations, seed, threads)
-    text, csv, svg = _native.pareto(config._native, first, second, _int("points", points),
-                                    "average_speed", **settings)
+    text, csv, svg = _native.optimize(config._native, "average_speed", **settings,
+                                      pareto=(first, second, _int("points", points)))
     return _with_extras(
         "ParetoRecord",
         json.loads(text),
