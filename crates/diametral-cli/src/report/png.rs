@@ -84,7 +84,10 @@ mod tests {
             let (regular, bold) = (ink(family, "normal"), ink(family, "bold"));
             assert!(regular > 50, "{family}: {regular} dark pixels");
             // The bold face is found and used: its strokes are heavier.
-            assert!(bold > regular + regular / 5, "{family}: bold {bold}, regular {regular}");
+            assert!(
+                bold > regular + regular / 5,
+                "{family}: bold {bold}, regular {regular}"
+            );
         }
         // Without any font the same text leaves the image blank (the check can fail).
         let empty = usvg::Options {
