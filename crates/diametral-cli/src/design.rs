@@ -702,6 +702,17 @@ fn periodic(args: &PeriodicArgs) -> Result<String> {
             }
         ),
     );
+    if conf.edge_cycles > 0 {
+        kv(
+            "  (with leg mass: cycles left out)",
+            format!(
+                "the first and last {} (legs that have not landed, or will not land, hold); \
+                 their largest |speed jump| {} m/s",
+                conf.edge_cycles,
+                num(conf.edge_max_speed_jump_mps)
+            ),
+        );
+    }
     kv(
         "checks over the 50 cycles",
         match &conf.first_failed_check {

@@ -256,6 +256,46 @@ fn periodic_optimum_starts_at_the_rate_the_touchdown_leaves() {
     assert!(r.best.variables[0].lower.is_none());
 }
 
+/// With leg mass the periodic first knot is what the whole robot's touchdown leaves on the
+/// periodic orbit: a long simulated run of the returned design has no speed jump at its
+/// middle touchdowns (simulate's own impact, on its own fixed point over the finite run's
+/// schedule), while the massless gain would leave one.
+#[test]
+fn periodic_optimum_with_leg_mass_starts_at_the_rate_the_touchdown_leaves() {
+    let mut d = feasible_72();
+    d.robot.leg_mass_kg = 0.5;
+    d.robot.leg_length_m = 0.7;
+    d.gait.impact_model = ImpactModel::RigidBody;
+    let o = Options {
+        periodic: true,
+        starts: 1,
+        max_evaluations: 12,
+        ..small(Objective::AverageSpeed, 3)
+    };
+    let r = run(&d, &o);
+    let Profile::Spline { rates_mps } = &r.best.design.gait.profile else {
+        panic!("not a spline");
+    };
+    let model = Model::new(&d.robot, &r.best.design.gait).unwrap();
+    let params = SimulationParams {
+        cycles: 25,
+        sample_rate_hz: 0.0,
+        ..SimulationParams::default()
+    };
+    let sim = simulate(&model, &params).unwrap();
+    assert_eq!(sim.outcome.status, Status::Completed);
+    for c in &sim.cycles[11..14] {
+        let jump = c.touchdown_speed_jump_mps.unwrap();
+        assert!(jump.abs() < 1e-9, "cycle {}: jump {jump}", c.index);
+    }
+    let massless = optimize::touchdown_rate_gain(&model) * rates_mps[rates_mps.len() - 1];
+    assert!(
+        (massless - rates_mps[0]).abs() > 1e-4,
+        "{massless} vs {}",
+        rates_mps[0]
+    );
+}
+
 #[test]
 fn deterministic_whatever_the_thread_count() {
     let d = feasible_72();

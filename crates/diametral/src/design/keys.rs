@@ -526,7 +526,7 @@ pub const KEYS: &[KeySpec] = &[
         kind: ValueKind::Float,
         required: false,
         profile_kinds: &[],
-        meaning: "Mass M_r of each leg, a uniform rod. With M_r > 0 the motion is that of the whole robot: Phase II integrated with the legs' inertia and planned slides, braking and touchdown as plastic impacts of core and legs, every cycle solved (the free legs' plans make cycles differ); so it changes the Phase II energy check (the simulated apex), the clearance, impulse and force checks, the actuator work and the cost of transport, and the least rate that completes Phase II. Phase I stays prescribed. 0 is the paper's massless-leg model. `design periodic` still designs its profile with the massless reset maps (with M_r > 0 the gait it returns is simulated with the legs' mass but is not exactly periodic)",
+        meaning: "Mass M_r of each leg, a uniform rod. With M_r > 0 the motion is that of the whole robot: Phase II integrated with the legs' inertia and planned slides, braking and touchdown as plastic impacts of core and legs, every cycle solved (the free legs' plans make cycles differ); so it changes the Phase II energy check (the simulated apex), the clearance, impulse and force checks, the actuator work and the cost of transport, and the least rate that completes Phase II. Phase I stays prescribed. 0 is the paper's massless-leg model. `design periodic` and `design optimize --periodic` use the whole robot's maps on the periodic orbit (the steady cycle of an unbounded run) for the rate the touchdown leaves",
         unit: "kg",
         default: "0",
         bounds: Some(Bounds::closed(0.0, 1e6)),

@@ -4,7 +4,8 @@
 //! # Problem
 //! Decision variables, each mapped to [0, 1] for the solver: the K knot rates (log scale
 //! between the rate bounds; with `periodic` the first knot is not free but set to the rate
-//! the touchdown leaves, see [`touchdown_rate_gain`]), then each free key (linear between its
+//! the touchdown leaves, see [`touchdown_rate_gain`]; with leg mass the whole robot's
+//! steady touchdown), then each free key (linear between its
 //! bounds), then for the `robustness` objective the epigraph level t.
 //!
 //! Constraints: every check of the verdict as a signed margin, normalised by the check's
@@ -45,6 +46,7 @@ use serde::{Deserialize, Serialize};
 use crate::analysis::check_kind::CheckKind;
 use crate::analysis::forces::config::ForceConfig;
 use crate::design::keys::Config;
+use crate::design::periodic::touchdown_fixed_point;
 use crate::error::ParamError;
 use crate::model::Model;
 use crate::model::gait::Gait;
@@ -279,8 +281,13 @@ pub fn check_scale(kind: CheckKind, model: &Model, forces: &ForceConfig, need_sp
 }
 
 /// G with r1-dot(start of Phase I) = G r1-dot(end of Phase I) when the next Phase I starts
-/// at the rate the touchdown leaves: both reset maps are linear in the rates, and Phase II
-/// returns to the braking height with the braking beta-dot (see [`crate::design::periodic`]).
+/// at the rate the touchdown leaves, with massless legs: both reset maps are linear in the
+/// rates, and Phase II returns to the braking height with the braking beta-dot (see
+/// [`crate::design::periodic`]). With leg mass (`robot.leg_mass_kg` > 0) there is no such
+/// gain (Phase II is not conservative and the free legs' plans depend on the timing): the
+/// optimiser's `periodic` first knot is then the fixed point of the whole robot's steady
+/// touchdown ([`crate::design::periodic::touchdown_fixed_point`]), from G's value as the
+/// first guess.
 pub fn touchdown_rate_gain(model: &Model) -> f64 {
     let p1 = &model.phase_one;
     let g = &model.geometry;
@@ -673,6 +680,22 @@ impl Problem<'_> {
             let model = Model::new(&d.robot, &d.gait).map_err(|e| e.to_string())?;
             let g = touchdown_rate_gain(&model);
             rates.insert(0, g * rates[nk - 1]);
+            if d.robot.leg_mass_kg > 0.0 {
+                // The whole robot's maps on the steady cycle: the first knot is the fixed
+                // point of the rate its touchdown leaves (the massless value the guess).
+                let rest = rates[1..].to_vec();
+                let gait = d.gait.clone();
+                let make = |s: f64| {
+                    let mut g = gait.clone();
+                    let mut r = vec![s];
+                    r.extend_from_slice(&rest);
+                    g.profile = Profile::Spline { rates_mps: r };
+                    g
+                };
+                let (s, ..) =
+                    touchdown_fixed_point(&d.robot, rates[0], make).map_err(|e| e.to_string())?;
+                rates[0] = s;
+            }
         }
         let (lo, hi) = self.opts.rate_bounds;
         let knot_vars: Vec<Variable> = rates

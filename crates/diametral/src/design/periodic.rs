@@ -16,15 +16,26 @@
 //! on the incoming rate, so the cycle-to-cycle map of the incoming rate is constant: its
 //! derivative is 0 (deadbeat). [`return_map`] evaluates that map by simulation so the
 //! derivative can be measured, not assumed.
+//!
+//! With leg mass (`robot.leg_mass_kg` > 0) nothing above is linear: the maps are the whole
+//! robot's (braking and touchdown of core and legs, Phase II integrated with the free legs'
+//! slides doing work) on the periodic orbit of an unbounded run, the steady cycle of
+//! [`crate::motion::run_legs::steady_cycle`]. The start rate is the fixed point of the rate
+//! its touchdown leaves ([`touchdown_fixed_point`]), the end rate the root of the apex
+//! margin's surplus (see `periodic_gait_legs`), the return map T(s) that steady cycle's
+//! touchdown rate when every cycle starts at s. docs/model.md, "Periodic gaits".
 
 use serde::{Deserialize, Serialize};
 
+use crate::analysis::apex::cycle_surplus;
+use crate::analysis::energy::mechanical_energy;
 use crate::error::{ParamError, non_negative};
 use crate::model::Model;
 use crate::model::gait::Gait;
 use crate::model::profile::Profile;
 use crate::model::robot::Robot;
 use crate::motion::run::{SimulationParams, Status};
+use crate::motion::run_legs::{SteadyCycle, steady_cycle};
 use crate::motion::transition::{braking, touchdown};
 use crate::pipeline::simulate::{Simulation, simulate};
 
@@ -45,7 +56,8 @@ pub struct PeriodicGait {
     pub period_s: f64,
     /// Average forward speed, step length / period [m/s].
     pub average_speed_mps: f64,
-    /// Actuator work per cycle (all in Phase I): the kinetic energy gained [J].
+    /// Actuator work per cycle: the kinetic energy gained in Phase I (with leg mass: the
+    /// whole robot's energy change over Phase I plus the free legs' work in Phase II) [J].
     pub work_per_cycle_j: f64,
     /// Kinetic energy lost at braking [J].
     pub braking_loss_j: f64,
@@ -70,6 +82,9 @@ pub fn periodic_gait(
         ));
     }
     let base = Model::new(robot, gait)?;
+    if robot.leg_mass_kg > 0.0 {
+        return periodic_gait_legs(robot, gait, &base, apex_margin);
+    }
     let g = base.geometry;
     let p1 = &base.phase_one;
     // Linear gains of the reset maps, probed with a unit rate.
@@ -114,6 +129,169 @@ pub fn periodic_gait(
     })
 }
 
+/// `gait` with the smooth profile from `start_rate` to `end_rate` over the whole Phase I.
+fn smooth_gait(gait: &Gait, start_rate: f64, end_rate: f64) -> Gait {
+    let mut g = gait.clone();
+    g.profile = Profile::Smooth {
+        start_rate_mps: start_rate,
+        end_rate_mps: end_rate,
+        duration_s: None,
+    };
+    g
+}
+
+/// The steady cycle (with leg mass) of the smooth profile from `start_rate` to `end_rate`,
+/// its gait and model.
+fn steady_of(
+    robot: &Robot,
+    gait: &Gait,
+    start_rate: f64,
+    end_rate: f64,
+) -> Result<(Gait, Model, SteadyCycle), ParamError> {
+    let g = smooth_gait(gait, start_rate, end_rate);
+    let model = Model::new(robot, &g)?;
+    let steady = steady_cycle(&model);
+    Ok((g, model, steady))
+}
+
+/// The rate the steady cycle's touchdown leaves, or an error naming the end rate when its
+/// Phase II stalls.
+fn steady_touchdown_rate(
+    model: &Model,
+    steady: &SteadyCycle,
+    end_rate: f64,
+) -> Result<f64, ParamError> {
+    steady.touchdown_rate_mps(model).ok_or_else(|| {
+        ParamError::new(
+            "gait.profile.end_rate_mps",
+            end_rate,
+            "the steady cycle's Phase II (with leg mass) stalls",
+        )
+    })
+}
+
+/// The start rate `s` with s = T(s) (with leg mass), T the rate the steady cycle's
+/// touchdown leaves ([`steady_cycle`], [`SteadyCycle::touchdown_rate_mps`]) when Phase I
+/// runs the profile of `make(s)` (a gait whose Phase I starts at rate s), by the secant
+/// method from `s0`. T depends on s only through the Phase I motion's timing and the free
+/// legs' plans that follow from it: weakly. A steady cycle that stalls is returned at
+/// once, with `s0`. Returns s, its gait, model and steady cycle.
+pub fn touchdown_fixed_point(
+    robot: &Robot,
+    s0: f64,
+    make: impl Fn(f64) -> Gait,
+) -> Result<(f64, Gait, Model, SteadyCycle), ParamError> {
+    let mut s = s0;
+    let mut prev: Option<(f64, f64)> = None;
+    for _ in 0..40 {
+        let g = make(s);
+        let model = Model::new(robot, &g)?;
+        let steady = steady_cycle(&model);
+        let Some(t) = steady.touchdown_rate_mps(&model) else {
+            // A stall: the caller decides (a periodic gait raises the end rate).
+            return Ok((s, g, model, steady));
+        };
+        let r = t - s;
+        if r.abs() <= START_RATE_TOL * s.abs().max(1e-9) {
+            return Ok((s, g, model, steady));
+        }
+        let next = match prev {
+            Some((sp, rp)) if rp != r => s - r * (s - sp) / (r - rp),
+            _ => s + r,
+        };
+        prev = Some((s, r));
+        s = if next > 0.0 { next } else { 0.5 * s };
+    }
+    Err(ParamError::new(
+        "gait.profile.start_rate_mps",
+        s,
+        "the rate the touchdown leaves does not converge to the start rate (with leg mass)",
+    ))
+}
+
+/// Relative tolerance of the leg-mass fixed point of the start rate.
+pub const START_RATE_TOL: f64 = 1e-10;
+/// Relative tolerance of the leg-mass end rate's apex surplus.
+pub const SURPLUS_TOL: f64 = 1e-8;
+
+/// The periodic gait with leg mass (see [`periodic_gait`]): every map is that of the whole
+/// robot on the steady cycle ([`steady_cycle`]). The apex margin generalises the massless
+/// one: the bottleneck surplus s (the least beta-dot^2 over Phase II,
+/// [`crate::analysis::apex::cycle_surplus`]) is X w*^2, w* the massless barrier rate
+/// ([`Model::required_beta_rate`]); for the pendulum s = w+^2 - w*^2, so this is the
+/// massless definition 1/2 J w+^2 = (1 + X) M_d g rho (1 - sin theta0) exactly. The end rate
+/// is the root of s(end) = X w*^2 (secant from the massless design), the start rate at each
+/// the fixed point of the steady touchdown.
+fn periodic_gait_legs(
+    robot: &Robot,
+    gait: &Gait,
+    base: &Model,
+    apex_margin: f64,
+) -> Result<PeriodicGait, ParamError> {
+    let g = base.geometry;
+    let w_star = base.required_beta_rate();
+    let target = apex_margin * w_star * w_star;
+    // First guess: the massless design.
+    let massless = Robot {
+        leg_mass_kg: 0.0,
+        ..robot.clone()
+    };
+    let guess = periodic_gait(&massless, gait, apex_margin)?;
+    let mut s = guess.start_rate_mps;
+    let mut e = guess.end_rate_mps;
+    let mut prev: Option<(f64, f64)> = None;
+    let mut found = None;
+    for _ in 0..40 {
+        let (s1, pg, model, steady) = touchdown_fixed_point(robot, s, |x| smooth_gait(gait, x, e))?;
+        s = s1;
+        let r = cycle_surplus(&steady.cycle).0 - target;
+        if r.abs() <= SURPLUS_TOL * target {
+            found = Some((pg, model, steady));
+            break;
+        }
+        let next = match prev {
+            Some((ep, rp)) if rp != r => e - r * (e - ep) / (r - rp),
+            // s grows like end^2: a first step from the ratio.
+            _ => e * ((target / (r + target)).max(0.25)).sqrt().min(2.0),
+        };
+        prev = Some((e, r));
+        e = if next > 0.0 { next } else { 0.5 * e };
+    }
+    let (periodic, model, steady) = found.ok_or_else(|| {
+        ParamError::new(
+            "apex_margin",
+            apex_margin,
+            "no end rate gives this Phase II surplus with leg mass (the secant did not converge)",
+        )
+    })?;
+    let cyc = &steady.cycle;
+    let t1 = model.phase_one.duration_s();
+    let period = t1 + steady.phase_two_s;
+    let e_start = mechanical_energy(&model, &steady.phase_one_kinematics(&model, 0.0)).total_j;
+    let e_end = mechanical_energy(&model, &steady.phase_one_kinematics(&model, t1)).total_j;
+    let derivative = {
+        let h = 1e-4 * s.max(1e-6);
+        let t = |x: f64| -> Result<f64, ParamError> {
+            let (_, m, st) = steady_of(robot, gait, x, e)?;
+            steady_touchdown_rate(&m, &st, e)
+        };
+        (t(s + h)? - t(s - h)?) / (2.0 * h)
+    };
+    Ok(PeriodicGait {
+        gait: periodic,
+        apex_margin,
+        start_rate_mps: s,
+        end_rate_mps: e,
+        phase1_duration_s: t1,
+        period_s: period,
+        average_speed_mps: g.step_length_m / period,
+        work_per_cycle_j: e_end - e_start + cyc.phase_two.work_j,
+        braking_loss_j: cyc.braking.loss_j(),
+        touchdown_loss_j: cyc.touchdown.map_or(f64::NAN, |t| t.loss_j()),
+        return_map_derivative: derivative,
+    })
+}
+
 /// `gait` with the smooth profile from `start_rate` to `end_rate` over the whole Phase I,
 /// its model, and one summary-only cycle of it.
 fn smooth_cycle(
@@ -122,12 +300,7 @@ fn smooth_cycle(
     start_rate: f64,
     end_rate: f64,
 ) -> Result<(Gait, Model, Simulation), ParamError> {
-    let mut g = gait.clone();
-    g.profile = Profile::Smooth {
-        start_rate_mps: start_rate,
-        end_rate_mps: end_rate,
-        duration_s: None,
-    };
+    let g = smooth_gait(gait, start_rate, end_rate);
     let model = Model::new(robot, &g)?;
     let sim = simulate(
         &model,
@@ -148,6 +321,10 @@ pub fn return_map(
     end_rate: f64,
     incoming_rate: f64,
 ) -> Result<f64, ParamError> {
+    if robot.leg_mass_kg > 0.0 {
+        let (_, model, steady) = steady_of(robot, gait, incoming_rate, end_rate)?;
+        return steady_touchdown_rate(&model, &steady, end_rate);
+    }
     let (_, model, sim) = smooth_cycle(robot, gait, incoming_rate, end_rate)?;
     if sim.outcome.status != Status::Completed {
         return Err(ParamError::new(
@@ -171,6 +348,10 @@ pub fn return_map(
 pub const CONFIRM_CYCLES: u32 = 50;
 /// Largest cycle-to-cycle state difference accepted as "repeats".
 pub const REPEAT_TOL: f64 = 1e-9;
+/// Cycles at each end of a confirming run with leg mass that are left out of its
+/// repetition test (the paper's robot with 1 kg legs: the difference from the periodic
+/// orbit falls ~12x per cycle, from ~1e-2 m/s at the ends).
+pub const EDGE_CYCLES: u32 = 12;
 
 /// The fixed point of the cycle-to-cycle map.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -194,13 +375,13 @@ pub struct FixedPointRecord {
 /// Energy per cycle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EnergyRecord {
-    /// Actuator work per cycle (all in Phase I) [J].
+    /// Actuator work per cycle (with leg mass including the free legs' work in Phase II) [J].
     pub work_j: f64,
     /// Kinetic energy lost at braking [J].
     pub braking_loss_j: f64,
     /// Kinetic energy lost at touchdown [J].
     pub touchdown_loss_j: f64,
-    /// Work / (M_d g step length): the mechanical cost of transport [-].
+    /// Work / ((M_d + N M_r) g step length): the mechanical cost of transport [-].
     pub work_per_weight_distance: f64,
 }
 
@@ -218,6 +399,15 @@ pub struct ConfirmationRecord {
     pub max_cycle_difference: f64,
     /// `max_cycle_difference <= 1e-9` and every cycle completed.
     pub repeats: bool,
+    /// Cycles at each end of the run left out of `max_speed_jump_mps`,
+    /// `max_cycle_difference` and `repeats`: 0 with massless legs; with leg mass
+    /// [`EDGE_CYCLES`], because a finite run's first cycles (legs that have not landed yet
+    /// hold) and last ones (legs whose next touchdown lies outside the run hold) differ from
+    /// the periodic orbit by an amount that decays geometrically towards the middle.
+    pub edge_cycles: u32,
+    /// Largest magnitude of the touchdown speed jump in those edge cycles [m/s] (0 without
+    /// edge cycles).
+    pub edge_max_speed_jump_mps: f64,
     /// Whether the 50-cycle run passes every check.
     pub feasible: bool,
     /// First failing check of that run (`null` if none).
@@ -287,10 +477,24 @@ fn confirm(
             c.end_z_m.unwrap_or(f64::NAN) - c.start_z_m,
         ]
     };
-    for c in &sim.cycles {
-        jump = jump.max(c.touchdown_speed_jump_mps.unwrap_or(f64::INFINITY).abs());
+    let edge = if robot.leg_mass_kg > 0.0 {
+        EDGE_CYCLES
+    } else {
+        0
+    };
+    let k = sim.cycles.len();
+    let inner = (edge as usize).min(k / 2)..k.saturating_sub(edge as usize);
+    let mut edge_jump: f64 = 0.0;
+    for (i, c) in sim.cycles.iter().enumerate() {
+        let j = c.touchdown_speed_jump_mps.unwrap_or(f64::INFINITY).abs();
+        if inner.contains(&i) {
+            jump = jump.max(j);
+        } else {
+            edge_jump = edge_jump.max(j);
+        }
     }
-    for w in sim.cycles.windows(2) {
+    let steady = &sim.cycles[inner.start..inner.end.max(inner.start)];
+    for w in steady.windows(2) {
         for (a, b) in key(&w[0]).iter().zip(key(&w[1])) {
             let d = (a - b).abs();
             diff = if d.is_nan() {
@@ -307,6 +511,8 @@ fn confirm(
         max_speed_jump_mps: jump,
         max_cycle_difference: diff,
         repeats: completed && diff <= REPEAT_TOL,
+        edge_cycles: edge,
+        edge_max_speed_jump_mps: edge_jump,
         feasible: summary.feasible,
         first_failed_check: summary.first_failed_check.map(str::to_string),
     })
@@ -363,27 +569,44 @@ pub fn periodic_report(
     });
     let cycle0 = first.as_ref().and_then(|s| s.cycles.first().cloned());
     let step = valid.geometry.step_length_m;
-    let weight = c.robot.core_mass_kg * c.robot.gravity_mps2;
+    let weight = (c.robot.core_mass_kg + f64::from(c.robot.legs) * c.robot.leg_mass_kg)
+        * c.robot.gravity_mps2;
     rec.found = true;
-    rec.fixed_point = Some(FixedPointRecord {
-        start_rate_mps: p.start_rate_mps,
-        end_rate_mps: p.end_rate_mps,
-        start_speed_mps: cycle0
-            .as_ref()
-            .and_then(|c| c.profile_start_speed_mps)
-            .unwrap_or(f64::NAN),
-        speed_before_braking_mps: cycle0
-            .as_ref()
-            .map_or(f64::NAN, |c| c.speed_before_braking_mps),
-        speed_after_braking_mps: cycle0
-            .as_ref()
-            .map_or(f64::NAN, |c| c.speed_after_braking_mps),
-        speed_before_touchdown_mps: cycle0
-            .as_ref()
-            .and_then(|c| c.speed_before_touchdown_mps)
-            .unwrap_or(f64::NAN),
-        return_map_residual_mps: next,
-    });
+    if c.robot.leg_mass_kg > 0.0 {
+        // The first cycle of a run differs with leg mass: the steady cycle's speeds.
+        let steady = steady_of(&c.robot, &p.gait, p.start_rate_mps, p.end_rate_mps)?;
+        let (_, m, st) = &steady;
+        let cyc = &st.cycle;
+        rec.fixed_point = Some(FixedPointRecord {
+            start_rate_mps: p.start_rate_mps,
+            end_rate_mps: p.end_rate_mps,
+            start_speed_mps: m.phase_one.state(0.0).velocity.norm(),
+            speed_before_braking_mps: cyc.braking.speed_before_mps,
+            speed_after_braking_mps: cyc.braking.speed_after_mps,
+            speed_before_touchdown_mps: cyc.touchdown.map_or(f64::NAN, |t| t.speed_before_mps),
+            return_map_residual_mps: next,
+        });
+    } else {
+        rec.fixed_point = Some(FixedPointRecord {
+            start_rate_mps: p.start_rate_mps,
+            end_rate_mps: p.end_rate_mps,
+            start_speed_mps: cycle0
+                .as_ref()
+                .and_then(|c| c.profile_start_speed_mps)
+                .unwrap_or(f64::NAN),
+            speed_before_braking_mps: cycle0
+                .as_ref()
+                .map_or(f64::NAN, |c| c.speed_before_braking_mps),
+            speed_after_braking_mps: cycle0
+                .as_ref()
+                .map_or(f64::NAN, |c| c.speed_after_braking_mps),
+            speed_before_touchdown_mps: cycle0
+                .as_ref()
+                .and_then(|c| c.speed_before_touchdown_mps)
+                .unwrap_or(f64::NAN),
+            return_map_residual_mps: next,
+        });
+    }
     rec.phase1_duration_s = Some(p.phase1_duration_s);
     rec.period_s = Some(p.period_s);
     rec.average_speed_mps = Some(p.average_speed_mps);

@@ -593,3 +593,124 @@ pub fn cycle_record(model: &Model, c: u32, span: &CycleSpan, cyc: &LegCycle) -> 
     }
     rec
 }
+
+/// The steady cycle with leg mass: the cycle of a run in which every Phase II lasts the
+/// same time (the periodic orbit of an unbounded run, every cycle the same motion with the
+/// roles rotated).
+#[derive(Debug, Clone)]
+pub struct SteadyCycle {
+    /// The cycle (braking, Phase II, touchdown), solved on [`SteadyCycle::schedule`].
+    pub cycle: LegCycle,
+    /// Its index in that schedule (N - 1: every free leg's plan lies inside the schedule,
+    /// from a lift-off of an earlier cycle to a touchdown of a later one).
+    pub index: u32,
+    /// Start of its Phase I in that schedule [s].
+    pub phase_one_start_s: f64,
+    /// Phase II duration T2 = F(T2): the duration every cycle of the schedule has [s].
+    pub phase_two_s: f64,
+    /// The periodic schedule: 2N - 1 cycles of Phase I plus T2.
+    pub schedule: LegSchedule,
+    /// Whether the Phase II completes and |F(T2) - T2| <= [`FIXED_POINT_TOL_S`].
+    pub converged: bool,
+    /// Phase II integrations used.
+    pub integrations: usize,
+}
+
+impl SteadyCycle {
+    /// r1-dot the touchdown leaves for the next Phase I, theta-dot+ dr1/dtheta (Eq. 3 at
+    /// theta0) [m/s] (`None` after a stall).
+    pub fn touchdown_rate_mps(&self, model: &Model) -> Option<f64> {
+        let ext = model
+            .phase_one
+            .extension_per_theta(model.geometry.theta0_rad);
+        self.cycle.touchdown.map(|td| ext * td.rate_after)
+    }
+
+    /// The whole robot's state at local time `tau` of this cycle's Phase I, as the profile
+    /// prescribes it (the free legs on the periodic schedule).
+    pub fn phase_one_kinematics(&self, model: &Model, tau: f64) -> Kinematics {
+        let mut kin = Kinematics::new(model.robot.legs as usize);
+        fill_phase_one_with(
+            model,
+            &self.schedule,
+            self.index,
+            self.phase_one_start_s,
+            tau,
+            &model.phase_one.state(tau),
+            &mut kin,
+        );
+        kin
+    }
+}
+
+/// Solves the steady cycle of `model` with leg mass (see [`SteadyCycle`]). The schedule has
+/// 2N - 1 cycles of equal Phase II duration x, and cycle N - 1 is integrated on it; its
+/// duration F(x) is a function of x through the free legs' plans (each spans a Phase II,
+/// N - 3 whole cycles and a Phase I), and the steady T2 is the root of F(x) - x, found by
+/// the secant method from the massless duration (a step to F(x) where the secant leaves the
+/// positive axis). When the Phase II stalls on the schedule tried, that stalled cycle is
+/// returned with `converged` false (its surplus, [`crate::analysis::apex::cycle_surplus`],
+/// says by how much). The caller has checked that the robot can start.
+pub fn steady_cycle(model: &Model) -> SteadyCycle {
+    let n = model.robot.legs;
+    let k = 2 * n - 1;
+    let c = n - 1;
+    let params = SimulationParams {
+        cycles: k,
+        sample_rate_hz: 0.0,
+        ..SimulationParams::default()
+    };
+    let mut motion = solve(model, &params);
+    let guess = motion
+        .spans
+        .first()
+        .map_or(0.5, |s| s.t2e - s.t1e)
+        .clamp(1e-3, MAX_DURATION_S);
+    let mut integrations = 0;
+    let mut eval = |motion: &mut Motion, x: f64| {
+        let spans = spans_of(motion, &vec![x; k as usize], false);
+        let t1s = spans[c as usize].t1s;
+        let schedule = schedule_of(motion, spans);
+        let cyc = solve_cycle(model, &schedule, c, t1s);
+        integrations += 1;
+        (cyc, schedule, t1s)
+    };
+    let mut x = guess;
+    let mut prev: Option<(f64, f64)> = None;
+    let mut out = eval(&mut motion, x);
+    let mut converged = false;
+    for _ in 0..60 {
+        if !out.0.phase_two.completes() {
+            break;
+        }
+        let g = out.0.phase_two.duration_s - x;
+        if g.abs() <= FIXED_POINT_TOL_S {
+            converged = true;
+            break;
+        }
+        let step = match prev {
+            Some((xp, gp)) if gp != g => {
+                let s = x - g * (x - xp) / (g - gp);
+                if s > 0.0 && s < MAX_DURATION_S {
+                    s
+                } else {
+                    x + g
+                }
+            }
+            _ => x + g,
+        };
+        prev = Some((x, g));
+        x = step.clamp(1e-6, MAX_DURATION_S);
+        out = eval(&mut motion, x);
+    }
+    let (cycle, schedule, t1s) = out;
+    SteadyCycle {
+        phase_two_s: cycle.phase_two.duration_s,
+        cycle,
+        index: c,
+        phase_one_start_s: t1s,
+        schedule,
+        converged,
+        integrations,
+    }
+}
