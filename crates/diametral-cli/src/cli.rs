@@ -46,6 +46,10 @@ pub enum Command {
     ShowConfig(ConfigArgs),
     /// Rebuild DIR/report.html (and the figure SVGs) from a run's outputs.
     Report(ReportArgs),
+    /// Compare two or more runs: one HTML page with their Fig. 7 and Fig. 8 curves overlaid
+    /// (one colour per run) and a table of their summaries (verdict, outcome, every check's
+    /// margin, speeds, energy), read from their `simulate` output directories.
+    Compare(crate::compare::CompareArgs),
     /// Gait design: optimal theta0 (Schemes 1 and 2), actuation limits, periodic gaits.
     Design(crate::design::DesignArgs),
     /// Evaluate a grid of designs around a config: one CSV row per design.

@@ -24,6 +24,7 @@ pub fn run(command: &Command) -> Result<String> {
         Command::Check(args) => check(&args.source),
         Command::Presets => Ok(console::presets()),
         Command::Report(args) => rebuild_report(&args.dir),
+        Command::Compare(args) => crate::compare::run(args),
         Command::ShowConfig(args) => show_config(&args.source),
         Command::Design(args) => crate::design::run(args),
         Command::Sweep(args) => crate::sweep::run(args),

@@ -4,6 +4,7 @@
 //!
 //! * `diametral simulate [CONFIG|--preset NAME] [--cycles K] [--forces MODEL] [--out DIR]`
 //! * `diametral report DIR`
+//! * `diametral compare RUN_DIR RUN_DIR... [--out FILE.html]`
 //! * `diametral check CONFIG|--preset NAME`
 //! * `diametral presets`
 //! * `diametral show-config CONFIG|--preset NAME`
@@ -25,6 +26,7 @@
 pub mod budget;
 pub mod cli;
 pub mod commands;
+pub mod compare;
 pub mod config;
 pub mod console;
 pub mod design;
