@@ -1,7 +1,8 @@
 //! The motion with leg mass (`motion::run_legs::solve_with_legs`): every cycle's braking,
 //! Phase II integration with events and touchdown, solved as a fixed point over the leg
 //! schedule, on the paper's robot (N = 3, theta0 = 70 deg, 0.3 m/s, K = 3 cycles) at
-//! M_r = 0.5, 1 and 2 kg; and one Phase II integration alone.
+//! M_r = 0.5, 1 and 2 kg; the summary evaluation with every check (the `design` bench's
+//! evaluation, forces included) at 1 kg; and one Phase II integration alone.
 use criterion::{Criterion, criterion_group, criterion_main};
 use diametral::motion::phase_two_legs::{LegPhaseTwo, LegPhaseTwoSetup};
 use diametral::motion::run::solve;
@@ -37,6 +38,20 @@ fn bench(c: &mut Criterion) {
         });
     }
     let m = model(1.0);
+    let forces = forces::ForceConfig::default();
+    let mut ws = Workspace::default();
+    c.bench_function("evaluate_design_with_legs_n3_3_cycles_mr1", |b| {
+        b.iter(|| {
+            evaluate_design_with(
+                black_box(&m.robot),
+                black_box(&m.gait),
+                &params,
+                &forces,
+                &mut ws,
+            )
+            .unwrap()
+        })
+    });
     let massless = solve(&m, &params);
     let span = massless.spans[1];
     let setup = LegPhaseTwoSetup::for_cycle(

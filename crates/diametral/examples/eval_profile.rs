@@ -1,6 +1,7 @@
 //! A fixed number of summary evaluations with every check (the `design` benchmark's N = 3,
 //! K = 3 design), for instruction counting: `valgrind --tool=callgrind
-//! target/release/examples/eval_profile [ITERATIONS] [LEGS] [CYCLES]`.
+//! target/release/examples/eval_profile [ITERATIONS] [LEGS] [CYCLES] [LEG_MASS_KG]` (with a
+//! leg mass > 0: the motion of the whole robot, `motion::run_legs`).
 use diametral::forces::ForceConfig;
 use diametral::*;
 
@@ -9,8 +10,10 @@ fn main() {
     let iterations: u32 = args.next().and_then(|a| a.parse().ok()).unwrap_or(200);
     let legs: u32 = args.next().and_then(|a| a.parse().ok()).unwrap_or(3);
     let cycles: u32 = args.next().and_then(|a| a.parse().ok()).unwrap_or(3);
+    let leg_mass_kg: f64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(0.0);
     let robot = Robot {
         legs,
+        leg_mass_kg,
         core_inertia_kgm2: Some(0.0562),
         leg_length_m: 1.0,
         ..Robot::default()

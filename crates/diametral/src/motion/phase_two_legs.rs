@@ -57,7 +57,7 @@ use crate::math::vec2::Vec2;
 use crate::model::Model;
 use crate::motion::body::{ContactPoint, Kinematics, LegMotion, Mode, free_leg_motion};
 use crate::motion::phase_two::{PhaseTwoEnd, PhaseTwoState};
-use crate::motion::schedule::{LegSchedule, Segment};
+use crate::motion::schedule::{LegSchedule, Segment, quintic_blend};
 
 /// Relative tolerance of the Phase II integration (absolute: [`ATOL`]): event times to
 /// ~1e-11 s and the energy balance to ~1e-10 relative (tested against 1e-9 s and 1e-8).
@@ -222,11 +222,61 @@ struct LegConst {
     a_cross_v: f64,
 }
 
+/// A leg's plan over one Phase II, decoded once (the right-hand side evaluates it at every
+/// stage): the same arithmetic as [`free_leg_motion`] on its single segment.
+#[derive(Debug, Clone, Copy)]
+enum Plan {
+    /// Held at this protrusion (also a move of zero duration, at its end value).
+    Hold(f64),
+    /// The rest-to-rest quintic from p0 at t0 to p1 at t0 + dt (absolute times).
+    Move { t0: f64, dt: f64, p0: f64, p1: f64 },
+    /// Anything else: evaluated by [`free_leg_motion`].
+    Other(Segment),
+}
+
+impl Plan {
+    fn of(seg: &Segment) -> Self {
+        match *seg {
+            Segment::Hold { p, .. } => Plan::Hold(p),
+            Segment::Move { t0, t1, p0, p1 } => {
+                let dt = t1 - t0;
+                if dt <= 0.0 {
+                    Plan::Hold(p1)
+                } else {
+                    Plan::Move { t0, dt, p0, p1 }
+                }
+            }
+            Segment::Contact { .. } => Plan::Other(*seg),
+        }
+    }
+
+    fn at(&self, t: f64, travel: f64) -> LegMotion {
+        match *self {
+            Plan::Hold(p) => LegMotion {
+                protrusion_m: p,
+                rate_mps: 0.0,
+                accel_mps2: 0.0,
+            },
+            Plan::Move { t0, dt, p0, p1 } => {
+                let s = ((t - t0) / dt).clamp(0.0, 1.0);
+                let (b, db, ddb) = quintic_blend(s);
+                LegMotion {
+                    protrusion_m: p0 + (p1 - p0) * b,
+                    rate_mps: (p1 - p0) * db / dt,
+                    accel_mps2: (p1 - p0) * ddb / (dt * dt),
+                }
+            }
+            Plan::Other(seg) => free_leg_motion(std::slice::from_ref(&seg), t, travel, 0.0),
+        }
+    }
+}
+
 /// The Phase II system with leg mass (the ODE right-hand side and its helpers).
 #[derive(Debug, Clone)]
 pub struct LegSystem {
     setup: LegPhaseTwoSetup,
     consts: Vec<LegConst>,
+    plans: Vec<Plan>,
     offset: f64,
     travel: f64,
     j0: f64,
@@ -248,6 +298,7 @@ impl LegSystem {
             })
             .collect();
         Self {
+            plans: setup.plans.iter().map(Plan::of).collect(),
             offset: b.core_radius_m - 0.5 * b.leg_length_m,
             travel: b.travel_m(),
             j0: b.core_inertia_kgm2
@@ -265,13 +316,7 @@ impl LegSystem {
 
     /// Planned motion of leg `k`'s reference end at local time `tau`.
     pub fn leg_motion(&self, k: usize, tau: f64) -> LegMotion {
-        let t = self.setup.t_start_s + tau;
-        free_leg_motion(
-            std::slice::from_ref(&self.setup.plans[k]),
-            t,
-            self.travel,
-            0.0,
-        )
+        self.plans[k].at(self.setup.t_start_s + tau, self.travel)
     }
 
     /// beta-ddot and the actuator power at local time `tau` and state (beta, beta-dot).
@@ -286,7 +331,15 @@ impl LegSystem {
             let j = self.j0;
             return (-g * b.core_mass_kg * rho * cb / j, 0.0);
         }
+        // One pass over the legs: the sums of J, J-dot, h-dot and S, and the actuator power
+        // P = sum M_r (x_k-ddot - g) . u_k d_k-dot, which is affine in beta-ddot:
+        // x_k-ddot . u_k = C-ddot . u_k + d_k-ddot - d_k beta-dot^2 with
+        // C-ddot = rho beta-ddot (sin, cos)(beta) + rho beta-dot^2 (cos, -sin)(beta), so
+        // P = beta-ddot P1 + P0 (P1, P0 summed here with the rest).
         let (mut jl, mut jdot, mut hdot, mut sz, mut sy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let (mut p1, mut p0) = (0.0, 0.0);
+        let ca = Vec2::new(sb, cb) * rho;
+        let cb2 = Vec2::new(cb, -sb) * (rho * rate * rate);
         for (k, c) in self.consts.iter().enumerate() {
             let lm = self.leg_motion(k, tau);
             let d = lm.protrusion_m + self.offset;
@@ -295,25 +348,18 @@ impl LegSystem {
             hdot += lm.accel_mps2 * c.a_cross_v;
             sz += -rho + d * c.v.z;
             sy += d * c.v.y;
+            if lm.rate_mps != 0.0 {
+                // u_k = Rot(-beta) v_k.
+                let u = Vec2::new(c.v.z * cb + c.v.y * sb, c.v.y * cb - c.v.z * sb);
+                p1 += lm.rate_mps * ca.dot(u);
+                p0 += lm.rate_mps * (cb2.dot(u) + lm.accel_mps2 - d * rate * rate + g * u.y);
+            }
         }
         let j = self.j0 + mr * jl;
         let sz = -b.core_mass_kg * rho + mr * sz;
         let sy = mr * sy;
         let acc = (mr * hdot - 2.0 * mr * jdot * rate + g * (cb * sz + sb * sy)) / j;
-        // Actuator power, from Newton's law on each leg along its axis.
-        let c_acc = Vec2::new(sb, cb) * (rho * acc) + Vec2::new(cb, -sb) * (rho * rate * rate);
-        let mut p = 0.0;
-        for (k, c) in self.consts.iter().enumerate() {
-            let lm = self.leg_motion(k, tau);
-            if lm.rate_mps == 0.0 {
-                continue;
-            }
-            let d = lm.protrusion_m + self.offset;
-            // u_k = Rot(-beta) v_k.
-            let u = Vec2::new(c.v.z * cb + c.v.y * sb, c.v.y * cb - c.v.z * sb);
-            let axial = c_acc.dot(u) + lm.accel_mps2 - d * rate * rate + g * u.y;
-            p += mr * axial * lm.rate_mps;
-        }
+        let p = mr * (acc * p1 + p0);
         (acc, p)
     }
 
