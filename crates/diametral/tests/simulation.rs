@@ -110,6 +110,37 @@ proptest! {
         }
     }
 
+    /// A run of K cycles is the first K cycles of a longer run: every sample before its end
+    /// (the core and every leg, the last Phase II included, where a free leg aims at a
+    /// touchdown after the run) equals the longer run's at the same instant.
+    #[test]
+    fn a_shorter_run_is_the_prefix_of_a_longer_one((robot, gait) in arb_run(), k in 1u32..4) {
+        let short = run(&robot, &gait, k, 400.0);
+        prop_assume!(short.outcome.status == Status::Completed);
+        let long = run(&robot, &gait, k + robot.legs, 400.0);
+        let n = robot.legs as usize;
+        let t_end = short.samples.last().unwrap().t_s;
+        let upto = short.samples.iter().position(|s| s.t_s >= t_end - 1e-12).unwrap();
+        prop_assert!(upto > 0);
+        for i in 0..upto {
+            let (a, b) = (&short.samples[i], &long.samples[i]);
+            prop_assert!((a.t_s - b.t_s).abs() <= 1e-12, "sample {i}: t {} vs {}", a.t_s, b.t_s);
+            prop_assert!((a.center - b.center).norm() <= 1e-12);
+            for leg in 0..n {
+                let (pa, pb) = (short.legs_at(i)[leg], long.legs_at(i)[leg]);
+                prop_assert!((pa - pb).abs() <= 1e-12, "t = {}: leg {} at {pa} vs {pb}", a.t_s, leg + 1);
+                let (ra, rb) = (short.leg_rate_mps[i * n + leg], long.leg_rate_mps[i * n + leg]);
+                prop_assert!((ra - rb).abs() <= 1e-9 * (1.0 + rb.abs()), "t = {}: leg {} rate {ra} vs {rb}", a.t_s, leg + 1);
+            }
+        }
+        // The last instant: the same pose, whatever event the longer run has there.
+        let last = short.samples.len() - 1;
+        let j = long.samples.iter().position(|s| (s.t_s - t_end).abs() <= 1e-12).unwrap();
+        for leg in 0..n {
+            prop_assert!((short.legs_at(last)[leg] - long.legs_at(j)[leg]).abs() <= 1e-12);
+        }
+    }
+
     /// The leg schedule keeps every end within [least protrusion, L - 2r - least protrusion]
     /// and every non-contact end above the ground, checked here on the output samples; it is
     /// continuous in time.

@@ -672,10 +672,12 @@ mod tests {
                         (s.0 - swing.0).abs() < 1e-12,
                         "{legs} {frac} {rate}: {s:?} {swing:?}"
                     );
-                    // Where two ends tie (to rounding) either may be reported; otherwise the
-                    // same end at the same instant.
+                    // Where two ends or two instants tie (to rounding: every cycle after
+                    // the first N-2 repeats the steady one, and a massless Phase II is
+                    // symmetric about its apex) either may be reported; otherwise the same
+                    // end at the same instant.
                     for (a, b) in [(f, free), (s, swing)] {
-                        if a.2 == b.2 {
+                        if a.2 == b.2 && (a.0 - b.0).abs() > 1e-14 * b.0.abs().max(1.0) {
                             assert!((a.1 - b.1).abs() < 1e-12, "{a:?} {b:?}");
                         }
                     }

@@ -272,20 +272,18 @@ pub struct Motion {
 /// With massless legs every Phase I starts from the same prescribed state, so the core's
 /// motion relative to its contacts is the same in every cycle, with the roles of the ends
 /// rotated by one per cycle. What differs between cycles is only the leg schedule at the
-/// ends of the run: before its first touchdown a leg holds still (cycles 0..N-3), and after
-/// a lift-off whose next touchdown is beyond the run it holds (the last N-2 cycles). So a
-/// run of K > 2N - 3 cycles is represented by the first 2N - 3: solved cycles
-/// `0..tail_from` are the run's first cycles, and solved cycle `c >= tail_from` stands for
-/// run cycle `c + cycles - solved` (every cycle in between equals solved cycle
-/// `tail_from - 1`, the steady one). `solved == cycles` when nothing is left out.
+/// start of the run: before its first touchdown a leg holds still (cycles 0..N-3). A free
+/// leg whose next touchdown lies after the run moves toward it as in a longer run (the run
+/// is the prefix of the gait going on), so every cycle from N-2 on is the steady one, and a
+/// run of K > N-1 cycles is represented by its first `solved` = max(N-1, 1): each stands
+/// for itself, the last (the steady one) also for every left-out cycle, one period
+/// `period_s` after the other. `solved == cycles` when nothing is left out.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Repetition {
     /// K: cycles of the run.
     pub cycles: u32,
     /// Cycles solved.
     pub solved: u32,
-    /// First solved cycle standing for the run's last cycles.
-    pub tail_from: u32,
     /// Cycle period [s] (0 when nothing is left out).
     pub period_s: f64,
 }
@@ -296,39 +294,14 @@ impl Repetition {
         Self {
             cycles,
             solved: cycles,
-            tail_from: cycles,
             period_s: 0.0,
         }
     }
 
-    /// How many cycles run cycle `c` lies after solved cycle `c`: 0 for `c < tail_from`.
-    pub fn shift(&self, c: u32) -> u32 {
-        if c >= self.tail_from {
-            self.cycles - self.solved
-        } else {
-            0
-        }
-    }
-
-    /// The run cycle solved cycle `c` stands for.
-    pub fn run_cycle(&self, c: u32) -> u32 {
-        c + self.shift(c)
-    }
-
-    /// The run time of time `t` [s] of solved cycle `c`.
-    pub fn run_time(&self, c: u32, t: f64) -> f64 {
-        let d = self.shift(c);
-        if d == 0 {
-            t
-        } else {
-            t + f64::from(d) * self.period_s
-        }
-    }
-
     /// How many cycles of the run each solved cycle stands for: 1, and for the steady one
-    /// (`tail_from - 1`) also every left-out cycle.
+    /// (the last solved) also every left-out cycle.
     pub fn multiplicity(&self, c: u32) -> u32 {
-        if self.solved < self.cycles && c + 1 == self.tail_from {
+        if self.solved < self.cycles && c + 1 == self.solved {
             1 + self.cycles - self.solved
         } else {
             1
@@ -406,14 +379,11 @@ pub fn solve_with_samples(model: &Model, params: &SimulationParams) -> Motion {
     m
 }
 
-/// Solves only the distinct cycles of the run (see [`Repetition`]): the first 2N - 3 of a
-/// completed run of more cycles, which stand for all K. The verdict of a run is evaluated on
-/// this motion, so its cost does not grow with K.
+/// Solves only the distinct cycles of the run (see [`Repetition`]): the first max(N-1, 1)
+/// of a completed run of more cycles, which stand for all K. The verdict of a run is
+/// evaluated on this motion, so its cost does not grow with K.
 pub fn solve_distinct(model: &Model, params: &SimulationParams) -> Motion {
-    let n = model.robot.legs;
-    let head = n.saturating_sub(2);
-    let tail = n.saturating_sub(2);
-    let solved = head + 1 + tail;
+    let solved = model.robot.legs.saturating_sub(1).max(1);
     if params.cycles <= solved {
         return solve(model, params);
     }
@@ -433,7 +403,6 @@ pub fn solve_distinct(model: &Model, params: &SimulationParams) -> Motion {
     m.repetition = Repetition {
         cycles: params.cycles,
         solved,
-        tail_from: head + 1,
         period_s: span.t2e - span.t1s,
     };
     m.outcome.cycles_completed = params.cycles;
@@ -672,15 +641,25 @@ pub fn phase_two_sample(sim: &Motion, c: u32, tau: f64, s: &PhaseTwoState) -> Sa
     }
 }
 
-/// Unwrapped end index E's touchdown time, if it happens in the run.
-fn touchdown_time(spans: &[CycleSpan], e: u32) -> Option<f64> {
+/// Unwrapped end index E's touchdown time (the end of cycle E - 2), if it is known.
+///
+/// With massless legs a run of K cycles is the first K cycles of the gait going on: every
+/// cycle is the same motion, so a touchdown after the run's last cycle is where the later
+/// cycles put it, one period (a Phase I + Phase II duration) each, and the run is exactly the
+/// prefix of a longer one (`continues`). With leg mass the later cycles are not solved and
+/// a leg aimed at a touchdown after the run holds (see docs/model.md, "The actuator
+/// schedule"). After a stall no later touchdown happens.
+fn touchdown_time(spans: &[CycleSpan], e: u32, continues: bool) -> Option<f64> {
     if e <= 1 {
         return Some(0.0);
     }
-    spans
-        .get(e as usize - 2)
-        .filter(|s| s.completed)
-        .map(|s| s.t2e)
+    let c = e as usize - 2;
+    if let Some(s) = spans.get(c) {
+        return s.completed.then_some(s.t2e);
+    }
+    let last = spans.last().filter(|s| continues && s.completed)?;
+    let later = (c + 1 - spans.len()) as f64;
+    Some(last.t2e + later * (last.t2e - last.t1s))
 }
 
 fn liftoff_time(spans: &[CycleSpan], e: u32) -> Option<f64> {
@@ -695,6 +674,9 @@ pub fn build_schedule(sim: &Motion) -> LegSchedule {
     let g = &model.geometry;
     let t_end = sim.end_time_s;
     let spans = &sim.spans;
+    // Massless legs: every cycle is the same motion, so the touchdowns after the run are known.
+    let continues = model.robot.leg_mass_kg == 0.0;
+    let touchdown_at = |e| touchdown_time(spans, e, continues);
     let reference = |leg: u32, e: u32, ext: f64| {
         if e % (2 * n) == leg {
             ext
@@ -713,7 +695,7 @@ pub fn build_schedule(sim: &Motion) -> LegSchedule {
     for leg in 0..n {
         let mut segs = Vec::new();
         let mut e = leg;
-        match touchdown_time(spans, e) {
+        match touchdown_at(e) {
             None => {
                 segs.push(Segment::Hold {
                     t0: 0.0,
@@ -741,7 +723,7 @@ pub fn build_schedule(sim: &Motion) -> LegSchedule {
                     let Some(lo) = lo else { break };
                     let next = e + n;
                     let p_lo = reference(leg, e, g.max_extension_m);
-                    match touchdown_time(spans, next) {
+                    match touchdown_at(next) {
                         Some(tn) => {
                             segs.push(Segment::Move {
                                 t0: lo,

@@ -6,7 +6,10 @@
 //! and the touchdown of end E+N (end of cycle E+N-2) the leg is free and moves by a
 //! rest-to-rest quintic, p0 + (p1 - p0)(10 s^3 - 15 s^4 + 6 s^5), from its lift-off
 //! protrusion to the one its next touchdown needs. Before its first contact a leg holds its
-//! first touchdown protrusion; after a lift-off with no touchdown inside the run it holds.
+//! first touchdown protrusion. With massless legs a next touchdown after the run's end is
+//! the one the later cycles give (each the same motion), so the run is the prefix of a
+//! longer one; with leg mass, or after a stall, a leg aimed at a touchdown after the run
+//! holds after its lift-off.
 
 use serde::{Deserialize, Serialize};
 
@@ -81,7 +84,8 @@ pub fn quintic_blend(s: f64) -> (f64, f64, f64) {
 /// The timeline of every leg.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct LegSchedule {
-    /// `legs[l]` lists leg l's segments in time order, covering [0, end of run].
+    /// `legs[l]` lists leg l's segments in time order, covering [0, end of run] (a move
+    /// aimed at a touchdown after the run ends after it).
     pub legs: Vec<Vec<Segment>>,
 }
 

@@ -13,6 +13,7 @@ use crate::analysis::check_kind::{Check, CheckKind, CheckStage, ForceMeasure, Me
 use crate::analysis::energy::{self, EnergyTable};
 use crate::error::ParamError;
 use crate::motion::run::{Mode, Motion};
+use crate::motion::schedule::quintic_blend;
 
 /// Everything the force analysis of one run produces.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -460,7 +461,6 @@ impl Best {
 
     /// The extreme in run time (`sign` -1 for a minimum), and its mode and run cycle.
     fn extreme(&self, sim: &Motion, sign: f64) -> (Extreme, Option<(Mode, u32)>) {
-        let rep = sim.repetition;
         let (t, place) = match self.at {
             At::None => {
                 let mut e = if sign > 0.0 {
@@ -471,11 +471,8 @@ impl Best {
                 e.index = None;
                 return (e, None);
             }
-            At::Param { c, mode, s } => (
-                rep.run_time(c, time_at_param(sim, c, mode, s)),
-                (mode, rep.run_cycle(c)),
-            ),
-            At::RunTime { c, mode, t } => (t, (mode, rep.run_cycle(c))),
+            At::Param { c, mode, s } => (time_at_param(sim, c, mode, s), (mode, c)),
+            At::RunTime { c, mode, t } => (t, (mode, c)),
         };
         (
             Extreme {
@@ -532,13 +529,12 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
     let mut lifted = 0u32;
     for ci in 0..scanned {
         let c = ci as u32;
-        let d = rep.shift(c) as usize;
         let times = if lean {
             run_cycles
         } else {
             rep.multiplicity(c)
         };
-        let leg_of = |k: usize| ((k + d) % n) as u32 + 1;
+        let leg_of = |k: usize| (k % n) as u32 + 1;
         for mode in [Mode::PhaseOne, Mode::PhaseTwo] {
             scan.begin(n, pts, lean);
             let mut any = false;
@@ -604,20 +600,23 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
         }
     }
     if lean {
-        // The free legs' moves (every one lies inside the run), in run time.
+        // The free legs' moves, in run time. A move aimed at a touchdown after the run is
+        // cut by the run's end: the quintic's rate rises until the middle, so inside the
+        // run its peak is at the middle or, if that lies after the end, at the end.
+        let t_end = sim.end_time_s;
         for (k, segs) in sim.schedule.legs.iter().enumerate() {
             for seg in segs {
                 let crate::motion::schedule::Segment::Move { t0, t1, p0, p1 } = *seg else {
                     continue;
                 };
-                if t1 <= t0 {
+                if t1 <= t0 || t0 >= t_end {
                     continue;
                 }
-                let mid = 0.5 * (t0 + t1);
+                let mid = (0.5 * (t0 + t1)).min(t_end);
                 let Some(c) = sim
                     .spans
                     .iter()
-                    .position(|sp| mid < sp.t2e)
+                    .position(|sp| mid <= sp.t2e)
                     .map(|c| c as u32)
                 else {
                     continue;
@@ -628,17 +627,9 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                 } else {
                     Mode::PhaseTwo
                 };
-                let d = rep.shift(c) as usize;
-                let at = At::RunTime {
-                    c,
-                    mode,
-                    t: rep.run_time(c, mid),
-                };
-                best[3].offer(
-                    1.875 * (p1 - p0).abs() / (t1 - t0),
-                    ((k + d) % n) as u32 + 1,
-                    at,
-                );
+                let at = At::RunTime { c, mode, t: mid };
+                let (_, blend_rate, _) = quintic_blend((mid - t0) / (t1 - t0));
+                best[3].offer(blend_rate * (p1 - p0).abs() / (t1 - t0), (k % n) as u32 + 1, at);
             }
         }
     }
