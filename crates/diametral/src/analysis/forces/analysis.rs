@@ -629,7 +629,11 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                 };
                 let at = At::RunTime { c, mode, t: mid };
                 let (_, blend_rate, _) = quintic_blend((mid - t0) / (t1 - t0));
-                best[3].offer(blend_rate * (p1 - p0).abs() / (t1 - t0), (k % n) as u32 + 1, at);
+                best[3].offer(
+                    blend_rate * (p1 - p0).abs() / (t1 - t0),
+                    (k % n) as u32 + 1,
+                    at,
+                );
             }
         }
     }
