@@ -355,9 +355,10 @@ fn not_started_report_opens_without_errors() {
     let (_dir, url) = write_report("not_started", |h| h);
     let run = b.dump_dom(&url);
     assert_clean(&run);
+    // The closed-form Phase I: the gait diagram and the profiles.
     assert_eq!(
         attr(&run.stdout, "<body", "data-plots").as_deref(),
-        Some("0")
+        Some("2")
     );
     assert!(run.stdout.contains("id=\"anim-none\""));
     assert!(run.stdout.contains("id=\"checks-table\""));

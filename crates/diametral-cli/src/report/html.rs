@@ -9,7 +9,7 @@ use serde_json::{Map, Value};
 
 use super::data::RunData;
 use super::style::{self, esc, num, signed, unit_of};
-use super::{animation, gait, plots};
+use super::{animation, gait, plots, preview};
 
 const CSS: &str = include_str!("report.css");
 const PAGE_JS: &str = include_str!("page.js");
@@ -472,12 +472,7 @@ fn figure(s: &mut String, id: &str, svg: &str, caption: &str) {
 
 fn plots_section(s: &mut String, run: &RunData) -> Result<()> {
     if !run.has_motion() {
-        let _ = writeln!(
-            s,
-            "<p class=\"note\" id=\"plots-none\">The run did not start ({}), so there is no motion to plot.</p>",
-            esc(&run.summary.outcome.reason)
-        );
-        return Ok(());
+        return not_started_plots(s, run);
     }
     let (events, cut) = gait::drawn_events(run);
     let names: Vec<String> = events
@@ -546,6 +541,82 @@ fn plots_section(s: &mut String, run: &RunData) -> Result<()> {
          energy Phase I adds (change of total energy), the actuators' input under the force model (when \
          forces were computed), the energy the speed jump at the next Phase I start adds, the kinetic \
          energy lost at braking and at touchdown, and the net change.",
+    );
+    Ok(())
+}
+
+/// The figures of a run that did not start: its first Phase I in closed form (see
+/// [`preview::phase_one`]), the gait diagram at the start and at braking and the Phase I
+/// profiles with the failing quantity marked.
+fn not_started_plots(s: &mut String, run: &RunData) -> Result<()> {
+    let reason = esc(&run.summary.outcome.reason);
+    let p1 = match preview::phase_one(run) {
+        Ok(Some(p1)) => p1,
+        Ok(None) => {
+            let _ = writeln!(
+                s,
+                "<p class=\"note\" id=\"plots-none\">The run did not start ({reason}), so there is no motion to plot.</p>"
+            );
+            return Ok(());
+        }
+        Err(e) => {
+            let _ = writeln!(
+                s,
+                "<p class=\"note\" id=\"plots-none\">The run did not start ({reason}); its Phase I cannot be drawn either: {}.</p>",
+                esc(&format!("{e:#}"))
+            );
+            return Ok(());
+        }
+    };
+    let failed: Vec<&str> = preview::stopping_failures(run)
+        .into_iter()
+        .map(|k| k.name())
+        .collect();
+    let _ = writeln!(
+        s,
+        "<p class=\"note\" id=\"plots-none\">The run did not start ({reason}). The figures show its first \
+         Phase I in closed form, the motion the robot would have to make (what <code>simulate --allow {}</code> \
+         runs), with the failing quantity marked; there is no Phase II and no animation.</p>",
+        esc(&failed.join(","))
+    );
+    figure(
+        s,
+        "plot-gait",
+        &gait::gait_svg(&p1)?,
+        "Gait diagram of the first Phase I (closed form; the run did not start): the robot at the start \
+         (C) and at braking (C1), equal scales.",
+    );
+    let v = plots::travel_violation(&p1);
+    let mut marked = Vec::new();
+    if v.over_m > 0.0 {
+        marked.push(format!(
+            "a contact end must protrude {} mm more than the available travel L \u{2212} 2r \u{2212} least \
+             protrusion allows (largest at t = {} s; red shading where it exceeds; the smallest changes that \
+             fit are listed under the verdict)",
+            num(1e3 * v.over_m),
+            num(v.over_t)
+        ));
+    }
+    if v.under_m > 0.0 {
+        marked.push(format!(
+            "a contact end protrudes {} mm less than the least protrusion (shaded)",
+            num(1e3 * v.under_m)
+        ));
+    }
+    figure(
+        s,
+        "plot-phase1",
+        &plots::phase1_profile_svg(&p1)?,
+        &format!(
+            "Phase I profiles in closed form (cf. Fig. 9): \u{3b8} and \u{3b2}, the protrusions r1 (rear) and r2 \
+             (front) of the contact ends against the available travel (red dashed) and the least protrusion, and \
+             the height of C against the core radius. {}",
+            if marked.is_empty() {
+                "No protrusion leaves its range.".to_string()
+            } else {
+                format!("Marked: {}.", esc(&marked.join("; ")))
+            }
+        ),
     );
     Ok(())
 }

@@ -13,6 +13,7 @@
 //!   papers and slides.
 //! * [`gait_svg`]: the gait diagram alone (the README's picture), and
 //!   [`plots::motion_svg`], [`plots::forces_svg`], [`plots::energy_svg`] for the time plots.
+//! * [`preview`]: the closed-form first Phase I of a run that did not start (its figures).
 //! * [`style`]: the one style (fonts, colours, sizes, number formats) all of them share.
 
 pub mod animation;
@@ -21,6 +22,7 @@ pub mod gait;
 pub mod html;
 pub mod plots;
 pub mod png;
+pub mod preview;
 pub mod style;
 
 #[cfg(test)]

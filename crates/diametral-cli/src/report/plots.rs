@@ -972,3 +972,150 @@ fn cycle_bars(cycles: &[CycleEnergy]) -> Result<String> {
     }
     Ok(buf)
 }
+
+/// How far the contact-end protrusions of `preview` go beyond the available travel (max
+/// protrusion) and below the least protrusion, and where: `(exceedance [m], time [s],
+/// shaded intervals)` of each side, for the Phase I profiles of a run that did not start.
+pub struct TravelViolation {
+    /// Largest protrusion minus the most an end may protrude \[m\] (> 0: `leg_travel` fails).
+    pub over_m: f64,
+    /// When it is largest \[s\].
+    pub over_t: f64,
+    /// The least protrusion minus the smallest protrusion \[m\] (> 0: below the least).
+    pub under_m: f64,
+    /// Intervals where an end protrudes more than it may.
+    pub over_spans: Vec<(f64, f64)>,
+    /// Intervals where an end protrudes less than the least protrusion.
+    pub under_spans: Vec<(f64, f64)>,
+}
+
+/// Intervals of `t` where `bad(i)` holds (an isolated sample gets half the intervals to its
+/// neighbours).
+fn spans_where(t: &[f64], bad: impl Fn(usize) -> bool) -> Vec<(f64, f64)> {
+    let n = t.len();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < n {
+        if !bad(i) {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i + 1 < n && bad(i + 1) {
+            i += 1;
+        }
+        let (mut t0, mut t1) = (t[start], t[i]);
+        if t1 <= t0 {
+            if start > 0 {
+                t0 = 0.5 * (t[start - 1] + t[start]);
+            }
+            if i + 1 < n {
+                t1 = 0.5 * (t[i] + t[i + 1]);
+            }
+        }
+        out.push((t0, t1));
+        i += 1;
+    }
+    out
+}
+
+/// The travel violation of the contact ends of `preview` (see [`TravelViolation`]).
+pub fn travel_violation(preview: &RunData) -> TravelViolation {
+    let tr = &preview.trajectory;
+    let raw = &preview.summary.raw;
+    let max_p = super::data::f64_at(raw, "/model/max_protrusion_m").unwrap_or(f64::INFINITY);
+    let min_p = super::data::f64_at(raw, "/config/robot/min_protrusion_m").unwrap_or(0.0);
+    let top = |i: usize| tr.r1[i].max(tr.r2[i]);
+    let low = |i: usize| tr.r1[i].min(tr.r2[i]);
+    let (mut over_m, mut over_t, mut under_m) = (f64::NEG_INFINITY, 0.0, f64::NEG_INFINITY);
+    for i in 0..tr.len() {
+        if top(i) - max_p > over_m {
+            over_m = top(i) - max_p;
+            over_t = tr.t[i];
+        }
+        under_m = under_m.max(min_p - low(i));
+    }
+    TravelViolation {
+        over_m,
+        over_t,
+        under_m,
+        over_spans: spans_where(&tr.t, |i| top(i) > max_p),
+        under_spans: spans_where(&tr.t, |i| low(i) < min_p),
+    }
+}
+
+/// The closed-form Phase I of a run that did not start (`preview`, see
+/// [`super::preview::phase_one`]): the angles theta and beta, the protrusions r1 (rear) and
+/// r2 (front) of the contact ends with the available travel (L - 2r - least protrusion) and
+/// the least protrusion, the intervals where an end goes beyond them shaded and the
+/// exceedance named, and the centre height with the core radius.
+pub fn phase1_profile_svg(preview: &RunData) -> Result<String> {
+    if !preview.has_motion() {
+        bail!("no Phase I samples to plot");
+    }
+    let tr = &preview.trajectory;
+    let rows = plot_rows(preview);
+    let tl = Timeline::of(preview);
+    let raw = &preview.summary.raw;
+    let angle = Panel::new(
+        "angle [deg]",
+        vec![
+            series_of(preview, &rows, "\u{3b8} (rear leg)", 0, &tr.theta_deg),
+            series_of(preview, &rows, "\u{3b2} (front leg)", 1, &tr.beta_deg),
+        ],
+    );
+    let mut ext = Panel::new(
+        "extension [m]",
+        vec![
+            series_of(preview, &rows, "r1 (rear end)", 0, &tr.r1),
+            series_of(preview, &rows, "r2 (front end)", 1, &tr.r2),
+        ],
+    );
+    let v = travel_violation(preview);
+    if let Some(max_p) = super::data::f64_at(raw, "/model/max_protrusion_m") {
+        ext.hlines.push(HLine {
+            label: format!("available travel {} m", style::num(max_p)),
+            y: max_p,
+            colour: style::ALERT,
+        });
+    }
+    let min_p = super::data::f64_at(raw, "/config/robot/min_protrusion_m").unwrap_or(0.0);
+    ext.hlines.push(HLine::new(
+        format!("least protrusion {} m", style::num(min_p)),
+        min_p,
+    ));
+    let mut spans = v.over_spans.clone();
+    let mut what = Vec::new();
+    if v.over_m > 0.0 {
+        what.push(format!(
+            "beyond by {} mm (t = {} s)",
+            style::num(1e3 * v.over_m),
+            style::num(v.over_t)
+        ));
+    }
+    if v.under_m > 0.0 {
+        spans.extend(v.under_spans.iter().copied());
+        what.push(format!("below by {} mm", style::num(1e3 * v.under_m)));
+    }
+    if !what.is_empty() {
+        ext.shade = Some((spans, what.join("; ")));
+    }
+    let mut height = Panel::new(
+        "centre height y_C [m]",
+        vec![series_of(preview, &rows, "y_C", 0, &tr.y)],
+    );
+    height.hlines.push(HLine {
+        label: format!(
+            "core radius r = {} m",
+            style::num(preview.summary.robot.core_radius_m)
+        ),
+        y: preview.summary.robot.core_radius_m,
+        colour: style::ALERT,
+    });
+    time_plot(
+        "Phase I profiles (closed form; the run did not start)",
+        &tl,
+        &[angle, ext, height],
+        "time t [s]",
+    )
+}

@@ -160,9 +160,9 @@ fn not_started_run_renders_verdict_checks_and_geometry_without_motion() {
     assert!(html.contains("leg_travel"));
     assert!(html.contains("id=\"geometry-table\""));
     assert!(html.contains("id=\"checks-table\""));
-    assert!(html.contains("no motion to plot"));
+    assert!(html.contains("first Phase I in closed form"));
     assert!(html.contains("no motion to animate"));
-    assert!(!html.contains("<figure class=\"plot\""));
+    assert_eq!(count(&html, "<figure class=\"plot\""), 2);
     assert!(!html.contains("id=\"anim-data\""));
     assert!(gait_svg(&run).is_err());
     assert!(plots::motion_svg(&run).is_err());
@@ -933,4 +933,56 @@ fn a_stall_is_drawn_distinguishably_in_the_gait_diagram() {
     // Monotone forward (the return along the same arc is not drawn again).
     assert!(xs.windows(2).all(|w| w[1] >= w[0] - 1e-9), "{last}");
     assert!(run.trajectory.z[apex.first_row] > run.trajectory.z[start.first_row]);
+}
+
+#[test]
+fn a_run_that_did_not_start_draws_its_closed_form_phase_one_with_the_exceedance_marked() {
+    // paper-sim2: leg_travel fails by 9.6 mm, the run does not start.
+    let run = fixture("not_started");
+    let sm = &run.summary;
+    let g = |k: &str| sm.geometry(k).unwrap();
+    let margin = sm
+        .checks
+        .iter()
+        .find(|c| c.name == "leg_travel")
+        .map(|c| c.margin)
+        .unwrap();
+    assert!(margin < 0.0);
+    let p1 = super::preview::phase_one(&run).unwrap().unwrap();
+    let tr = &p1.trajectory;
+    assert!(tr.len() > 300);
+    // From the start to the braking instant, Phase I of cycle 0 only.
+    assert_eq!(tr.t[0], 0.0);
+    assert!((tr.t[tr.len() - 1] - g("phase1_duration_s")).abs() < 1e-12);
+    assert!(tr.phase.iter().all(|&p| p == 1) && tr.cycle.iter().all(|&c| c == 0));
+    assert_eq!(tr.event[0], "start");
+    assert_eq!(tr.event[tr.len() - 1], "braking");
+    // The closed form: the rear leg stands at theta on the ground, y_C = (r + r1) sin theta,
+    // and the largest protrusion is 2R sin theta0 - r (Eq. 2), beyond the travel by -margin.
+    let r = sm.robot.core_radius_m;
+    for i in 0..tr.len() {
+        let y = (r + tr.r1[i]) * tr.theta_deg[i].to_radians().sin();
+        assert!((y - tr.y[i]).abs() < 1e-9, "row {i}: {y} vs {}", tr.y[i]);
+    }
+    let top = tr.r1.iter().chain(&tr.r2).fold(f64::MIN, |a, b| a.max(*b));
+    assert!((top - g("max_extension_m")).abs() < 1e-9);
+    let v = plots::travel_violation(&p1);
+    assert!((v.over_m + margin).abs() < 1e-9, "{} vs {margin}", v.over_m);
+    assert!(v.under_m <= 0.0);
+    assert!(!v.over_spans.is_empty());
+    // The figures: the start and braking poses, the profiles with the exceedance shaded and
+    // named.
+    let gait = gait_svg(&p1).unwrap();
+    assert_eq!(count(&gait, "<g class=\"robot\""), 2);
+    let prof = plots::phase1_profile_svg(&p1).unwrap();
+    let mm = style::num(-1e3 * margin);
+    assert_eq!(mm, "9.62667");
+    assert!(prof.contains(&format!("beyond by {mm} mm")), "{mm}");
+    assert!(prof.contains("available travel 0.3 m"));
+    let html = render_html(&run).unwrap();
+    assert!(html.contains("id=\"plot-gait\"") && html.contains("id=\"plot-phase1\""));
+    assert!(html.contains(&format!("must protrude {mm} mm more")));
+    assert!(html.contains("simulate --allow leg_travel"));
+    // Rebuilt from the same files, the same bytes.
+    assert_eq!(render_html(&fixture("not_started")).unwrap(), html);
 }
