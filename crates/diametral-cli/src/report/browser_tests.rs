@@ -430,7 +430,6 @@ fn dump_dom_at(b: &Browser, dir: &Path, url: &str, width: u32) -> Run {
 fn the_first_failed_check_is_on_the_first_screen() {
     let Some(b) = browser() else { return };
     for (name, first) in [
-        ("completed", "normal_force"),
         ("stalled", "phase2_energy"),
         ("not_started", "leg_travel"),
         ("allowed", "leg_travel"),
@@ -523,4 +522,30 @@ fn the_animation_says_when_a_force_check_fails() {
     assert_clean(&run);
     let status = text_of(&run.stdout, "id=\"status\"");
     assert!(!status.contains("force check fails"), "{status}");
+}
+
+#[test]
+fn the_force_models_table_fits_at_1400_px() {
+    let Some(b) = browser() else { return };
+    for name in ["completed", "stalled", "allowed"] {
+        let (dir, url) = write_report(name, |h| h);
+        for width in [1400, 1000] {
+            let run = dump_dom_at(&b, dir.path(), &url, width);
+            assert_clean(&run);
+            assert_eq!(
+                attr(&run.stdout, "id=\"force-models\"", "data-fits").as_deref(),
+                Some("1"),
+                "{name} at {width} px: the force-models table is clipped"
+            );
+        }
+    }
+    // The measure can fail: a table wider than its box.
+    let (dir, url) = write_report("completed", |h| {
+        h.replace("</style>", "#force-models { width: 3000px; }\n</style>")
+    });
+    let run = dump_dom_at(&b, dir.path(), &url, 1400);
+    assert_eq!(
+        attr(&run.stdout, "id=\"force-models\"", "data-fits").as_deref(),
+        Some("0")
+    );
 }

@@ -33,6 +33,18 @@
   document.body.setAttribute('data-scroll-width', String(document.documentElement.scrollWidth));
   document.body.setAttribute('data-client-width', String(document.documentElement.clientWidth));
   document.body.setAttribute('data-page-height', String(Math.ceil(document.documentElement.scrollHeight)));
+  // Whether each table fits its box: the box does not scroll sideways and no cell's content
+  // is cut.
+  var tables = document.querySelectorAll('table');
+  for (var k = 0; k < tables.length; k++) {
+    var box = tables[k].parentElement;
+    var fits = box.scrollWidth <= box.clientWidth + 1;
+    var cells = tables[k].querySelectorAll('td, th');
+    for (var c = 0; c < cells.length && fits; c++) {
+      if (cells[c].scrollWidth > cells[c].clientWidth + 1) { fits = false; }
+    }
+    tables[k].setAttribute('data-fits', fits ? '1' : '0');
+  }
   document.body.setAttribute('data-plots', String(figs.length));
   document.body.setAttribute('data-plots-ok', String(good));
   document.body.setAttribute('data-ok', '1');

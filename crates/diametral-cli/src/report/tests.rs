@@ -383,10 +383,13 @@ fn plots_have_units_shaded_phases_and_every_switch_marked() {
         "\u{3bc}1 (rear)",
         "\u{3bc}2 (front)",
         "\u{b1} available \u{3bc} = 0.8",
-        "a force check fails",
     ] {
         assert!(forces.contains(label), "{label}");
     }
+    // A feasible run: no interval where a force check fails (the `allowed` run has them:
+    // `failing_force_intervals_cover_exactly_the_failing_samples`).
+    assert!(run.summary.feasible);
+    assert!(!forces.contains("a force check fails"));
     let energy = plots::energy_svg(&run).unwrap();
     for label in [
         "energy [J]",
@@ -637,7 +640,11 @@ fn force_analysis_of_the_summary_is_shown() {
 
 #[test]
 fn the_first_screen_is_the_verdict_with_every_failed_check_then_the_figures() {
-    for name in ["completed", "stalled", "not_started", "allowed"] {
+    // The completed fixture is feasible: its verdict box has no failed check.
+    let html = render_html(&fixture("completed")).unwrap();
+    assert!(html.contains("FEASIBLE") && !html.contains("INFEASIBLE"));
+    assert_eq!(count(&html, "<li class=\"failed-check\""), 0);
+    for name in ["stalled", "not_started", "allowed"] {
         let run = fixture(name);
         let html = render_html(&run).unwrap();
         let verdict = html.find("id=\"verdict\"").unwrap();
