@@ -121,10 +121,9 @@ fn arb_design() -> impl Strategy<Value = (Robot, Gait, u32)> {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
 
-    /// With few check points too, the checks match the dense scan: never higher (beyond the
-    /// refinement around the worst check point: 1e-7; another end's minimum between check points
-    /// can be missed by that much), and lower
-    /// only by what the scan's 50 us spacing misses.
+    /// With few check points too, the checks match the dense scan: never higher (every
+    /// candidate minimum between check points is refined), and lower only by what the
+    /// scan's 50 us spacing misses.
     #[test]
     fn clearance_checks_match_a_dense_scan((robot, gait, pts) in arb_design()) {
         let sim = run(&robot, &gait, pts);
@@ -132,7 +131,7 @@ proptest! {
         let (free, swing) = dense_scan(&sim);
         let f = margin(&sim, "free_end_clearance");
         let s = margin(&sim, "swing_end_clearance");
-        prop_assert!(f <= free + 1e-7 && f >= free - 1e-6, "free {f} dense {free}");
-        prop_assert!(s <= swing + 1e-7 && s >= swing - 1e-5, "swing {s} dense {swing}");
+        prop_assert!(f <= free + 1e-9 && f >= free - 1e-6, "free {f} dense {free}");
+        prop_assert!(s <= swing + 1e-9 && s >= swing - 1e-5, "swing {s} dense {swing}");
     }
 }

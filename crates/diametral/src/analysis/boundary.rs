@@ -9,14 +9,24 @@
 //!   instants of every cycle (the start and end of each mode; a lifting end at its lift-off
 //!   or when a stalled robot falls back onto it, and a landing end at its touchdown, are on
 //!   the ground by definition and excluded there);
-//! * the true local minimum around the worst grid instant, by golden-section search over the
-//!   mode's grid parameter (time in Phase I, beta in Phase II) between the neighbouring check
-//!   points.
+//! * the true minimum inside the bracket of every local minimum of every end's grid values
+//!   in every mode (the grid instant no higher than its neighbours, the bracket reaching to
+//!   the neighbouring check points, or to the mode's end from its first or last check
+//!   point), by golden-section search over the mode's grid parameter (time in Phase I, beta
+//!   in Phase II over the rise and the fall back after a stall; time with leg mass). Refining
+//!   only the worst grid instant could miss a lower minimum of another end, mode or
+//!   stretch between check points. A bracket is searched only where it can reach the lowest
+//!   value known so far: when its grid value minus four times its second difference is no
+//!   higher (for a parabola the minimum lies below the lowest grid value of its bracket by
+//!   at most an eighth of the second difference: a 32-fold margin), brackets taken from the
+//!   lowest grid value up.
 //!
 //! Heights are computed directly from the core's state and the leg schedule
 //! ([`crate::motion::run::core_state`], [`crate::motion::run::leg_protrusion`]), the same
 //! functions the output samples use.
 
+use super::checks::GridMinimum;
+use crate::analysis::forces::refine::{phase_two_param, time_at_param};
 use crate::motion::phase_two::PhaseTwoEnd;
 use crate::motion::run::{
     EventKind, Mode, Motion, Sample, core_state, leg_protrusion, phase_two_sample,
@@ -101,10 +111,12 @@ fn offer(best: &mut Option<(f64, f64, usize)>, v: f64, t: f64, e: usize) {
     }
 }
 
-/// Lowers the grid's extremes `free` and `swing` by the exact event instants and the refined
-/// minimum around each worst grid instant (see the module docs).
-pub fn include_boundaries_and_minima(
+/// Lowers the grid's extremes `free` and `swing` by the exact event instants and the true
+/// minima inside the brackets of the grid's local `minima` (see the module docs; `minima` is
+/// reordered).
+pub(crate) fn include_boundaries_and_minima(
     m: &Motion,
+    minima: &mut [GridMinimum],
     free: &mut Option<(f64, f64, usize)>,
     swing: &mut Option<(f64, f64, usize)>,
 ) {
@@ -112,8 +124,6 @@ pub fn include_boundaries_and_minima(
         return;
     }
     let n_ends = 2 * m.model.robot.legs as usize;
-    let grid_free = *free;
-    let grid_swing = *swing;
     // Exact event instants.
     for (ci, span) in m.spans.iter().enumerate() {
         let c = ci as u32;
@@ -148,84 +158,72 @@ pub fn include_boundaries_and_minima(
             }
         }
     }
-    // True minima around the worst grid instants.
-    for (grid, kind, best) in [
-        (grid_free, Kind::Free, free),
-        (grid_swing, Kind::Swing, swing),
-    ] {
-        if let Some((g, r)) = grid.and_then(|g| refine(m, g, kind).map(|r| (g, r))) {
-            offer(best, r.0, r.1, g.2);
+    // True minima inside the brackets that can reach the lowest value, lowest grid value
+    // first (so the bound is tight early).
+    minima.sort_unstable_by(|a, b| a.value.total_cmp(&b.value));
+    for g in minima.iter() {
+        let (kind, best) = if g.swing {
+            (Kind::Swing, &mut *swing)
+        } else {
+            (Kind::Free, &mut *free)
+        };
+        let reach = g.value - 4.0 * g.d2.max(0.0) - 1e-12 * g.value.abs();
+        if best.is_some_and(|b| reach > b.0) {
+            continue;
+        }
+        if let Some((v, t)) = refine(m, g, kind) {
+            offer(best, v, t, g.end as usize);
         }
     }
 }
 
-/// The cycle and mode containing time `t` (a grid instant is interior to its mode).
-fn locate(m: &Motion, t: f64) -> Option<(u32, Mode)> {
-    m.spans.iter().enumerate().find_map(|(ci, s)| {
-        if t > s.t1s && t < s.t1e {
-            Some((ci as u32, Mode::PhaseOne))
-        } else if t > s.t1e && t < s.t2e {
-            Some((ci as u32, Mode::PhaseTwo))
-        } else {
-            None
-        }
-    })
-}
-
-/// Golden-section search for the least value of end `g.2` between the check points around
-/// the grid instant `g.1`: in time over Phase I, in beta over Phase II (the grid's own
-/// parameters). Returns (value, time).
-fn refine(m: &Motion, g: (f64, f64, usize), kind: Kind) -> Option<(f64, f64)> {
-    let (c, mode) = locate(m, g.1)?;
-    let e = g.2;
-    let span = m.spans[c as usize];
-    let pts = f64::from(m.params.check_points_per_mode);
+/// The sample of `mode` of cycle `c` at grid parameter `s` in (0, 1) (the grid's own
+/// parameterisation, as [`crate::analysis::forces::refine::fill_at_param`]), and its time.
+fn state_at_param(m: &Motion, mode: Mode, c: u32, s: f64) -> Sample {
+    let span = &m.spans[c as usize];
     match mode {
-        Mode::PhaseOne => {
-            let dur = span.t1e - span.t1s;
-            let tau = g.1 - span.t1s;
-            let h = dur / pts;
-            let f = |x: f64| value(m, &core_state(m, mode, c, x), e, kind);
-            let (x, v) = golden(f, (tau - h).max(0.0), (tau + h).min(dur));
-            Some((v, span.t1s + x))
-        }
+        Mode::PhaseOne => core_state(m, mode, c, (span.t1e - span.t1s) * s),
+        // With leg mass the grid is uniform in time.
         Mode::PhaseTwo if m.leg_cycle(c).is_some() => {
-            // With leg mass the grid is uniform in time.
-            let dur = span.t2e - span.t1e;
-            let tau = g.1 - span.t1e;
-            let h = dur / pts;
-            let f = |x: f64| value(m, &core_state(m, mode, c, x), e, kind);
-            let (x, v) = golden(f, (tau - h).max(0.0), (tau + h).min(dur));
-            Some((v, span.t1e + x))
+            core_state(m, mode, c, (span.t2e - span.t1e) * s)
         }
         Mode::PhaseTwo => {
-            let p2 = span.phase_two;
-            let tau = g.1 - span.t1e;
-            let (top, falling) = match p2.end {
-                PhaseTwoEnd::Touchdown { .. } => (p2.beta_end, false),
-                PhaseTwoEnd::Stall { apex_beta, .. } => {
-                    (apex_beta, 2.0 * tau > span.t2e - span.t1e)
-                }
-            };
-            let beta = p2.state(tau).beta;
-            let step = match p2.end {
-                PhaseTwoEnd::Touchdown { .. } => (top - p2.beta_start) / pts,
-                PhaseTwoEnd::Stall { .. } => 2.0 * (top - p2.beta_start) / pts,
-            };
-            let lo = (beta - step).max(p2.beta_start);
-            let hi = (beta + step).min(top);
-            if hi <= lo {
-                return None;
-            }
-            let at = |b: f64| {
-                let (t, s) = p2.state_at_beta(b, falling);
-                (t, phase_two_sample(m, c, t, &s))
-            };
-            let f = |b: f64| value(m, &at(b).1, e, kind);
-            let (b, v) = golden(f, lo, hi);
-            Some((v, span.t1e + at(b).0))
+            let p2 = &span.phase_two;
+            let (beta, falling) = phase_two_param(p2, s);
+            let (tau, st) = p2.state_at_beta(beta, falling);
+            phase_two_sample(m, c, tau, &st)
         }
     }
+}
+
+/// The least value of end `g.end` in the bracket of the grid minimum `g`: over the grid
+/// parameter from the check point before to the one after (the mode's end beyond its first
+/// and last). Returns (value, time).
+fn refine(m: &Motion, g: &GridMinimum, kind: Kind) -> Option<(f64, f64)> {
+    let pts = f64::from(m.params.check_points_per_mode);
+    let i = f64::from(g.index);
+    let lo = ((i - 0.5) / pts).max(0.0);
+    let hi = ((i + 1.5) / pts).min(1.0);
+    if hi <= lo {
+        return None;
+    }
+    let e = g.end as usize;
+    let span = &m.spans[g.cycle as usize];
+    let stall = matches!(span.phase_two.end, PhaseTwoEnd::Stall { .. });
+    if g.mode == Mode::PhaseTwo && m.leg_cycle(g.cycle).is_none() && stall && lo < 0.5 && hi > 0.5 {
+        // Across a stall's apex time goes as the square root of the angle: search in time,
+        // in which the motion is smooth.
+        let (t_lo, t_hi) = (
+            time_at_param(m, g.cycle, g.mode, lo) - span.t1e,
+            time_at_param(m, g.cycle, g.mode, hi) - span.t1e,
+        );
+        let f = |t: f64| value(m, &core_state(m, g.mode, g.cycle, t), e, kind);
+        let (t, v) = golden(f, t_lo, t_hi);
+        return Some((v, span.t1e + t));
+    }
+    let f = |s: f64| value(m, &state_at_param(m, g.mode, g.cycle, s), e, kind);
+    let (s, v) = golden(f, lo, hi);
+    Some((v, state_at_param(m, g.mode, g.cycle, s).t_s))
 }
 
 /// Golden-section search for the minimum of `f` inside (a, b) (to 1e-6 of the interval);

@@ -86,6 +86,33 @@ pub struct ClearanceScratch {
     cursor: Vec<usize>,
     plans: Vec<Plan>,
     half: Vec<(f64, f64)>,
+    /// Every local minimum of every end's scan (filled by [`grid_extrema_with`]).
+    pub(crate) minima: Vec<GridMinimum>,
+    /// One end's local minima in one mode: (value, second difference, grid index).
+    local: Vec<(f64, f64, u32)>,
+}
+
+/// A local minimum of one end's values over the check grid of one mode: a grid instant no
+/// higher than its neighbours (a mode's first or last instant has one neighbour, the mode
+/// end is the other side of its bracket). The true minimum of that stretch lies between the
+/// neighbouring grid instants (see [`super::boundary`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct GridMinimum {
+    /// The value at the grid instant.
+    pub value: f64,
+    /// The second difference `left + right - 2 value` (twice `right - value` or `left -
+    /// value` with one neighbour): how far the stretch can dip below `value`.
+    pub d2: f64,
+    /// Cycle.
+    pub cycle: u32,
+    /// Mode.
+    pub mode: Mode,
+    /// Index of the grid instant in the mode.
+    pub index: u32,
+    /// End.
+    pub end: u32,
+    /// A swing end's ratio (not a free end's height).
+    pub swing: bool,
 }
 
 /// The Phase I grid, uniform in time: the same in every cycle (the profile restarts from
@@ -320,13 +347,18 @@ impl EndScan<'_> {
     /// The lowest height (free end) or clearance ratio (swing end) over the grid and the
     /// index of its first instant, with `prot(point, t)` the protrusion of the leg's
     /// reference end.
+    /// Every local minimum of the scan is pushed to `minima` as `(value, d2, index)`.
     #[inline(always)]
-    fn scan(&self, prot: impl Fn(&GridPoint, f64) -> f64) -> Option<(f64, usize)> {
+    fn scan(
+        &self,
+        prot: impl Fn(&GridPoint, f64) -> f64,
+        minima: &mut Vec<(f64, f64, u32)>,
+    ) -> Option<(f64, usize)> {
         match (self.flip, self.locked_extension) {
-            (false, None) => self.scan_with::<false, false>(prot, 0.0),
-            (true, None) => self.scan_with::<true, false>(prot, 0.0),
-            (false, Some(x)) => self.scan_with::<false, true>(prot, x),
-            (true, Some(x)) => self.scan_with::<true, true>(prot, x),
+            (false, None) => self.scan_with::<false, false>(prot, 0.0, minima),
+            (true, None) => self.scan_with::<true, false>(prot, 0.0, minima),
+            (false, Some(x)) => self.scan_with::<false, true>(prot, x, minima),
+            (true, Some(x)) => self.scan_with::<true, true>(prot, x, minima),
         }
     }
 
@@ -336,9 +368,12 @@ impl EndScan<'_> {
         &self,
         prot: impl Fn(&GridPoint, f64) -> f64,
         locked_extension: f64,
+        minima: &mut Vec<(f64, f64, u32)>,
     ) -> Option<(f64, usize)> {
         let mut best = f64::INFINITY;
         let mut at = usize::MAX;
+        // The two previous values (NaN before the first: no neighbour).
+        let (mut prev2, mut prev) = (f64::NAN, f64::NAN);
         for (i, gp) in self.grid.iter().enumerate() {
             let p_ref = prot(gp, self.t0 + gp.tau);
             let p = if FLIP { self.travel - p_ref } else { p_ref };
@@ -359,6 +394,22 @@ impl EndScan<'_> {
                 best = v;
                 at = i;
             }
+            // Instant i - 1 is a local minimum when no higher than either neighbour (and
+            // not inside a flat run, which has nothing below it).
+            if prev <= v && !(prev2 < prev) && !(prev2 == prev && prev == v) {
+                let d2 = if prev2.is_nan() {
+                    2.0 * (v - prev)
+                } else {
+                    prev2 + v - 2.0 * prev
+                };
+                minima.push((prev, d2, i as u32 - 1));
+            }
+            prev2 = prev;
+            prev = v;
+        }
+        // The last instant, with the mode's end on its other side.
+        if prev.is_finite() && prev2 > prev {
+            minima.push((prev, 2.0 * (prev2 - prev), self.grid.len() as u32 - 1));
         }
         (at < self.grid.len()).then_some((best, at))
     }
@@ -385,11 +436,17 @@ pub fn dynamic_extrema(sim: &Motion) -> DynamicExtrema {
 }
 
 /// [`dynamic_extrema`] with caller-owned buffers: the grid's extremes ([`grid_extrema_with`])
-/// lowered by every end's value at the exact event instants and by the true minimum around
-/// the worst grid instant ([`super::boundary`]).
+/// lowered by every end's value at the exact event instants and by the true minimum inside
+/// the bracket of every local minimum of the grid that can reach the extreme
+/// ([`super::boundary`]).
 pub fn dynamic_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> DynamicExtrema {
     let mut ext = grid_extrema_with(sim, scratch);
-    super::boundary::include_boundaries_and_minima(sim, &mut ext.free, &mut ext.swing);
+    super::boundary::include_boundaries_and_minima(
+        sim,
+        &mut scratch.minima,
+        &mut ext.free,
+        &mut ext.swing,
+    );
     ext
 }
 
@@ -426,7 +483,10 @@ pub fn grid_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> Dynami
         cursor,
         plans,
         half,
+        minima,
+        local,
     } = scratch;
+    minima.clear();
     phase_one_grid(model, pts, p1);
     let mut p2_of = first.phase_two;
     phase_two_grid(model, &p2_of, pts, p2, half);
@@ -510,27 +570,40 @@ pub fn grid_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> Dynami
                     cos_j: cj,
                     locked_extension: is_swing.then_some(x_ref),
                 };
+                local.clear();
                 let found_here = match plans[leg] {
-                    Plan::Fixed(p) => end.scan(|_, _| p),
+                    Plan::Fixed(p) => end.scan(|_, _| p, local),
                     Plan::Contact {
                         rear: true,
                         flip: f,
-                    } => end.scan(|gp, _| if f { travel - gp.r1 } else { gp.r1 }),
+                    } => end.scan(|gp, _| if f { travel - gp.r1 } else { gp.r1 }, local),
                     Plan::Contact {
                         rear: false,
                         flip: f,
-                    } => end.scan(|gp, _| if f { travel - gp.r2 } else { gp.r2 }),
-                    plan @ Plan::Move { .. } => end.scan(|gp, t| apply(plan, gp, t, travel)),
+                    } => end.scan(|gp, _| if f { travel - gp.r2 } else { gp.r2 }, local),
+                    plan @ Plan::Move { .. } => end.scan(|gp, t| apply(plan, gp, t, travel), local),
                     Plan::Lookup => {
                         let segs = &legs[leg];
                         let cur = std::cell::Cell::new(cursor[leg]);
-                        end.scan(|gp, t| {
-                            let k = segment_index(segs, cur.get(), t);
-                            cur.set(k);
-                            apply(plan_of(&segs[k], mode, c, g, travel), gp, t, travel)
-                        })
+                        end.scan(
+                            |gp, t| {
+                                let k = segment_index(segs, cur.get(), t);
+                                cur.set(k);
+                                apply(plan_of(&segs[k], mode, c, g, travel), gp, t, travel)
+                            },
+                            local,
+                        )
                     }
                 };
+                minima.extend(local.iter().map(|&(value, d2, index)| GridMinimum {
+                    value,
+                    d2,
+                    cycle: c,
+                    mode,
+                    index,
+                    end: e as u32,
+                    swing: is_swing,
+                }));
                 let Some((v, i)) = found_here else { continue };
                 let t = t0 + grid[i].tau;
                 let best = if is_swing {

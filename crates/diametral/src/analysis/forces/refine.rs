@@ -184,7 +184,7 @@ pub fn fill_at_param(sim: &Motion, c: u32, mode: Mode, s: f64, kin: &mut Kinemat
 }
 
 /// The beta of parameter `s` in Phase II of cycle `c`, and whether it is on the fall back.
-fn phase_two_param(p2: &crate::motion::phase_two::PhaseTwo, s: f64) -> (f64, bool) {
+pub(crate) fn phase_two_param(p2: &crate::motion::phase_two::PhaseTwo, s: f64) -> (f64, bool) {
     let (top, falling, u) = match p2.end {
         PhaseTwoEnd::Touchdown { .. } => (p2.beta_end, false, s),
         PhaseTwoEnd::Stall { apex_beta, .. } => {

@@ -1,0 +1,310 @@
+//! The clearance checks' lowest values against a dense brute-force scan: every mode of every
+//! cycle of the run sampled at 20,000 instants uniform in *time* plus its exact ends (the
+//! check grid is uniform in beta in Phase II and has few points here), every end that is
+//! not in contact, then the lowest dense sample of each kind refined by a plain
+//! golden-section search between its neighbours (the dense optimum). The checks' values
+//! must be within 1e-9 of the dense optimum and never above a dense sample.
+//!
+//! The checks refine every local minimum of the grid that can reach the lowest value (not
+//! only the worst grid instant: another end, mode or stretch can dip lower between check
+//! points), and across a stall's apex they search in time.
+
+use diametral::checks::{dynamic_extrema, grid_extrema};
+use diametral::simulation::{EventKind, Mode, Motion, Sample, core_state, leg_protrusion, solve};
+use diametral::*;
+
+const DENSE: usize = 20_000;
+
+/// Whether end `e` is a swing end (`Some(true)`), a free end (`Some(false)`) or in contact
+/// (`None`) in `mode` of cycle `c`.
+fn kind(m: &Motion, mode: Mode, c: usize, e: usize) -> Option<bool> {
+    let n_ends = 2 * m.model.robot.legs as usize;
+    let j = (e + n_ends - c % n_ends) % n_ends;
+    match mode {
+        Mode::PhaseOne if j <= 1 => None,
+        Mode::PhaseOne => Some(false),
+        Mode::PhaseTwo if j == 1 => None,
+        Mode::PhaseTwo => Some(j == 0 || (m.spans[c].completed && j == 2 % n_ends)),
+    }
+}
+
+/// The state of `mode` of cycle `c` at local time `tau` (the mode's last instant when
+/// `at_end`: a lifting or landing leg is still in its old segment then).
+fn state(m: &Motion, mode: Mode, c: usize, tau: f64, at_end: bool) -> Sample {
+    let mut s = core_state(m, mode, c as u32, tau);
+    if at_end {
+        s.event = Some(match mode {
+            Mode::PhaseOne => EventKind::Braking,
+            Mode::PhaseTwo if m.spans[c].completed => EventKind::Touchdown,
+            Mode::PhaseTwo => EventKind::FallBack,
+        });
+    }
+    s
+}
+
+/// End `e`'s height (free) or its ratio to a locked leg's end (swing) at `s`, straight from
+/// the definitions: y_C + (r + p) sin(core angle + e phi).
+fn value(m: &Motion, s: &Sample, e: usize, swing: bool) -> f64 {
+    let model = &m.model;
+    let n = model.robot.legs as usize;
+    let r = model.robot.core_radius_m;
+    let p_ref = leg_protrusion(m, e % n, s).0;
+    let p = if e < n {
+        p_ref
+    } else {
+        model.leg_travel_m() - p_ref
+    };
+    let sin_a = (s.core_angle_rad + e as f64 * model.geometry.phi_rad).sin();
+    let h = s.center.y + (r + p) * sin_a;
+    let locked = s.center.y + (r + model.geometry.max_extension_m) * sin_a;
+    match swing {
+        true if locked > 0.0 => h / locked,
+        _ => h,
+    }
+}
+
+/// The height of end `e` at `s` with its leg locked at the largest extension.
+fn locked_height(m: &Motion, s: &Sample, e: usize) -> f64 {
+    let model = &m.model;
+    let sin_a = (s.core_angle_rad + e as f64 * model.geometry.phi_rad).sin();
+    s.center.y + (model.robot.core_radius_m + model.geometry.max_extension_m) * sin_a
+}
+
+/// The lowest dense sample of one kind: value, cycle, mode, local time, end, step.
+type Best = (f64, usize, Mode, f64, usize, f64);
+
+/// The dense scan of a motion.
+struct Dense {
+    /// Per kind (free, swing): the lowest dense sample and the dense optimum.
+    best: [Option<(Best, f64)>; 2],
+}
+
+fn dense(m: &Motion) -> Dense {
+    let n_ends = 2 * m.model.robot.legs as usize;
+    let mut best: [Option<Best>; 2] = [None, None];
+    for (c, span) in m.spans.iter().enumerate() {
+        for (mode, dur) in [
+            (Mode::PhaseOne, span.t1e - span.t1s),
+            (Mode::PhaseTwo, span.t2e - span.t1e),
+        ] {
+            if dur <= 0.0 {
+                continue;
+            }
+            let h = dur / DENSE as f64;
+            for i in 0..=DENSE {
+                let at_end = i == DENSE;
+                let tau = if at_end { dur } else { i as f64 * h };
+                let s = state(m, mode, c, tau, at_end);
+                for e in 0..n_ends {
+                    let Some(swing) = kind(m, mode, c, e) else {
+                        continue;
+                    };
+                    let j = (e + n_ends - c % n_ends) % n_ends;
+                    // On the ground by definition: the lifting end at lift-off and when a
+                    // stalled robot falls back onto it, the landing end at touchdown.
+                    if mode == Mode::PhaseTwo
+                        && ((j == 0 && (i == 0 || (at_end && !span.completed)))
+                            || (j == 2 % n_ends && at_end && span.completed))
+                    {
+                        continue;
+                    }
+                    let v = value(m, &s, e, swing);
+                    // A swing end's ratio is 0/0 where it meets the ground (at lift-off and
+                    // touchdown, excluded above); within 0.1 mm of a locked end's touching
+                    // it is rounding, not clearance.
+                    if swing && locked_height(m, &s, e) < 1e-4 {
+                        continue;
+                    }
+                    let k = usize::from(swing);
+                    if best[k].is_none_or(|b| v < b.0) {
+                        best[k] = Some((v, c, mode, tau, e, h));
+                    }
+                }
+            }
+        }
+    }
+    let best = best.map(|b| {
+        b.map(|b @ (v, c, mode, tau, e, h)| {
+            let span = m.spans[c];
+            let dur = match mode {
+                Mode::PhaseOne => span.t1e - span.t1s,
+                Mode::PhaseTwo => span.t2e - span.t1e,
+            };
+            let swing = kind(m, mode, c, e).unwrap();
+            let f = |x: f64| value(m, &state(m, mode, c, x, false), e, swing);
+            // Golden section strictly inside the neighbouring dense samples, not nearer than
+            // one step to a mode end where this end is on the ground by definition (its
+            // clearance ratio is 0/0 there).
+            let j = (e + 2 * n_ends - c % n_ends) % n_ends;
+            let (mut lo, mut hi) = (0.0, dur);
+            if mode == Mode::PhaseTwo && swing {
+                if j == 0 {
+                    lo = h;
+                }
+                if (j == 0 && !span.completed) || (j == 2 % n_ends && span.completed) {
+                    hi = dur - h;
+                }
+            }
+            let (mut a, mut b_) = ((tau - h).max(lo), (tau + h).min(hi));
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            let mut x1 = b_ - g * (b_ - a);
+            let mut x2 = a + g * (b_ - a);
+            let (mut f1, mut f2) = (f(x1), f(x2));
+            for _ in 0..80 {
+                if f1 <= f2 {
+                    b_ = x2;
+                    x2 = x1;
+                    f2 = f1;
+                    x1 = b_ - g * (b_ - a);
+                    f1 = f(x1);
+                } else {
+                    a = x1;
+                    x1 = x2;
+                    f1 = f2;
+                    x2 = a + g * (b_ - a);
+                    f2 = f(x2);
+                }
+            }
+            (b, v.min(f1).min(f2))
+        })
+    });
+    Dense { best }
+}
+
+/// A small deterministic generator (64-bit LCG, top bits).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+/// Checks the clearance extremes of `m` against its dense scan.
+fn check(m: &Motion, label: &str) {
+    let got = dynamic_extrema(m);
+    let grid = grid_extrema(m);
+    let dense = dense(m);
+    for (k, (got, grid)) in [(got.free, grid.free), (got.swing, grid.swing)]
+        .into_iter()
+        .enumerate()
+    {
+        let d = dense.best[k];
+        let (Some(got), Some(((sample, ..), optimum))) = (got, d) else {
+            assert_eq!(got.is_some(), d.is_some(), "kind {k}: {label}");
+            continue;
+        };
+        assert!(
+            got.0 <= sample + 1e-12,
+            "kind {k}: {got:?} above a dense sample {sample}: {label}"
+        );
+        assert!(
+            (got.0 - optimum).abs() <= 1e-9,
+            "kind {k}: {got:?} vs dense optimum {optimum} ({:e}): {label}",
+            got.0 - optimum
+        );
+        assert!(grid.is_some(), "kind {k}: {label}");
+    }
+}
+
+/// A stalled run whose lowest free end is at the apex of the stall (inside the mode, where
+/// time goes as the square root of the angle the grid is uniform in): a search in the angle
+/// stops 1.2e-10 m above the true minimum; in time it finds it.
+#[test]
+fn the_lowest_free_end_at_a_stalls_apex_is_found() {
+    let robot = Robot {
+        legs: 2,
+        leg_length_m: 1.0122496123591467,
+        ..Robot::default()
+    };
+    let gait = Gait {
+        theta0_deg: 66.42775373272414,
+        profile: Profile::Smooth {
+            start_rate_mps: 0.18002565411778243,
+            end_rate_mps: 0.19395216894122408,
+            duration_s: None,
+        },
+        ..Gait::default()
+    };
+    let model = Model::new(&robot, &gait).unwrap();
+    let params = SimulationParams {
+        cycles: 3,
+        sample_rate_hz: 0.0,
+        check_points_per_mode: 8,
+    };
+    let m = solve(&model, &params);
+    assert!(matches!(
+        m.spans[0].phase_two.end,
+        PhaseTwoEnd::Stall { .. }
+    ));
+    check(&m, "stall apex");
+}
+
+#[test]
+fn clearance_minima_equal_the_dense_optimum() {
+    let mut rng = Lcg(0xc1ea_7a9c);
+    let (mut cases, mut attempts) = (0, 0);
+    while cases < 30 && attempts < 300 {
+        attempts += 1;
+        let legs = 2 + (rng.next() * 5.0) as u32;
+        let (lo, hi) = theta0_range_deg(legs);
+        let rate = rng.range(0.05, 1.2);
+        let profile = match (rng.next() * 4.0) as u32 {
+            0 => Profile::ConstantRate { rate_mps: rate },
+            1 => Profile::Smooth {
+                start_rate_mps: rng.range(0.0, 1.0) * rate,
+                end_rate_mps: rate,
+                duration_s: None,
+            },
+            2 => Profile::ConstantAcceleration {
+                start_rate_mps: rate,
+                acceleration_mps2: rng.range(-0.3, 2.0) * rate,
+            },
+            _ => Profile::Spline {
+                rates_mps: (0..4).map(|_| rng.range(0.5, 1.5) * rate).collect(),
+            },
+        };
+        let robot = Robot {
+            legs,
+            leg_length_m: rng.range(0.9, 1.4),
+            leg_mass_kg: if rng.next() < 0.2 {
+                rng.range(0.05, 0.3)
+            } else {
+                0.0
+            },
+            ..Robot::default()
+        };
+        let gait = Gait {
+            theta0_deg: rng.range(lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo)),
+            profile,
+            ..Gait::default()
+        };
+        let Ok(model) = Model::new(&robot, &gait) else {
+            continue;
+        };
+        // Few check points: the grid alone is coarse.
+        let params = SimulationParams {
+            cycles: 2 + (rng.next() * 2.0) as u32,
+            sample_rate_hz: 0.0,
+            check_points_per_mode: 8 + (rng.next() * 5.0) as u32,
+        };
+        let m = if robot.leg_mass_kg > 0.0 {
+            diametral::motion::run_legs::solve_with_legs(&model, &params).motion
+        } else {
+            solve(&model, &params)
+        };
+        if m.spans.is_empty() {
+            continue;
+        }
+        check(&m, &format!("{robot:?} {gait:?} {params:?}"));
+        cases += 1;
+    }
+    assert_eq!(cases, 30, "only {cases} runs in {attempts} attempts");
+    // The designs exercise the defect of refining only the worst grid instant.
+}
