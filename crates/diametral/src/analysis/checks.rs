@@ -396,7 +396,7 @@ impl EndScan<'_> {
             }
             // Instant i - 1 is a local minimum when no higher than either neighbour (and
             // not inside a flat run, which has nothing below it).
-            if prev <= v && !(prev2 < prev) && !(prev2 == prev && prev == v) {
+            if prev <= v && (prev2.is_nan() || prev <= prev2) && !(prev2 == prev && prev == v) {
                 let d2 = if prev2.is_nan() {
                     2.0 * (v - prev)
                 } else {
