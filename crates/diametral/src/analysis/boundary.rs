@@ -54,9 +54,10 @@ fn state_at(m: &Motion, mode: Mode, c: u32, tau: f64, at_end: bool) -> Sample {
     s
 }
 
-/// Height of end `e` (0-based) above the ground at state `s` [m], and the height it would
-/// have with its leg locked at the largest extension.
-fn end_height(m: &Motion, s: &Sample, e: usize) -> (f64, f64) {
+/// Height of end `e` (0-based) above the ground at state `s` [m], the height it would
+/// have with its leg locked at the largest extension, and the shortfall of its protrusion
+/// from that extension times the sine of its direction (locked minus height).
+fn end_height(m: &Motion, s: &Sample, e: usize) -> (f64, f64, f64) {
     let model = &m.model;
     let n = model.robot.legs as usize;
     let r = model.robot.core_radius_m;
@@ -67,22 +68,39 @@ fn end_height(m: &Motion, s: &Sample, e: usize) -> (f64, f64) {
     } else {
         model.leg_travel_m() - p_ref
     };
+    let x = model.geometry.max_extension_m;
     let sin_a = (s.core_angle_rad + e as f64 * model.geometry.phi_rad).sin();
     (
         s.center.y + (r + p) * sin_a,
-        s.center.y + (r + model.geometry.max_extension_m) * sin_a,
+        s.center.y + (r + x) * sin_a,
+        super::checks::shortfall(x, p) * sin_a,
     )
 }
 
+/// Below this height [m] of a locked end a swing end's ratio is not refined: the end meets
+/// the ground at the mode's end there (lift-off, touchdown, fall back), where the ratio is
+/// 0/0 and its value rounding (the instant itself is excluded by definition).
+const RATIO_FLOOR_M: f64 = 1e-6;
+
 /// The clearance value of end `e` of kind `kind` at state `s` (the ratio as in
-/// [`super::checks::dynamic_extrema`]).
+/// [`super::checks::dynamic_extrema`], `1 - shortfall / locked`, exact at the locked
+/// extension).
 fn value(m: &Motion, s: &Sample, e: usize, kind: Kind) -> f64 {
-    let (h, locked) = end_height(m, s, e);
+    let (h, locked, short) = end_height(m, s, e);
     match kind {
         Kind::Free => h,
-        Kind::Swing if locked > 0.0 => h / locked,
+        Kind::Swing if locked > 0.0 => 1.0 - short / locked,
         Kind::Swing => h,
     }
+}
+
+/// [`value`] where a refinement may take it: not where a swing end's locked height is below
+/// [`RATIO_FLOOR_M`] (+inf there).
+fn refined_value(m: &Motion, s: &Sample, e: usize, kind: Kind) -> f64 {
+    if kind == Kind::Swing && end_height(m, s, e).1.abs() < RATIO_FLOOR_M {
+        return f64::INFINITY;
+    }
+    value(m, s, e, kind)
 }
 
 /// The kind of end `e` in `mode` of cycle `c` (`None` for a contact end).
@@ -217,11 +235,11 @@ fn refine(m: &Motion, g: &GridMinimum, kind: Kind) -> Option<(f64, f64)> {
             time_at_param(m, g.cycle, g.mode, lo) - span.t1e,
             time_at_param(m, g.cycle, g.mode, hi) - span.t1e,
         );
-        let f = |t: f64| value(m, &core_state(m, g.mode, g.cycle, t), e, kind);
+        let f = |t: f64| refined_value(m, &core_state(m, g.mode, g.cycle, t), e, kind);
         let (t, v) = golden(f, t_lo, t_hi);
         return Some((v, span.t1e + t));
     }
-    let f = |s: f64| value(m, &state_at_param(m, g.mode, g.cycle, s), e, kind);
+    let f = |s: f64| refined_value(m, &state_at_param(m, g.mode, g.cycle, s), e, kind);
     let (s, v) = golden(f, lo, hi);
     Some((v, state_at_param(m, g.mode, g.cycle, s).t_s))
 }

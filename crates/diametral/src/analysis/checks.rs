@@ -326,6 +326,16 @@ fn segment_index(segs: &[Segment], hint: usize, t: f64) -> usize {
     i
 }
 
+/// How far protrusion `p` falls short of the locked extension `x` [m]: zero within rounding
+/// (1e-14 of the extension; an end's protrusion is computed as the leg travel minus the other
+/// end's, so an end at `x` can be off by an ulp, which the ratio of a swing end near the
+/// ground would magnify).
+#[inline(always)]
+pub(crate) fn shortfall(x: f64, p: f64) -> f64 {
+    let d = x - p;
+    if d.abs() <= 1e-14 * x.abs() { 0.0 } else { d }
+}
+
 /// One leg end scanned over the instants of one mode.
 struct EndScan<'a> {
     grid: &'a [GridPoint],
@@ -383,7 +393,9 @@ impl EndScan<'_> {
             let v = if SWING {
                 let locked = gp.y + (self.r + locked_extension) * sin_a;
                 if locked > 0.0 {
-                    height / locked
+                    // height / locked, as 1 minus the shortfall's share: exact where the
+                    // end is at the locked extension (to rounding of the protrusion).
+                    1.0 - shortfall(locked_extension, p) * sin_a / locked
                 } else {
                     height
                 }
