@@ -12,7 +12,7 @@
 //! * the true minimum inside the bracket of every local minimum of every end's grid values
 //!   in every mode (the grid instant no higher than its neighbours, the bracket reaching to
 //!   the neighbouring check points, or to the mode's end from its first or last check
-//!   point), by golden-section search over the mode's grid parameter (time in Phase I, beta
+//!   point), by Brent's method ([`crate::math::minimize`]) over the mode's grid parameter (time in Phase I, beta
 //!   in Phase II over the rise and the fall back after a stall; time with leg mass). Refining
 //!   only the worst grid instant could miss a lower minimum of another end, mode or
 //!   stretch between check points. A bracket is searched only where it can reach the lowest
@@ -27,6 +27,7 @@
 
 use super::checks::GridMinimum;
 use crate::analysis::forces::refine::{phase_two_param, time_at_param};
+use crate::math::minimize::{Tolerance, brent_min};
 use crate::motion::phase_two::PhaseTwoEnd;
 use crate::motion::run::{
     EventKind, Mode, Motion, Sample, core_state, leg_protrusion, phase_two_sample,
@@ -97,10 +98,13 @@ fn value(m: &Motion, s: &Sample, e: usize, kind: Kind) -> f64 {
 /// [`value`] where a refinement may take it: not where a swing end's locked height is below
 /// [`RATIO_FLOOR_M`] (+inf there).
 fn refined_value(m: &Motion, s: &Sample, e: usize, kind: Kind) -> f64 {
-    if kind == Kind::Swing && end_height(m, s, e).1.abs() < RATIO_FLOOR_M {
-        return f64::INFINITY;
+    let (h, locked, short) = end_height(m, s, e);
+    match kind {
+        Kind::Free => h,
+        Kind::Swing if locked.abs() < RATIO_FLOOR_M => f64::INFINITY,
+        Kind::Swing if locked > 0.0 => 1.0 - short / locked,
+        Kind::Swing => h,
     }
-    value(m, s, e, kind)
 }
 
 /// The kind of end `e` in `mode` of cycle `c` (`None` for a contact end).
@@ -178,8 +182,27 @@ pub(crate) fn include_boundaries_and_minima(
     }
     // True minima inside the brackets that can reach the lowest value, lowest grid value
     // first (so the bound is tight early).
-    minima.sort_unstable_by(|a, b| a.value.total_cmp(&b.value));
+    // Equal grid values at the same instant of the same mode are the same end's motion in
+    // another solved cycle (the motion relative to the contacts repeats, with the ends
+    // rotated): refined once, in the earliest cycle (whose instant is reported).
+    minima.sort_unstable_by(|a, b| {
+        a.value
+            .total_cmp(&b.value)
+            .then(a.cycle.cmp(&b.cycle))
+            .then(a.end.cmp(&b.end))
+    });
+    let mut last: Option<&GridMinimum> = None;
     for g in minima.iter() {
+        let repeat = last.is_some_and(|l| {
+            l.value == g.value
+                && l.d2 == g.d2
+                && l.mode == g.mode
+                && l.index == g.index
+                && l.swing == g.swing
+        });
+        if repeat {
+            continue;
+        }
         let (kind, best) = if g.swing {
             (Kind::Swing, &mut *swing)
         } else {
@@ -189,6 +212,7 @@ pub(crate) fn include_boundaries_and_minima(
         if best.is_some_and(|b| reach > b.0) {
             continue;
         }
+        last = Some(g);
         if let Some((v, t)) = refine(m, g, kind) {
             offer(best, v, t, g.end as usize);
         }
@@ -236,37 +260,26 @@ fn refine(m: &Motion, g: &GridMinimum, kind: Kind) -> Option<(f64, f64)> {
             time_at_param(m, g.cycle, g.mode, hi) - span.t1e,
         );
         let f = |t: f64| refined_value(m, &core_state(m, g.mode, g.cycle, t), e, kind);
-        let (t, v) = golden(f, t_lo, t_hi);
+        let (t, v) = least(f, t_lo, t_hi);
         return Some((v, span.t1e + t));
     }
     let f = |s: f64| refined_value(m, &state_at_param(m, g.mode, g.cycle, s), e, kind);
-    let (s, v) = golden(f, lo, hi);
+    let (s, v) = least(f, lo, hi);
     Some((v, state_at_param(m, g.mode, g.cycle, s).t_s))
 }
 
-/// Golden-section search for the minimum of `f` inside (a, b) (to 1e-6 of the interval);
-/// returns the argument and the value. The ends are not evaluated: they are check points
-/// or mode boundaries, which the grid and the event-instant pass cover (and where a
-/// lifting or landing end is on the ground by definition).
-fn golden(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> (f64, f64) {
-    let k = 0.5 * (5f64.sqrt() - 1.0);
-    let mut x1 = b - k * (b - a);
-    let mut x2 = a + k * (b - a);
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    for _ in 0..30 {
-        if f1 <= f2 {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - k * (b - a);
-            f1 = f(x1);
-        } else {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + k * (b - a);
-            f2 = f(x2);
-        }
-    }
-    if f1 <= f2 { (x1, f1) } else { (x2, f2) }
+/// The search's tolerance on its parameter (the grid's in [0, 1], or time [s] across a
+/// stall's apex): the value at a smooth minimum is then exact to rounding.
+const TOL: Tolerance = Tolerance {
+    rel: 1e-9,
+    abs: 1e-12,
+};
+
+/// The least value of `f` inside (a, b) (Brent's method, [`brent_min`]); returns the
+/// argument and the value. The ends are not evaluated: they are check points or mode
+/// boundaries, which the grid and the event-instant pass cover (and where a lifting or
+/// landing end is on the ground by definition).
+fn least(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
+    let m = brent_min(f, a, b, None, TOL);
+    (m.x, m.f)
 }

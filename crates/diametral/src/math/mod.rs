@@ -1,4 +1,6 @@
-//! Small mathematics: plane vectors and Carlson's elliptic integral R_F.
+//! Small mathematics: plane vectors, Carlson's elliptic integral R_F and one-dimensional
+//! minimisation (Brent's method).
 
 pub mod elliptic;
+pub mod minimize;
 pub mod vec2;

@@ -793,8 +793,9 @@ impl LegPhaseTwo {
     }
 
     /// The least beta-dot over the phase and its local time, (tau, beta-dot): each step's
-    /// interpolant sampled at its nodes, then the least refined by golden-section search
-    /// over the neighbouring nodes (to ~1e-12 s of the interpolant's minimum).
+    /// interpolant sampled at its nodes, then the least refined by Brent's method
+    /// ([`crate::math::minimize`]) over the neighbouring nodes (to ~1e-12 s of the
+    /// interpolant's minimum).
     pub fn least_rate(&self) -> (f64, f64) {
         let mut best = (0.0, self.system.setup().beta_rate_start);
         let mut at: Option<(f64, f64)> = None;
@@ -811,30 +812,15 @@ impl LegPhaseTwo {
         if self.end_state.beta_rate < best.1 {
             return (self.duration_s, self.end_state.beta_rate);
         }
-        let Some((mut a, mut b)) = at else {
+        let Some((a, b)) = at else {
             return best;
         };
-        let k = 0.5 * (5f64.sqrt() - 1.0);
-        let f = |t: f64| self.state(t).beta_rate;
-        let mut x1 = b - k * (b - a);
-        let mut x2 = a + k * (b - a);
-        let (mut f1, mut f2) = (f(x1), f(x2));
-        while b - a > 1e-12 {
-            if f1 <= f2 {
-                b = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = b - k * (b - a);
-                f1 = f(x1);
-            } else {
-                a = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = a + k * (b - a);
-                f2 = f(x2);
-            }
-        }
-        let x = if f1 <= f2 { (x1, f1) } else { (x2, f2) };
+        let tol = crate::math::minimize::Tolerance {
+            rel: 0.0,
+            abs: 2.5e-13,
+        };
+        let m = crate::math::minimize::brent_min(|t| self.state(t).beta_rate, a, b, None, tol);
+        let x = (m.x, m.f);
         if x.1 < best.1 { x } else { best }
     }
 

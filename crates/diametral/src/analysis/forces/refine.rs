@@ -35,9 +35,17 @@ use super::kinematics::{
     kinematics_at,
 };
 use super::solver::{ForceSolver, InstantForces, LegForce};
+use crate::math::minimize::{Tolerance, brent_max};
 use crate::motion::phase_two::PhaseTwoEnd;
 use crate::motion::phase_two::PhaseTwoState;
 use crate::motion::run::{Mode, Motion};
+
+/// The refinement's tolerance on the mode parameter (in [0, 1]): 2e-8 of it, so the value at
+/// a smooth extremum is exact to rounding.
+const BRENT_TOL: Tolerance = Tolerance {
+    rel: 2e-8,
+    abs: 1e-14,
+};
 
 /// A quantity of the force checks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -375,7 +383,9 @@ impl Refiner<'_> {
                     } else {
                         (scan.param(m), v)
                     };
-                    let (x, fx) = brent_max(|s| self.eval(q, comp, s), a, b, x0, f0);
+                    let best =
+                        brent_max(|s| self.eval(q, comp, s), a, b, Some((x0, f0)), BRENT_TOL);
+                    let (x, fx) = (best.x, best.f);
                     if !fx.is_finite() || fx <= v {
                         continue;
                     }
@@ -391,132 +401,5 @@ impl Refiner<'_> {
                 }
             }
         }
-    }
-}
-
-/// Brent's method for the largest value of `f` on (a, b), started at `x0` (inside, with
-/// `f(x0) = f0`); returns the argument and value of the best point evaluated (never worse
-/// than `f0`). Non-finite values fall back to golden-section steps.
-pub fn brent_max(
-    mut f: impl FnMut(f64) -> f64,
-    mut a: f64,
-    mut b: f64,
-    x0: f64,
-    f0: f64,
-) -> (f64, f64) {
-    const CGOLD: f64 = 0.381_966_011_250_105_1;
-    const TOL: f64 = 2e-8;
-    const ZEPS: f64 = 1e-14;
-    // Minimise g = -f.
-    let (mut x, mut w, mut v) = (x0, x0, x0);
-    let (mut fx, mut fw, mut fv) = (-f0, -f0, -f0);
-    let (mut d, mut e) = (0.0f64, 0.0f64);
-    for _ in 0..100 {
-        let xm = 0.5 * (a + b);
-        let tol1 = TOL * x.abs() + ZEPS;
-        let tol2 = 2.0 * tol1;
-        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
-            break;
-        }
-        let mut golden = true;
-        if e.abs() > tol1 {
-            let r = (x - w) * (fx - fv);
-            let mut q = (x - v) * (fx - fw);
-            let mut p = (x - v) * q - (x - w) * r;
-            q = 2.0 * (q - r);
-            if q > 0.0 {
-                p = -p;
-            }
-            q = q.abs();
-            let etemp = e;
-            e = d;
-            if p.is_finite()
-                && q.is_finite()
-                && p.abs() < (0.5 * q * etemp).abs()
-                && p > q * (a - x)
-                && p < q * (b - x)
-            {
-                d = p / q;
-                let u = x + d;
-                if u - a < tol2 || b - u < tol2 {
-                    d = tol1.copysign(xm - x);
-                }
-                golden = false;
-            }
-        }
-        if golden {
-            e = if x >= xm { a - x } else { b - x };
-            d = CGOLD * e;
-        }
-        let u = if d.abs() >= tol1 {
-            x + d
-        } else {
-            x + tol1.copysign(d)
-        };
-        let fu = -f(u);
-        if fu <= fx {
-            if u >= x {
-                a = x;
-            } else {
-                b = x;
-            }
-            v = w;
-            fv = fw;
-            w = x;
-            fw = fx;
-            x = u;
-            fx = fu;
-        } else {
-            if u < x {
-                a = u;
-            } else {
-                b = u;
-            }
-            if fu <= fw || w == x {
-                v = w;
-                fv = fw;
-                w = u;
-                fw = fu;
-            } else if fu <= fv || v == x || v == w {
-                v = u;
-                fv = fu;
-            }
-        }
-    }
-    (x, -fx)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::brent_max;
-
-    #[test]
-    fn brent_finds_smooth_and_kinked_maxima() {
-        // Smooth: peak of a shifted cosine.
-        let (x, v) = brent_max(
-            |s| (3.0 * (s - 0.3137)).cos(),
-            0.2,
-            0.4,
-            0.3,
-            (3.0f64 * (0.3 - 0.3137)).cos(),
-        );
-        assert!(
-            (x - 0.3137).abs() < 1e-7 && (v - 1.0).abs() < 1e-14,
-            "{x} {v}"
-        );
-        // A kink: the peak of a tent.
-        let tent = |s: f64| 1.0 - (s - 0.61).abs();
-        let (x, v) = brent_max(tent, 0.5, 0.7, 0.55, tent(0.55));
-        assert!((x - 0.61).abs() < 1e-7 && (v - 1.0).abs() < 1e-7, "{x} {v}");
-        // Undefined (-inf) on part of the bracket.
-        let part = |s: f64| {
-            if s < 0.45 {
-                f64::NEG_INFINITY
-            } else {
-                -(s - 0.5).powi(2)
-            }
-        };
-        let (x, v) = brent_max(part, 0.4, 0.6, 0.55, part(0.55));
-        assert!((x - 0.5).abs() < 1e-7 && v > -1e-13, "{x} {v}");
     }
 }

@@ -1,0 +1,287 @@
+//! One-dimensional minimisation: Brent's method (parabolic interpolation safeguarded by
+//! golden-section steps; R. P. Brent, *Algorithms for Minimization without Derivatives*,
+//! 1973, ch. 5), the one search behind every refined extremum of the analysis (the
+//! clearance minima, the force extremes, the least Phase II rate with leg mass).
+//!
+//! The search works on an open bracket (a, b) that holds a minimum and never evaluates `f`
+//! at its ends (they are scan points or mode boundaries, evaluated elsewhere). It stops when
+//! the minimum is located to `rel * |x| + abs` (the interval left is at most four times
+//! that). Non-finite values of `f` are treated as worse than any finite value, so a bracket
+//! partly outside the function's domain still finds the finite minimum (golden-section
+//! steps are taken until the parabola is safe).
+
+/// The tolerance on the argument: `rel * |x| + abs`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    /// Relative part.
+    pub rel: f64,
+    /// Absolute part (keep it positive near x = 0).
+    pub abs: f64,
+}
+
+/// The result of a search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Minimum {
+    /// Argument of the least value evaluated.
+    pub x: f64,
+    /// That value.
+    pub f: f64,
+    /// How many times `f` was evaluated (the start value, when given, not counted).
+    pub evaluations: u32,
+}
+
+/// The golden-section fraction (3 - sqrt 5) / 2.
+const CGOLD: f64 = 0.381_966_011_250_105_1;
+
+/// Most iterations; golden-section steps alone shrink the bracket by 0.618 each, so 200 of
+/// them reach any tolerance above 1e-40 of the bracket.
+const MAX_ITER: u32 = 200;
+
+/// Brent's method for the least value of `f` on the open interval (a, b), started at `x0`
+/// strictly inside with `f(x0) = f0` (or, with `start` `None`, at the golden-section point
+/// from `a`, evaluated). Returns the best point evaluated: never worse than the start.
+pub fn brent_min(
+    mut f: impl FnMut(f64) -> f64,
+    a: f64,
+    b: f64,
+    start: Option<(f64, f64)>,
+    tol: Tolerance,
+) -> Minimum {
+    let (mut a, mut b) = if a <= b { (a, b) } else { (b, a) };
+    let mut evaluations = 0;
+    let mut eval = |x: f64, n: &mut u32| {
+        *n += 1;
+        let v = f(x);
+        if v.is_nan() { f64::INFINITY } else { v }
+    };
+    let (x0, f0) = match start {
+        Some((x, v)) => (x, if v.is_nan() { f64::INFINITY } else { v }),
+        None => {
+            let x = a + CGOLD * (b - a);
+            (x, eval(x, &mut evaluations))
+        }
+    };
+    let (mut x, mut w, mut v) = (x0, x0, x0);
+    let (mut fx, mut fw, mut fv) = (f0, f0, f0);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    for _ in 0..MAX_ITER {
+        let xm = 0.5 * (a + b);
+        let tol1 = tol.rel * x.abs() + tol.abs;
+        let tol2 = 2.0 * tol1;
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            // Parabola through x, w, v.
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            let etemp = e;
+            e = d;
+            if p.is_finite()
+                && q.is_finite()
+                && p.abs() < (0.5 * q * etemp).abs()
+                && p > q * (a - x)
+                && p < q * (b - x)
+            {
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(xm - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = CGOLD * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else {
+            x + tol1.copysign(d)
+        };
+        let fu = eval(u, &mut evaluations);
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            v = w;
+            fv = fw;
+            w = x;
+            fw = fx;
+            x = u;
+            fx = fu;
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                v = w;
+                fv = fw;
+                w = u;
+                fw = fu;
+            } else if fu <= fv || v == x || v == w {
+                v = u;
+                fv = fu;
+            }
+        }
+    }
+    Minimum {
+        x,
+        f: fx,
+        evaluations,
+    }
+}
+
+/// [`brent_min`] for the largest value: the maximum of `f` as `Minimum { f: max, .. }`.
+pub fn brent_max(
+    mut f: impl FnMut(f64) -> f64,
+    a: f64,
+    b: f64,
+    start: Option<(f64, f64)>,
+    tol: Tolerance,
+) -> Minimum {
+    let m = brent_min(|x| -f(x), a, b, start.map(|(x, v)| (x, -v)), tol);
+    Minimum { f: -m.f, ..m }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TIGHT: Tolerance = Tolerance {
+        rel: 1e-10,
+        abs: 1e-14,
+    };
+
+    /// Evaluations a golden-section search needs to shrink (a, b) to `4 tol` around x.
+    fn golden_count(a: f64, b: f64, tol: f64) -> u32 {
+        ((b - a) / (4.0 * tol))
+            .ln()
+            .div_euclid(1.618_033_988_749_895f64.ln()) as u32
+            + 2
+    }
+
+    #[test]
+    fn parabola_beats_golden_section() {
+        // The minimum of (x - 0.3)^2 + 2 is at 0.3: parabolic interpolation is exact, so the
+        // search needs far fewer evaluations than golden-section steps would.
+        for tol in [
+            TIGHT,
+            Tolerance {
+                rel: 1e-6,
+                abs: 1e-9,
+            },
+        ] {
+            let m = brent_min(|x| (x - 0.3).powi(2) + 2.0, 0.0, 1.0, None, tol);
+            let t = tol.rel * 0.3 + tol.abs;
+            assert!((m.x - 0.3).abs() <= 4.0 * t, "{m:?}");
+            assert!((m.f - 2.0).abs() < 1e-15, "{m:?}");
+            assert!(
+                m.evaluations < golden_count(0.0, 1.0, t),
+                "{m:?} {}",
+                golden_count(0.0, 1.0, t)
+            );
+        }
+    }
+
+    #[test]
+    fn smooth_minima_against_closed_forms() {
+        // cos on (2, 4): pi. x ln x on (0.1, 1): 1/e, value -1/e. x^4 - 3x on (0, 2):
+        // (3/4)^(1/3).
+        let cases: [(fn(f64) -> f64, f64, f64, f64, f64); 3] = [
+            (f64::cos, 2.0, 4.0, std::f64::consts::PI, -1.0),
+            (|x| x * x.ln(), 0.1, 1.0, (-1.0f64).exp(), -(-1.0f64).exp()),
+            (|x| x.powi(4) - 3.0 * x, 0.0, 2.0, 0.75f64.cbrt(), {
+                let x = 0.75f64.cbrt();
+                x.powi(4) - 3.0 * x
+            }),
+        ];
+        for (f, a, b, x_true, f_true) in cases {
+            for tol in [
+                TIGHT,
+                Tolerance {
+                    rel: 1e-6,
+                    abs: 1e-9,
+                },
+            ] {
+                let m = brent_min(f, a, b, None, tol);
+                // The argument to the tolerance asked for (a smooth minimum is located to
+                // about the square root of the rounding, 1e-8, at best).
+                let allowed = (4.0 * (tol.rel * x_true.abs() + tol.abs)).max(2e-8);
+                assert!((m.x - x_true).abs() <= allowed, "{m:?} vs {x_true}");
+                assert!((m.f - f_true).abs() <= 1e-12, "{m:?} vs {f_true}");
+                let t = tol.rel * x_true.abs() + tol.abs;
+                assert!(m.evaluations <= golden_count(a, b, t) + 5, "{m:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn looser_tolerance_needs_fewer_evaluations() {
+        let f = |x: f64| (3.0 * (x - 0.3137)).cos() + x * x;
+        let tight = brent_max(f, 0.0, 0.6, None, TIGHT);
+        let loose = brent_max(
+            f,
+            0.0,
+            0.6,
+            None,
+            Tolerance {
+                rel: 1e-4,
+                abs: 1e-6,
+            },
+        );
+        assert!(loose.evaluations < tight.evaluations, "{loose:?} {tight:?}");
+        // Brent's bound on the work: at most a golden-section search's evaluations plus a
+        // few (here the bracket 0.6 to 4e-4 takes 16 golden steps).
+        assert!(loose.evaluations <= 20, "{loose:?}");
+        assert!((loose.f - tight.f).abs() <= 1e-6, "{loose:?} {tight:?}");
+    }
+
+    #[test]
+    fn kinks_ends_and_undefined_parts() {
+        // A tent: no parabola helps; golden-section steps still converge.
+        let tent = |s: f64| (s - 0.61).abs();
+        let m = brent_min(tent, 0.5, 0.7, Some((0.55, tent(0.55))), TIGHT);
+        assert!((m.x - 0.61).abs() < 1e-8 && m.f < 1e-8, "{m:?}");
+        // The minimum at the bracket's end: approached, never evaluated there.
+        let mut seen_end = false;
+        let m = brent_min(
+            |x| {
+                seen_end |= x <= 0.0 || x >= 1.0;
+                x
+            },
+            0.0,
+            1.0,
+            None,
+            TIGHT,
+        );
+        assert!(!seen_end && m.x > 0.0 && m.x < 1e-9, "{m:?}");
+        // Undefined (NaN) and unbounded (inf) on part of the bracket.
+        let part = |s: f64| {
+            if s < 0.45 {
+                f64::NAN
+            } else if s > 0.58 {
+                f64::INFINITY
+            } else {
+                (s - 0.5).powi(2)
+            }
+        };
+        let m = brent_min(part, 0.4, 0.6, Some((0.55, part(0.55))), TIGHT);
+        assert!((m.x - 0.5).abs() < 1e-8 && m.f < 1e-15, "{m:?}");
+        // Never worse than the start.
+        let m = brent_min(|x| x * x, -1.0, 1.0, Some((0.0, 0.0)), TIGHT);
+        assert_eq!(m.f, 0.0);
+    }
+}
