@@ -200,7 +200,9 @@ mod tests {
     fn smooth_minima_against_closed_forms() {
         // cos on (2, 4): pi. x ln x on (0.1, 1): 1/e, value -1/e. x^4 - 3x on (0, 2):
         // (3/4)^(1/3).
-        let cases: [(fn(f64) -> f64, f64, f64, f64, f64); 3] = [
+        // (function, a, b, argument of the minimum, least value)
+        type Case = (fn(f64) -> f64, f64, f64, f64, f64);
+        let cases: [Case; 3] = [
             (f64::cos, 2.0, 4.0, std::f64::consts::PI, -1.0),
             (|x| x * x.ln(), 0.1, 1.0, (-1.0f64).exp(), -(-1.0f64).exp()),
             (|x| x.powi(4) - 3.0 * x, 0.0, 2.0, 0.75f64.cbrt(), {
