@@ -25,13 +25,45 @@
 //! ([`crate::motion::run::core_state`], [`crate::motion::run::leg_protrusion`]), the same
 //! functions the output samples use.
 
-use super::checks::GridMinimum;
 use crate::analysis::forces::refine::{phase_two_param, time_at_param};
 use crate::math::minimize::{Tolerance, brent_min};
 use crate::motion::phase_two::PhaseTwoEnd;
 use crate::motion::run::{
     EventKind, Mode, Motion, Sample, core_state, leg_protrusion, phase_two_sample,
 };
+
+/// A local minimum of one end's values over the check grid of one mode: a grid instant no
+/// higher than its neighbours (a mode's first or last instant has one neighbour, the mode
+/// end is the other side of its bracket). The true minimum of that stretch lies between the
+/// neighbouring grid instants (refined below).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct GridMinimum {
+    /// The value at the grid instant.
+    pub value: f64,
+    /// The second difference `left + right - 2 value` (twice `right - value` or `left -
+    /// value` with one neighbour): how far the stretch can dip below `value`.
+    pub d2: f64,
+    /// Cycle.
+    pub cycle: u32,
+    /// Mode.
+    pub mode: Mode,
+    /// Index of the grid instant in the mode.
+    pub index: u32,
+    /// End.
+    pub end: u32,
+    /// A swing end's ratio (not a free end's height).
+    pub swing: bool,
+}
+
+/// How far protrusion `p` falls short of the locked extension `x` [m]: zero within rounding
+/// (1e-14 of the extension; an end's protrusion is computed as the leg travel minus the other
+/// end's, so an end at `x` can be off by an ulp, which the ratio of a swing end near the
+/// ground would magnify).
+#[inline(always)]
+pub(crate) fn shortfall(x: f64, p: f64) -> f64 {
+    let d = x - p;
+    if d.abs() <= 1e-14 * x.abs() { 0.0 } else { d }
+}
 
 /// Which clearance: a free end's height [m] or a swing end's ratio to a locked leg's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -74,7 +106,7 @@ fn end_height(m: &Motion, s: &Sample, e: usize) -> (f64, f64, f64) {
     (
         s.center.y + (r + p) * sin_a,
         s.center.y + (r + x) * sin_a,
-        super::checks::shortfall(x, p) * sin_a,
+        shortfall(x, p) * sin_a,
     )
 }
 

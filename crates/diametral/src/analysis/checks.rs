@@ -2,6 +2,7 @@
 //! much, in the check's unit), a one-line reason and, where it varies in time, when it is
 //! worst.
 
+use super::boundary::{GridMinimum, shortfall};
 use crate::math::elliptic::carlson_rf;
 use crate::model::Model;
 use crate::motion::phase_two::{PhaseTwo, PhaseTwoEnd, g_over};
@@ -90,29 +91,6 @@ pub struct ClearanceScratch {
     pub(crate) minima: Vec<GridMinimum>,
     /// One end's local minima in one mode: (value, second difference, grid index).
     local: Vec<(f64, f64, u32)>,
-}
-
-/// A local minimum of one end's values over the check grid of one mode: a grid instant no
-/// higher than its neighbours (a mode's first or last instant has one neighbour, the mode
-/// end is the other side of its bracket). The true minimum of that stretch lies between the
-/// neighbouring grid instants (see [`super::boundary`]).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct GridMinimum {
-    /// The value at the grid instant.
-    pub value: f64,
-    /// The second difference `left + right - 2 value` (twice `right - value` or `left -
-    /// value` with one neighbour): how far the stretch can dip below `value`.
-    pub d2: f64,
-    /// Cycle.
-    pub cycle: u32,
-    /// Mode.
-    pub mode: Mode,
-    /// Index of the grid instant in the mode.
-    pub index: u32,
-    /// End.
-    pub end: u32,
-    /// A swing end's ratio (not a free end's height).
-    pub swing: bool,
 }
 
 /// The Phase I grid, uniform in time: the same in every cycle (the profile restarts from
@@ -324,16 +302,6 @@ fn segment_index(segs: &[Segment], hint: usize, t: f64) -> usize {
         i += 1;
     }
     i
-}
-
-/// How far protrusion `p` falls short of the locked extension `x` [m]: zero within rounding
-/// (1e-14 of the extension; an end's protrusion is computed as the leg travel minus the other
-/// end's, so an end at `x` can be off by an ulp, which the ratio of a swing end near the
-/// ground would magnify).
-#[inline(always)]
-pub(crate) fn shortfall(x: f64, p: f64) -> f64 {
-    let d = x - p;
-    if d.abs() <= 1e-14 * x.abs() { 0.0 } else { d }
 }
 
 /// One leg end scanned over the instants of one mode.
