@@ -5,7 +5,7 @@
 //! optimum). The verdict's refined extremes must be within 1e-9 (relative) of the dense
 //! optimum and never less extreme than any dense sample.
 
-use diametral::forces::{ForceSolver, Kinematics, LegForce, kinematics_at};
+use diametral::forces::{ForceSolver, Kinematics, LegForce, analyze_forces, kinematics_at};
 use diametral::simulation::{Mode, Motion, solve};
 use diametral::*;
 
@@ -230,4 +230,169 @@ fn refined_force_extremes_equal_the_dense_optimum() {
         cases, 14,
         "only {cases} runs started in {attempts} attempts"
     );
+}
+
+/// Golden-section search for the largest `f` on (a, b), started from the whole interval:
+/// the largest value seen.
+fn golden_max(mut f: impl FnMut(f64) -> f64, a: f64, b: f64) -> f64 {
+    let (mut a, mut b) = (a, b);
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let mut x1 = b - g * (b - a);
+    let mut x2 = a + g * (b - a);
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    for _ in 0..80 {
+        if f1 >= f2 {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - g * (b - a);
+            f1 = f(x1);
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + g * (b - a);
+            f2 = f(x2);
+        }
+    }
+    f1.max(f2)
+}
+
+/// The peaks of every mode of every cycle, per component (each leg's largest |F_m|) and per
+/// quantity (least normal force, largest friction ratio, largest |p-dot|), from the force
+/// analysis, which refines every bracket of its scan (the mode ends included: an end is
+/// searched only where the quantity rises into the mode from it), against a dense scan of
+/// that mode uniform in time, refined around its best sample: within 1e-9 and never below
+/// a dense sample.
+#[test]
+fn every_modes_refined_peaks_equal_a_dense_scan_of_the_mode() {
+    const PER_MODE: usize = 3_000;
+    let mut rng = Lcg(0xd15c_0bed);
+    let mut cases = 0;
+    let mut attempts = 0;
+    while cases < 8 && attempts < 200 {
+        attempts += 1;
+        let legs = 2 + (rng.next() * 6.0) as u32;
+        let (lo, hi) = theta0_range_deg(legs);
+        let rate = rng.range(0.15, 0.7);
+        let profile = if rng.next() < 0.5 {
+            Profile::ConstantRate { rate_mps: rate }
+        } else {
+            Profile::Smooth {
+                start_rate_mps: rng.range(0.0, 1.0) * rate,
+                end_rate_mps: rate,
+                duration_s: None,
+            }
+        };
+        let robot = Robot {
+            legs,
+            leg_length_m: rng.range(0.9, 1.4),
+            core_inertia_kgm2: Some(rng.range(0.02, 0.1)),
+            ..Robot::default()
+        };
+        let gait = Gait {
+            theta0_deg: rng.range(lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo)),
+            profile,
+            ..Gait::default()
+        };
+        let Ok(model) = Model::new(&robot, &gait) else {
+            continue;
+        };
+        let params = SimulationParams {
+            cycles: 2,
+            sample_rate_hz: 0.0,
+            check_points_per_mode: 64,
+        };
+        let sim = solve(&model, &params);
+        if sim.spans.is_empty() {
+            continue;
+        }
+        let fm = [
+            ForceModel::Particle,
+            ForceModel::MinNorm,
+            ForceModel::MinFriction,
+        ][cases % 3];
+        let config = ForceConfig {
+            model: fm,
+            ..ForceConfig::default()
+        };
+        let an = analyze_forces(&sim, &config).unwrap();
+        let n = legs as usize;
+        let mut kin = Kinematics::new(n);
+        let mut lf = vec![LegForce::default(); n];
+        let mut solver = ForceSolver::new(&sim.model);
+        let label = format!("{robot:?} {gait:?} {fm:?}");
+        for (ci, span) in sim.spans.iter().enumerate() {
+            let c = ci as u32;
+            for (mode, dur, peaks) in [
+                (Mode::PhaseOne, span.t1e - span.t1s, &an.cycles[ci].phase1),
+                (Mode::PhaseTwo, span.t2e - span.t1e, &an.cycles[ci].phase2),
+            ] {
+                if dur <= 0.0 {
+                    continue;
+                }
+                // Components: least normal (negated), largest mu, largest speed, then each
+                // leg's |F_m|.
+                let mut comps = |tau: f64| -> Vec<f64> {
+                    kinematics_at(&sim, mode, c, tau, &mut kin);
+                    let f = solver.solve(&kin, fm, &mut lf);
+                    let mut v = vec![f64::NEG_INFINITY; 3 + n];
+                    for ct in f.contacts.iter().flatten() {
+                        v[0] = v[0].max(-ct.normal_n);
+                        if ct.normal_n > 0.0 {
+                            v[1] = v[1].max(ct.mu_required);
+                        }
+                    }
+                    for (k, (l, lm)) in lf.iter().zip(&kin.legs).enumerate() {
+                        v[2] = v[2].max(lm.rate_mps.abs());
+                        v[3 + k] = l.axial_n.abs();
+                    }
+                    v
+                };
+                let h = dur / PER_MODE as f64;
+                let mut best = vec![(f64::NEG_INFINITY, 0.0f64); 3 + n];
+                for i in 0..=PER_MODE {
+                    let tau = if i == PER_MODE { dur } else { i as f64 * h };
+                    for (b, v) in best.iter_mut().zip(comps(tau)) {
+                        if v > b.0 {
+                            *b = (v, tau);
+                        }
+                    }
+                }
+                let got: Vec<f64> = [
+                    -peaks.min_normal_force_n.value,
+                    peaks.max_mu_required.value,
+                    peaks.max_actuator_speed_mps.value,
+                ]
+                .into_iter()
+                .chain(peaks.actuator_force_by_leg_n.iter().copied())
+                .collect();
+                for (k, &(sample, tau)) in best.iter().enumerate() {
+                    // The friction ratio only where every contact stays loaded.
+                    if k == 1 && (best[0].0 > -1e-3 || !sample.is_finite()) {
+                        continue;
+                    }
+                    let optimum = sample.max(golden_max(
+                        |x| comps(x)[k],
+                        (tau - h).max(0.0),
+                        (tau + h).min(dur),
+                    ));
+                    let scale = optimum.abs().max(1e-3);
+                    assert!(
+                        got[k] >= sample - 1e-12 * scale,
+                        "cycle {c} {mode:?} component {k}: {} below a dense sample {sample}: {label}",
+                        got[k]
+                    );
+                    assert!(
+                        (got[k] - optimum).abs() <= 1e-9 * scale,
+                        "cycle {c} {mode:?} component {k}: {} vs dense optimum {optimum} ({:e}): {label}",
+                        got[k],
+                        (got[k] - optimum) / scale
+                    );
+                }
+            }
+        }
+        cases += 1;
+    }
+    assert_eq!(cases, 8, "only {cases} runs started in {attempts} attempts");
 }

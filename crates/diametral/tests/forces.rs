@@ -513,6 +513,39 @@ fn zero_leg_mass_equals_massless_bit_for_bit() {
     }
 }
 
+/// The lean solve of the force checks (`contact_loads`) gives `solve`'s normal forces,
+/// friction ratios and contact legs' |F_m| bit for bit, under every model.
+#[test]
+fn contact_loads_equal_the_full_solve_bit_for_bit() {
+    for sim in [
+        paper_fast(0.0, 500.0),
+        design(4, 75.0, 0.1, 0.3, 0.03, 0.0, 500.0),
+        design(2, 60.0, 0.1, 0.3, 0.03, 0.0, 500.0),
+        design(6, 80.0, 0.12, 0.6, 0.08, 0.0, 500.0),
+    ] {
+        let n = sim.model.robot.legs as usize;
+        let mut full = ForceSolver::new(&sim.model);
+        let mut lean = ForceSolver::new(&sim.model);
+        let mut legs = vec![LegForce::default(); n];
+        all_instants(&sim, |kin| {
+            for m in ForceModel::ALL {
+                let f = full.solve(kin, m, &mut legs);
+                let loads = lean.contact_loads(kin, m);
+                for ((fc, l), kc) in f.contacts.iter().zip(&loads).zip(&kin.contacts) {
+                    assert_eq!(fc.is_some(), l.is_some());
+                    let (Some(c), Some(l), Some(kc)) = (fc, l, kc) else {
+                        continue;
+                    };
+                    let leg = kc.leg;
+                    assert_eq!(c.normal_n.to_bits(), l.normal_n.to_bits());
+                    assert_eq!(c.mu_required.to_bits(), l.mu_required.to_bits());
+                    assert_eq!(legs[leg].axial_n.abs().to_bits(), l.axial_abs_n.to_bits());
+                }
+            }
+        });
+    }
+}
+
 #[test]
 fn leg_mass_is_continuous_at_zero() {
     let base = paper_fast(0.0, 500.0);

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::config::{ForceConfig, ForceModel};
 use super::kinematics::{Kinematics, kinematics_at, sample_local_time};
 use super::peaks::{CyclePeaks, Extreme, ModelNeeds, PhasePeaks, RunPeaks};
-use super::refine::{ModeScan, Quantity, Refiner, fill_at_param_with, time_at_param};
+use super::refine::{ModeScan, Quantity, Refiner, fill_at_param_with, lean_badness, time_at_param};
 use super::series::{ForceSample, ForceSeries};
 use super::solver::{ForceSolver, InstantForces, LegForce};
 use crate::analysis::check_kind::{Check, CheckKind, CheckStage, ForceMeasure, Measurements};
@@ -548,6 +548,41 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                     mode,
                     s: check_param(i, pts),
                 };
+                if lean {
+                    // Massless legs: only the contacts' loads (a free leg carries no force,
+                    // its |F_m| is 0 and never the largest; its speed is taken in closed
+                    // form below).
+                    let loads = solver.contact_loads(kin, chosen);
+                    let vals = lean_badness(kin, &loads);
+                    scan.record_lean(i, kin, &vals);
+                    for (j, l) in loads.iter().enumerate() {
+                        let Some(l) = l else { continue };
+                        best[0].offer(-l.normal_n, j as u32 + 1, at);
+                        if l.normal_n > 0.0 {
+                            best[1].offer(l.mu_required, j as u32 + 1, at);
+                        } else {
+                            // Every cycle the instant stands for has it.
+                            lifted += times;
+                        }
+                    }
+                    // The contact legs in leg order (ties go to the lower leg, as below).
+                    let mut order = [(usize::MAX, 0usize); 2];
+                    for (j, ct) in kin.contacts.iter().enumerate() {
+                        if let Some(ct) = ct {
+                            order[j] = (ct.leg, j);
+                        }
+                    }
+                    if order[1].0 < order[0].0 {
+                        order.swap(0, 1);
+                    }
+                    for (leg, j) in order {
+                        if leg != usize::MAX {
+                            best[2].offer(vals[4 + j], leg_of(leg), at);
+                            best[3].offer(vals[6 + j], leg_of(leg), at);
+                        }
+                    }
+                    continue;
+                }
                 let f = solver.solve(kin, chosen, legs);
                 scan.record(i, kin, &f, legs);
                 for (j, ct) in f.contacts.iter().enumerate() {
@@ -562,10 +597,7 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                 }
                 for (k, (l, m)) in legs.iter().zip(&kin.legs).enumerate() {
                     best[2].offer(l.axial_n.abs(), leg_of(k), at);
-                    let contact = kin.contacts.iter().flatten().any(|ct| ct.leg == k);
-                    if !lean || contact {
-                        best[3].offer(m.rate_mps.abs(), leg_of(k), at);
-                    }
+                    best[3].offer(m.rate_mps.abs(), leg_of(k), at);
                 }
             }
             if !any {

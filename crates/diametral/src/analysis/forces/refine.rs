@@ -16,11 +16,22 @@
 //!   side, and Brent's method (parabolic interpolation safeguarded by golden section;
 //!   Brent 1973, ch. 5) finds the extremum inside the bracket to 2e-8 of the mode's
 //!   parameter, so the value is exact to rounding;
+//! * a mode end's value is exact (it is a scan instant), so its bracket is searched only if
+//!   the quantity rises into the mode from it: one probe at [`END_PROBE`] of the way to the
+//!   first interior point; where the value there is not above the end's, the end is the
+//!   extreme of its bracket unless the quantity turns twice within half a scan spacing (the
+//!   same unresolved feature an interior scan interval can hide, which the scan's density
+//!   rules out); most mode ends that are extreme are of this kind (a monotone approach to a
+//!   transition), and a search that converges onto the end costs 25-55 evaluations;
 //! * a bracket is searched only where it can matter: when its scan value plus four times
 //!   its second difference reaches the worst value known so far (for a parabola the peak
 //!   exceeds the best scan point of its bracket by at most half the second difference, so
 //!   this is an eightfold safety margin); the force analysis of the outputs searches every
 //!   bracket (it reports per-leg and per-phase peaks).
+//!
+//! With massless legs (`lean`) the scan holds every quantity per contact (8 rows whatever
+//! N; a free massless leg carries no force and its speed is taken in closed form) and an
+//! instant is solved by [`ForceSolver::contact_loads`], the contacts only.
 //!
 //! Where a contact's normal force reaches zero in a mode (at a scan point or a refined
 //! minimum) its friction ratio is unbounded nearby and the `normal_force` check fails; that
@@ -34,7 +45,7 @@ use super::kinematics::{
     Kinematics, fill_phase_one_contacts, fill_phase_two_contacts, fill_phase_two_state,
     kinematics_at,
 };
-use super::solver::{ForceSolver, InstantForces, LegForce};
+use super::solver::{ContactLoad, ForceSolver, InstantForces, LegForce};
 use crate::math::minimize::{Tolerance, brent_max};
 use crate::motion::phase_two::PhaseTwoEnd;
 use crate::motion::phase_two::PhaseTwoState;
@@ -46,6 +57,12 @@ const BRENT_TOL: Tolerance = Tolerance {
     rel: 2e-8,
     abs: 1e-14,
 };
+
+/// Where a mode end's bracket is probed, as a fraction of the way to the first interior
+/// scan point: close enough that a rise into the mode shows as a larger value, far enough
+/// (1e-6 of the half-spacing, about 1e-8 of the mode at 64 points) that it is not lost in
+/// rounding for any slope that could move the extreme.
+const END_PROBE: f64 = 1e-6;
 
 /// A quantity of the force checks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -79,23 +96,18 @@ impl Quantity {
     }
 }
 
-/// How bad component `comp` of quantity `q` is at one instant, as a number to maximise:
-/// the normal force negated; -inf where the quantity does not apply (no such contact, or
-/// the friction ratio of a contact whose normal force is not positive).
-/// With `lean` (massless legs, free legs not filled) a free leg's speed is left out (-inf):
-/// the free legs' quintics are taken in closed form instead.
+/// How bad component `comp` (a contact for the normal force and the friction ratio, a leg
+/// for |F_m| and |p-dot|) of quantity `q` is at one instant, as a number to maximise: the
+/// normal force negated; -inf where the quantity does not apply (no such contact, or the
+/// friction ratio of a contact whose normal force is not positive).
 fn badness(
     q: Quantity,
     comp: usize,
     kin: &Kinematics,
     f: &InstantForces,
     legs: &[LegForce],
-    lean: bool,
 ) -> f64 {
     match q {
-        Quantity::Speed if lean && !kin.contacts.iter().flatten().any(|c| c.leg == comp) => {
-            f64::NEG_INFINITY
-        }
         Quantity::Normal => f.contacts[comp].map_or(f64::NEG_INFINITY, |c| -c.normal_n),
         Quantity::Mu => match f.contacts[comp] {
             Some(c) if c.normal_n > 0.0 => c.mu_required,
@@ -106,8 +118,32 @@ fn badness(
     }
 }
 
+/// The badness of every slot of the lean layout (massless legs): per quantity, contact 0
+/// then contact 1, where |F_m| and |p-dot| are those of the contact's leg (a free massless
+/// leg carries no force, and its speed is taken in closed form); -inf for an absent
+/// contact. The same numbers as [`badness`] of the contact legs.
+pub(crate) fn lean_badness(kin: &Kinematics, loads: &[Option<ContactLoad>; 2]) -> [f64; 8] {
+    let mut v = [f64::NEG_INFINITY; 8];
+    for j in 0..2 {
+        let (Some(c), Some(l)) = (kin.contacts[j], loads[j]) else {
+            continue;
+        };
+        v[j] = -l.normal_n;
+        if l.normal_n > 0.0 {
+            v[2 + j] = l.mu_required;
+        }
+        v[4 + j] = l.axial_abs_n;
+        v[6 + j] = kin.legs[c.leg].rate_mps.abs();
+    }
+    v
+}
+
 /// The scan of one mode: every component's badness at the sorted scan instants (the mode's
 /// start, the interior points, its end), the buffer reused from mode to mode.
+///
+/// Two layouts: the full one (a component of |F_m| and |p-dot| is a leg, `4 + 2N` rows),
+/// and the lean one of massless legs (`lean`: every quantity per contact, 8 rows whatever
+/// N, the contact legs fixed within a mode; see [`lean_badness`]).
 #[derive(Debug, Clone, Default)]
 pub struct ModeScan {
     legs: usize,
@@ -115,40 +151,54 @@ pub struct ModeScan {
     width: usize,
     pts: usize,
     vals: Vec<f64>,
+    /// Lean layout: the leg of contact 0 and 1 in this mode (`usize::MAX` if absent).
+    contact_legs: [usize; 2],
 }
 
 impl ModeScan {
     /// Starts the scan of a mode with `pts` interior points for `legs` legs (`lean`: the
-    /// free legs' speeds are left out, see [`fill_at_param_with`]).
+    /// lean layout, recorded by [`ModeScan::record_lean`]).
     pub fn begin(&mut self, legs: usize, pts: usize, lean: bool) {
         self.legs = legs;
         self.lean = lean;
         self.pts = pts;
         self.width = pts + 2;
+        self.contact_legs = [usize::MAX; 2];
         self.vals.clear();
         self.vals
             .resize(self.slots() * self.width, f64::NEG_INFINITY);
     }
 
     fn slots(&self) -> usize {
-        4 + 2 * self.legs
+        if self.lean { 8 } else { 4 + 2 * self.legs }
     }
 
     /// The slot of component `comp` of `q`: contacts 0, 1 of the normal force and of the
-    /// friction ratio, then the legs' forces and speeds.
+    /// friction ratio, then the legs' (lean: the contacts') forces and speeds.
     fn slot(&self, q: Quantity, comp: usize) -> usize {
+        let per = if self.lean { 2 } else { self.legs };
         match q {
             Quantity::Normal => comp,
             Quantity::Mu => 2 + comp,
             Quantity::Force => 4 + comp,
-            Quantity::Speed => 4 + self.legs + comp,
+            Quantity::Speed => 4 + per + comp,
         }
     }
 
     fn components(&self, q: Quantity) -> usize {
         match q {
             Quantity::Normal | Quantity::Mu => 2,
+            Quantity::Force | Quantity::Speed if self.lean => 2,
             Quantity::Force | Quantity::Speed => self.legs,
+        }
+    }
+
+    /// The component a refined extreme is reported under: a contact for the normal force
+    /// and the friction ratio, a leg for |F_m| and |p-dot|.
+    fn reported(&self, q: Quantity, comp: usize) -> usize {
+        match q {
+            Quantity::Force | Quantity::Speed if self.lean => self.contact_legs[comp],
+            _ => comp,
         }
     }
 
@@ -163,21 +213,42 @@ impl ModeScan {
         }
     }
 
-    /// Records scan instant `i` in the order of [`super::analysis::fill_check_instant`]
-    /// (interior points `0..pts`, then the start, then the end).
-    pub fn record(&mut self, i: usize, kin: &Kinematics, f: &InstantForces, legs: &[LegForce]) {
-        let m = if i < self.pts {
+    /// Sorted position of scan instant `i` in the order of
+    /// [`super::analysis::fill_check_instant`] (interior points `0..pts`, then the start,
+    /// then the end).
+    fn position(&self, i: usize) -> usize {
+        if i < self.pts {
             i + 1
         } else if i == self.pts {
             0
         } else {
             self.pts + 1
-        };
+        }
+    }
+
+    /// Records scan instant `i` (see [`ModeScan::position`]) in the full layout.
+    pub fn record(&mut self, i: usize, kin: &Kinematics, f: &InstantForces, legs: &[LegForce]) {
+        debug_assert!(!self.lean, "the lean layout records through record_lean");
+        let m = self.position(i);
         for q in Quantity::ALL {
             for comp in 0..self.components(q) {
                 let s = self.slot(q, comp);
-                self.vals[s * self.width + m] = badness(q, comp, kin, f, legs, self.lean);
+                self.vals[s * self.width + m] = badness(q, comp, kin, f, legs);
             }
+        }
+    }
+
+    /// Records scan instant `i` in the lean layout: `vals` from [`lean_badness`] at `kin`.
+    pub(crate) fn record_lean(&mut self, i: usize, kin: &Kinematics, vals: &[f64; 8]) {
+        debug_assert!(self.lean, "the full layout records through record");
+        for (j, c) in kin.contacts.iter().enumerate() {
+            if let Some(c) = c {
+                self.contact_legs[j] = c.leg;
+            }
+        }
+        let m = self.position(i);
+        for (slot, v) in vals.iter().enumerate() {
+            self.vals[slot * self.width + m] = *v;
         }
     }
 }
@@ -285,17 +356,37 @@ pub struct Refiner<'a> {
     /// Leg forces buffer (N entries).
     pub legs: &'a mut [LegForce],
     /// Massless legs: the lean instants of [`fill_at_param_with`] (no free legs, no Phase II
-    /// time), and no free legs' speeds.
+    /// time) and the lean layout of the scan (which must then be lean too).
     pub lean: bool,
 }
 
 impl Refiner<'_> {
-    /// Badness of component `comp` of `q` at parameter `s`; leaves the instant in `kin`.
+    /// Badness of component `comp` of `q` at parameter `s` (in the layout of the scan,
+    /// `lean` or full); leaves the instant in `kin`.
     fn eval(&mut self, q: Quantity, comp: usize, s: f64) -> f64 {
         fill_at_param_with(self.sim, self.cycle, self.mode, s, self.kin, self.lean);
-        if q.needs_forces() {
+        if self.lean {
+            let loads = if q.needs_forces() {
+                self.solver.contact_loads(self.kin, self.model)
+            } else {
+                // Only the contact's presence matters for a speed.
+                let l = ContactLoad {
+                    normal_n: 0.0,
+                    mu_required: 0.0,
+                    axial_abs_n: 0.0,
+                };
+                [Some(l), Some(l)]
+            };
+            let slot = match q {
+                Quantity::Normal => comp,
+                Quantity::Mu => 2 + comp,
+                Quantity::Force => 4 + comp,
+                Quantity::Speed => 6 + comp,
+            };
+            lean_badness(self.kin, &loads)[slot]
+        } else if q.needs_forces() {
             let f = self.solver.solve(self.kin, self.model, self.legs);
-            badness(q, comp, self.kin, &f, self.legs, self.lean)
+            badness(q, comp, self.kin, &f, self.legs)
         } else {
             badness(
                 q,
@@ -306,7 +397,6 @@ impl Refiner<'_> {
                     residual_moment_nm: 0.0,
                 },
                 self.legs,
-                self.lean,
             )
         }
     }
@@ -314,8 +404,9 @@ impl Refiner<'_> {
     /// Refines the scanned extremes of the quantities `qs`: for every bracket that can
     /// matter (see the module docs; with `thresholds` `None` every bracket, else those that
     /// can reach `thresholds[q]`, which is raised by each refined value), the true extreme
-    /// inside it is offered to `offer(q, comp, badness, s, kin)` with its parameter `s` and
-    /// `kin` at its instant.
+    /// inside it is offered to `offer(q, comp, badness, s, kin)` with its component (a
+    /// contact for the normal force and the friction ratio, a leg for |F_m| and |p-dot|),
+    /// its parameter `s` and `kin` at its instant.
     /// Offers are never less extreme than the bracket's scan value.
     pub fn refine(
         &mut self,
@@ -328,6 +419,7 @@ impl Refiner<'_> {
         if w < 3 {
             return;
         }
+        debug_assert_eq!(scan.lean, self.lean, "the scan's layout is the refiner's");
         // Contacts whose normal force reaches zero in this mode (at a scan point or at a
         // refined minimum): their friction ratio is unbounded near there (and the
         // `normal_force` check fails), so it is not refined.
@@ -378,6 +470,15 @@ impl Refiner<'_> {
                         scan.param((m + 1).min(w - 1)),
                     );
                     let (x0, f0) = if m == 0 || m + 1 == w {
+                        // A mode end: searched only if the quantity rises into the mode
+                        // from it (see the module docs).
+                        let (end, inner) = if m == 0 { (a, b) } else { (b, a) };
+                        let probe = end + END_PROBE * (inner - end);
+                        // (NaN counts as not rising.)
+                        let rising = self.eval(q, comp, probe) > v;
+                        if !rising {
+                            continue;
+                        }
                         let x = 0.5 * (a + b);
                         (x, self.eval(q, comp, x))
                     } else {
@@ -397,7 +498,7 @@ impl Refiner<'_> {
                     if q == Quantity::Normal && fx >= 0.0 {
                         unloaded[comp] = true;
                     }
-                    offer(q, comp, fx, x, self.kin);
+                    offer(q, scan.reported(q, comp), fx, x, self.kin);
                 }
             }
         }

@@ -80,6 +80,17 @@ impl ContactForce {
     }
 }
 
+/// The loads of one contact that the force checks read ([`ForceSolver::contact_loads`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactLoad {
+    /// Ground force along +y [N] (`ContactForce::normal_n`).
+    pub normal_n: f64,
+    /// |t| / n, or +inf when n <= 0 (`ContactForce::mu_required`).
+    pub mu_required: f64,
+    /// |F_m| of the contact leg [N] (|`LegForce::axial_n`|).
+    pub axial_abs_n: f64,
+}
+
 /// Contact forces and the Phase II residual at one instant; the per-leg forces go into a
 /// caller-provided slice.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -176,7 +187,7 @@ impl ForceSolver {
             // Massless legs: free legs carry nothing, and only the contact legs' axes are
             // needed (the leg-mass terms below would all be exact zeros).
             for c in kin.contacts.iter().flatten() {
-                self.scratch[c.leg].u = Vec2::polar(kin.angle_rad + c.leg as f64 * self.phi);
+                self.scratch[c.leg].u = self.axis(kin, c.leg);
             }
         } else {
             for (k, (s, lm)) in self.scratch.iter_mut().zip(&kin.legs).enumerate() {
@@ -216,9 +227,53 @@ impl ForceSolver {
         self.m_b = m_b;
     }
 
+    /// The axis u_k of leg `k` at `kin` (the module docs' psi + k phi).
+    fn axis(&self, kin: &Kinematics, k: usize) -> Vec2 {
+        Vec2::polar(kin.angle_rad + k as f64 * self.phi)
+    }
+
     fn contact_dir(&self, c: &ContactPoint) -> Vec2 {
         let u = self.scratch[c.leg].u;
         if c.reference_end { u } else { -u }
+    }
+
+    /// What the force checks read at an instant of massless legs, per contact (0 rear, 1
+    /// front / pivot; `None` where absent): the same numbers as [`ForceSolver::solve`]'s
+    /// `normal_n`, `mu_required` and the contact leg's |`axial_n`|, bit for bit, without the
+    /// free legs, the couples, the transverse forces and the powers. `kin` needs only its
+    /// accelerations and contacts (the lean fills). Massless legs only (M_r = 0, not
+    /// [`ForceSolver::with_leg_dynamics`]).
+    pub fn contact_loads(
+        &mut self,
+        kin: &Kinematics,
+        model: ForceModel,
+    ) -> [Option<ContactLoad>; 2] {
+        debug_assert!(self.skip_massless, "contact_loads is for massless legs");
+        // `prepare`'s massless branch: no free leg and no leg-mass term.
+        self.f_b = (kin.acceleration - self.gravity) * self.md;
+        self.m_b = self.ic * kin.spin_accel;
+        self.m_contact = [Vec2::default(); 2];
+        for c in kin.contacts.iter().flatten() {
+            self.scratch[c.leg].u = self.axis(kin, c.leg);
+        }
+        let b = match kin.contacts {
+            [Some(p), Some(q)] => self.two_contacts(model, &p, &q),
+            [None, Some(_)] => [Vec2::default(), self.f_b],
+            _ => [Vec2::default(); 2],
+        };
+        let mut out = [None, None];
+        for (j, o) in out.iter_mut().enumerate() {
+            let Some(c) = kin.contacts[j] else { continue };
+            let bj = b[j];
+            let g = bj + self.m_contact[j];
+            let (t, n) = (g.z + 0.0, g.y + 0.0);
+            *o = Some(ContactLoad {
+                normal_n: n,
+                mu_required: if n > 0.0 { t.abs() / n } else { f64::INFINITY },
+                axial_abs_n: (-bj.dot(self.scratch[c.leg].u) + 0.0).abs(),
+            });
+        }
+        out
     }
 
     /// Second half of [`ForceSolver::solve`], after [`ForceSolver::prepare`] on the same
