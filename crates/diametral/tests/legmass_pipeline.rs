@@ -367,3 +367,48 @@ fn design_limits_least_rate_with_leg_mass_agrees_with_simulate() {
         eprintln!("M_r 2 kg {im:?}: least rate {lower} ({named})");
     }
 }
+
+/// The actuator input from the energy identity (W_I = Delta E over Phase I for the rigid
+/// models, W_II the work integrated with the Phase II motion, the speed jump from the
+/// whole robot's touchdown) equals the energy table's adaptive quadrature of F_m p-dot,
+/// cycle by cycle, with leg mass (completing and stalled runs); `particle` keeps the
+/// quadrature.
+#[test]
+fn actuator_input_with_leg_mass_from_the_energy_identity_is_the_quadratures() {
+    use diametral::energy::{cycle_input_exact, energy_table};
+    use diametral::forces::ForceModel;
+    let mut checked = 0;
+    let mut worst: f64 = 0.0;
+    for (mr, rate, im) in [
+        (0.5, 0.3, ImpactModel::Paper),
+        (2.0, 0.3, ImpactModel::RigidBody),
+        (1.0, 0.25, ImpactModel::Paper),
+        (1.0, 0.6, ImpactModel::RigidBody),
+    ] {
+        let m = model(mr, rate, im);
+        let motion = solve_with_legs(&m, &params(0.0)).motion;
+        for fm in [ForceModel::MinFriction, ForceModel::Particle] {
+            let table = energy_table(&motion, fm);
+            let mut kin = Kinematics::new(m.robot.legs as usize);
+            for (c, row) in table.cycles.iter().enumerate() {
+                let exact = cycle_input_exact(&motion, c as u32, fm, &mut kin);
+                if !fm.is_rigid() {
+                    assert!(exact.is_none());
+                    continue;
+                }
+                let (w, d) = exact.expect("rigid model");
+                let scale = row.phase1_work_j.abs() + row.phase2_work_j.abs() + 1.0;
+                assert!(
+                    (w - row.input_j).abs() < 1e-9 * scale,
+                    "M_r {mr} {rate} {im:?} {fm:?} cycle {c}: {w} vs {}",
+                    row.input_j
+                );
+                assert_eq!(d, row.distance_m);
+                worst = worst.max((w - row.input_j).abs() / scale);
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 10, "{checked}");
+    eprintln!("identity vs quadrature: {checked} cycles, worst {worst:.1e} relative");
+}

@@ -516,14 +516,19 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
 
 /// Actuator input W_I + W_II + E_jump [J] of solved cycle `c` of `sim` under `force_model`,
 /// and its travel [m] (the step length if it completed, else 0), from the energy identity
-/// instead of quadrature where it is exact: with massless legs and a rigid model the
-/// Phase I work is the change of mechanical energy, W_I = E(end) - E(start) (every
-/// Newton-Euler equation holds, the contacts do not move, the bearings do no work); the
-/// `particle` model drops the core's rotational equation and so is short by the change of
-/// the core's spin energy, W_I = Delta E - Delta(1/2 I_c psi-dot^2); W_II = 0 (massless free
-/// legs). Returns `None` with leg mass: the Phase II work of the free legs has no such
-/// form (use the [`energy_table`] quadrature). The table's quadrature is the test oracle of
-/// this identity.
+/// instead of quadrature where it is exact. With a rigid model the Phase I work is the
+/// change of mechanical energy, W_I = E(end) - E(start) (every Newton-Euler equation
+/// holds, the contacts do not move, the bearings do no work), with or without leg mass;
+/// the `particle` model drops the core's rotational equation and so, for massless legs, is
+/// short by the change of the core's spin energy, W_I = Delta E - Delta(1/2 I_c psi-dot^2).
+/// W_II = 0 for massless free legs; with leg mass it is the actuator work the Phase II
+/// integration carries with the motion (`motion::phase_two_legs`, whose energy balance
+/// closes to ~1e-10 relative): in Phase II only the free legs' actuators work, and their
+/// forces follow from each free leg's axial Newton equation whatever the force model.
+/// E_jump is the jump from the state the touchdown leaves (the whole robot's impact with
+/// leg mass) to the profile's start. Returns `None` for the `particle` model with leg mass
+/// (its shortfall has no such form; use the [`energy_table`] quadrature). The table's
+/// quadrature is the test oracle of this identity.
 pub fn cycle_input_exact(
     sim: &Motion,
     c: u32,
@@ -532,7 +537,12 @@ pub fn cycle_input_exact(
 ) -> Option<(f64, f64)> {
     let model = &sim.model;
     let span = &sim.spans[c as usize];
-    if model.robot.leg_mass_kg > 0.0 {
+    let leg_mass = model.robot.leg_mass_kg > 0.0;
+    if leg_mass && !force_model.is_rigid() {
+        return None;
+    }
+    let legs = sim.leg_cycle(c);
+    if leg_mass && legs.is_none() {
         return None;
     }
     let t1 = span.t1e - span.t1s;
@@ -547,14 +557,22 @@ pub fn cycle_input_exact(
         let ic = model.mass.inertia_kgm2;
         work -= 0.5 * ic * spin_e * spin_e - 0.5 * ic * spin_s * spin_s;
     }
-    let PhaseTwoEnd::Touchdown { beta_rate, .. } = span.phase_two.end else {
+    if let Some(lc) = legs
+        && span.t2e > span.t1e
+    {
+        work += lc.phase_two.work_j;
+    }
+    let PhaseTwoEnd::Touchdown { beta_rate, .. } = sim.phase_two_end(c) else {
         return Some((work, 0.0));
     };
     let p1 = &model.phase_one;
-    let td = touchdown(model.gait.impact_model, p1, beta_rate, model.mass);
+    let rate_after = match legs.and_then(|lc| lc.touchdown) {
+        Some(td) => td.rate_after,
+        None => touchdown(model.gait.impact_model, p1, beta_rate, model.mass).rate_after,
+    };
     let left = p1.state_from_extension(
         model.geometry.min_extension_m,
-        p1.extension_per_theta(model.geometry.theta0_rad) * td.rate_after,
+        p1.extension_per_theta(model.geometry.theta0_rad) * rate_after,
         0.0,
     );
     fill_phase_one(sim, c + 1, span.t2e, 0.0, &left, kin);

@@ -33,7 +33,9 @@
 //!
 //! The state (beta, beta-dot, W) is integrated by Verner's 9(8) pair with its interpolant
 //! (`rkv988e` of the `differential-equations` crate: adaptive, with events and dense output
-//! through its `Solout` hook), at relative tolerance [`RTOL`]. (Its DOP853 was the first
+//! through its `Solout` hook), at relative tolerance [`RTOL`], in pieces between the
+//! plans' breakpoints ([`LegSystem::breakpoints`]: the right-hand side is only continuous
+//! where a quintic starts or ends). (Its DOP853 was the first
 //! choice; its dense output in v0.7.0 evaluates the higher-order terms of Hairer's
 //! interpolant with the factors s and 1 - s swapped, an interior error of ~3e-8 where the
 //! steps are accurate to 1e-13, too coarse for event times within 1e-9 s.) Events are
@@ -69,6 +71,9 @@ pub const EVENT_TOL_S: f64 = 1e-13;
 /// A ground contact is an end (or the core) below this height [m] (negative: rounding at
 /// the lifting and landing instants, where an end is exactly on the ground, is not one).
 pub const GROUND_TOL_M: f64 = -1e-12;
+/// A plan's breakpoint closer than this to the current start of a piece of the
+/// integration is not split at [s].
+const BREAK_MIN_S: f64 = 1e-12;
 /// Longest Phase II the integration follows [s] (a stall that balances almost exactly on
 /// the upright can take arbitrarily long).
 pub const MAX_DURATION_S: f64 = 60.0;
@@ -314,6 +319,24 @@ impl LegSystem {
         &self.setup
     }
 
+    /// Local times in (0, [`MAX_DURATION_S`]) where a leg's quintic starts or ends (the
+    /// right-hand side is not smooth there), ascending.
+    pub fn breakpoints(&self) -> Vec<f64> {
+        let t0 = self.setup.t_start_s;
+        let mut out: Vec<f64> = self
+            .plans
+            .iter()
+            .flat_map(|p| match *p {
+                Plan::Move { t0: a, dt, .. } => [a - t0, a + dt - t0],
+                _ => [f64::NAN; 2],
+            })
+            .filter(|&t| t > 0.0 && t < MAX_DURATION_S)
+            .collect();
+        out.sort_by(f64::total_cmp);
+        out.dedup();
+        out
+    }
+
     /// Planned motion of leg `k`'s reference end at local time `tau`.
     pub fn leg_motion(&self, k: usize, tau: f64) -> LegMotion {
         self.plans[k].at(self.setup.t_start_s + tau, self.travel)
@@ -550,6 +573,10 @@ struct Recorder<'a> {
     done: Option<(Found, f64, [f64; 3])>,
     evals: usize,
     last_f: Option<(f64, [f64; 3])>,
+    /// The last accepted step's end.
+    last: Option<(f64, [f64; 3])>,
+    /// The largest of the last two accepted steps (the last may be cut to a breakpoint).
+    step_h: f64,
 }
 
 impl Recorder<'_> {
@@ -614,6 +641,8 @@ impl Solout<f64, [f64; 3]> for Recorder<'_> {
             return ControlFlag::Continue;
         }
         let h = t_curr - t_prev;
+        self.step_h = h.max(self.steps.last().map_or(0.0, |s| s.h));
+        self.last = Some((t_curr, *y_curr));
         let mut ys = [*y_prev; INNER + 2];
         let mut fs = [[0.0; 3]; INNER + 2];
         fs[0] = match self.last_f {
@@ -715,6 +744,8 @@ impl LegPhaseTwo {
             done: None,
             evals: 0,
             last_f: None,
+            last: None,
+            step_h: 0.0,
         };
         let mut evaluations = 0;
         let mut accepted = 0;
@@ -726,14 +757,39 @@ impl LegPhaseTwo {
                 rec.apex = Some((0.0, y0));
                 rec.done = Some((Found::FallBack, 0.0, y0));
             } else {
-                let mut method = ExplicitRungeKutta::rkv988e()
-                    .rtol(rtol)
-                    .atol(atol)
-                    .max_steps(1_000_000);
+                // Piecewise between the plans' breakpoints: the right-hand side is only C0
+                // where a quintic starts or ends (its third derivative jumps), and a step
+                // across such an instant is rejected until the steps shrink onto it (the
+                // landing leg's move ends at the schedule's touchdown, next to the event).
                 let rhs = Rhs(&system);
-                if let Ok(sol) = solve_ode(&mut method, &rhs, 0.0, MAX_DURATION_S, &y0, &mut rec) {
-                    evaluations = sol.evals.function;
-                    accepted = sol.steps.accepted;
+                let mut t0: f64 = 0.0;
+                let mut y = y0;
+                let mut h0: f64 = 0.0;
+                let ends = system.breakpoints();
+                for &te in ends.iter().chain(std::iter::once(&MAX_DURATION_S)) {
+                    if te <= t0 + BREAK_MIN_S {
+                        continue;
+                    }
+                    let mut method = ExplicitRungeKutta::rkv988e()
+                        .rtol(rtol)
+                        .atol(atol)
+                        .max_steps(1_000_000);
+                    if h0 > 0.0 {
+                        method = method.h0(h0.min(te - t0));
+                    }
+                    match solve_ode(&mut method, &rhs, t0, te, &y, &mut rec) {
+                        Ok(sol) => {
+                            evaluations += sol.evals.function;
+                            accepted += sol.steps.accepted;
+                        }
+                        Err(_) => break,
+                    }
+                    if rec.done.is_some() {
+                        break;
+                    }
+                    let Some((t, yl)) = rec.last else { break };
+                    (t0, y) = (t, yl);
+                    h0 = rec.step_h;
                 }
             }
         } else {
@@ -741,10 +797,7 @@ impl LegPhaseTwo {
         }
         evaluations += rec.evals;
         let (found, t_end, y_end) = rec.done.unwrap_or_else(|| {
-            let last = rec.steps.last().map_or((0.0, y0), |st| {
-                let t = st.t0 + st.h;
-                (t, [st.eval(t, 0), st.eval(t, 1), st.eval(t, 2)])
-            });
+            let last = rec.last.unwrap_or((0.0, y0));
             (Found::FallBack, last.0, last.1)
         });
         let (acc_end, _) = system.accel_power(t_end, y_end[0], y_end[1]);

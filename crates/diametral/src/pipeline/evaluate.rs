@@ -249,15 +249,18 @@ fn cost_of_transport(
         (model.mass.mass_kg + robot.leg_mass_kg * f64::from(robot.legs)) * robot.gravity_mps2;
     let rep = motion.repetition;
     let (mut input, mut distance) = (0.0, 0.0);
-    let table = (robot.leg_mass_kg > 0.0).then(|| energy_table(motion, config.model));
+    // The quadrature only where the identity has no exact form (`particle` with leg mass).
+    let mut table = None;
     for c in 0..motion.spans.len() as u32 {
-        let (w, dist) = match &table {
-            Some(t) => (
-                t.cycles[c as usize].input_j,
-                t.cycles[c as usize].distance_m,
-            ),
-            None => cycle_input_exact(motion, c, config.model, ws.kinematics(model))
-                .expect("massless legs"),
+        let (w, dist) = match cycle_input_exact(motion, c, config.model, ws.kinematics(model)) {
+            Some(x) => x,
+            None => {
+                let t = table.get_or_insert_with(|| energy_table(motion, config.model));
+                (
+                    t.cycles[c as usize].input_j,
+                    t.cycles[c as usize].distance_m,
+                )
+            }
         };
         let m = f64::from(rep.multiplicity(c));
         input += m * w;
