@@ -91,6 +91,8 @@ pub struct ClearanceScratch {
     pub(crate) minima: Vec<GridMinimum>,
     /// One end's local minima in one mode: (value, second difference, grid index).
     local: Vec<(f64, f64, u32)>,
+    /// Every end's value at every mode's ends (see `boundary::include_boundaries_and_minima`).
+    at_ends: Vec<f64>,
 }
 
 /// The Phase I grid, uniform in time: the same in every cycle (the profile restarts from
@@ -424,6 +426,7 @@ pub fn dynamic_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> Dyn
     super::boundary::include_boundaries_and_minima(
         sim,
         &mut scratch.minima,
+        &mut scratch.at_ends,
         &mut ext.free,
         &mut ext.swing,
     );
@@ -465,6 +468,7 @@ pub fn grid_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> Dynami
         half,
         minima,
         local,
+        at_ends: _,
     } = scratch;
     minima.clear();
     phase_one_grid(model, pts, p1);
