@@ -29,7 +29,9 @@
 //! functions the output samples use.
 
 use crate::analysis::forces::refine::{phase_two_param, time_at_param};
-use crate::math::minimize::{Tolerance, brent_min};
+use crate::math::minimize::{
+    Tolerance, brent_min, end_bracket_is_monotone, end_bracket_may_be_monotone,
+};
 use crate::motion::phase_two::PhaseTwoEnd;
 use crate::motion::run::{
     EventKind, Mode, Motion, Sample, core_state, leg_protrusion, phase_two_sample,
@@ -299,45 +301,6 @@ fn end_value_index(n_ends: usize, c: u32, mode: Mode, at_end: bool, e: usize) ->
         Mode::PhaseTwo => 1,
     };
     ((c as usize * 2 + m) * 2 + usize::from(at_end)) * n_ends + e
-}
-
-/// Whether a bracket reaching a mode's end cannot hold a value below the end's: `b` the
-/// value at the mode's end, and the values `fq`, `f0`, `f1` a quarter, a half and one and a
-/// half grid steps in (the last two are the check points next to the end). A NaN `b` (no
-/// value there) is never monotone.
-///
-/// With the four values rising away from the end (`b < fq < f0 < f1`, `b` below `fq` by
-/// more than rounding), a point of the bracket below `b` needs, somewhere in the bracket, a
-/// second derivative of at least
-/// `min(gq / (h/4), (fq + f0 - 2 b) / (h/4)^2, (f0 + f1 - 2 b) / h^2)`, gq = (fq - b) / (h/4):
-/// by the mean value theorem, a dip below `b` within the first quarter step turns the slope
-/// from negative to at least gq within h/4, and a dip between two of the later points falls
-/// by more than the first's height above `b` and rises by more than the second's within
-/// their distance. The four values measure the second derivative twice (the parabolas
-/// through the first three and the last three); the bracket is skipped when the needed
-/// curvature is more than 32 times the larger measured one: the margin of the interior
-/// brackets' pruning (a dip of four second differences against a parabola's eighth). The
-/// quarter point keeps a curvature that changes sign between the check points (a dip hard
-/// by the end, whose three-point curvature cancels) from passing as a straight rise.
-pub(crate) fn end_bracket_is_monotone(b: f64, fq: f64, f0: f64, f1: f64) -> bool {
-    if !(b.is_finite() && fq - b > 1e-12 * b.abs() && f0 > fq && f1 > f0) {
-        return false;
-    }
-    // In units of the grid step h = 1: points at 0, 1/4, 1/2, 3/2.
-    let (sq, s1) = ((fq - b) / 0.25, (f0 - fq) / 0.25);
-    let s2 = f1 - f0;
-    let near = ((s1 - sq) / 0.25).abs();
-    let far = ((s2 - s1) / 0.625).abs();
-    let needed = (sq / 0.25)
-        .min((fq + f0 - 2.0 * b) / 0.0625)
-        .min(f0 + f1 - 2.0 * b);
-    needed > 32.0 * near.max(far)
-}
-
-/// Whether `end_bracket_is_monotone` can hold before the quarter point is computed.
-#[inline]
-fn end_bracket_may_be_monotone(b: f64, f0: f64, f1: f64) -> bool {
-    b.is_finite() && f0 - b > 1e-12 * b.abs() && f1 > f0
 }
 
 /// The sample of `mode` of cycle `c` at grid parameter `s` in (0, 1) (the grid's own

@@ -46,7 +46,7 @@ pub fn fill_phase_two_state(
     st: &PhaseTwoState,
     out: &mut Kinematics,
 ) {
-    fill_phase_two_inner(sim, cycle, t1e, tau, st, out, true);
+    fill_phase_two_inner(sim, cycle, t1e, tau, st, st.beta.sin_cos(), out, true);
 }
 
 /// [`fill_phase_two_state`] without the free legs (their entries of `out.legs` are left as
@@ -60,15 +60,30 @@ pub fn fill_phase_two_contacts(
     st: &PhaseTwoState,
     out: &mut Kinematics,
 ) {
-    fill_phase_two_inner(sim, cycle, t1e, tau, st, out, false);
+    fill_phase_two_inner(sim, cycle, t1e, tau, st, st.beta.sin_cos(), out, false);
 }
 
+/// [`fill_phase_two_contacts`] with `st.beta.sin_cos()` already known (`sin_cos_beta`).
+pub(crate) fn fill_phase_two_contacts_with(
+    sim: &Motion,
+    cycle: u32,
+    t1e: f64,
+    tau: f64,
+    st: &PhaseTwoState,
+    sin_cos_beta: (f64, f64),
+    out: &mut Kinematics,
+) {
+    fill_phase_two_inner(sim, cycle, t1e, tau, st, sin_cos_beta, out, false);
+}
+
+#[allow(clippy::too_many_arguments)]
 fn fill_phase_two_inner(
     sim: &Motion,
     cycle: u32,
     t1e: f64,
     tau: f64,
     st: &PhaseTwoState,
+    (sb, cb): (f64, f64),
     out: &mut Kinematics,
     free_legs: bool,
 ) {
@@ -77,7 +92,6 @@ fn fill_phase_two_inner(
     let n = model.robot.legs as usize;
     let travel = model.leg_travel_m();
     let rho = g.pivot_radius_m;
-    let (sb, cb) = st.beta.sin_cos();
     let cf = f64::from(cycle);
     let q = Vec2::new((cf + 1.0) * g.step_length_m, 0.0);
     let t = t1e + tau;
@@ -141,5 +155,34 @@ pub fn sample_local_time(sim: &Motion, i: usize) -> f64 {
     match s.mode {
         Mode::PhaseOne => s.t_s - span.t1s,
         Mode::PhaseTwo => s.t_s - span.t1e,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::hint::black_box;
+
+    /// The lean Phase II instant takes cos(beta) for beta-ddot from the pose's sin_cos:
+    /// that is the same number as cos (and sin the same as sin), bit for bit, over the
+    /// angles of a Phase II and beyond.
+    #[test]
+    fn sin_cos_is_sin_and_cos_bit_for_bit() {
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        for i in 0..200_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let u = (x >> 11) as f64 / (1u64 << 53) as f64;
+            let a = if i % 2 == 0 {
+                u * std::f64::consts::PI
+            } else {
+                (u - 0.5) * 40.0
+            };
+            // black_box: separate calls of sin and cos (not fused into one sincos).
+            let (s, c) = a.sin_cos();
+            let (s1, c1) = (black_box(a).sin(), black_box(a).cos());
+            assert_eq!(s.to_bits(), s1.to_bits(), "sin {a}");
+            assert_eq!(c.to_bits(), c1.to_bits(), "cos {a}");
+        }
     }
 }

@@ -16,13 +16,14 @@
 //!   side, and Brent's method (parabolic interpolation safeguarded by golden section;
 //!   Brent 1973, ch. 5) finds the extremum inside the bracket to 2e-8 of the mode's
 //!   parameter, so the value is exact to rounding;
-//! * a mode end's value is exact (it is a scan instant), so its bracket is searched only if
-//!   the quantity rises into the mode from it: one probe at [`END_PROBE`] of the way to the
-//!   first interior point; where the value there is not above the end's, the end is the
-//!   extreme of its bracket unless the quantity turns twice within half a scan spacing (the
-//!   same unresolved feature an interior scan interval can hide, which the scan's density
-//!   rules out); most mode ends that are extreme are of this kind (a monotone approach to a
-//!   transition), and a search that converges onto the end costs 25-55 evaluations;
+//! * a mode end's value is exact (it is a scan instant), so its bracket is skipped where
+//!   the values falling away from it (the end, a point a quarter of a scan spacing in, and
+//!   the two scan points next to it) prove by the mean value theorem, with the same 32-fold
+//!   curvature margin as the clearance refinement's, that nothing in it is more extreme
+//!   ([`end_bracket_is_monotone`], shared with the clearance refinement): most mode ends
+//!   that are extreme are a monotone approach to a transition, where a search only
+//!   converges onto the end (25-55 evaluations at the interior tolerance; a mode end's
+//!   bracket that is searched is searched to [`END_TOL`]);
 //! * a bracket is searched only where it can matter: when its scan value plus four times
 //!   its second difference reaches the worst value known so far (for a parabola the peak
 //!   exceeds the best scan point of its bracket by at most half the second difference, so
@@ -42,11 +43,13 @@
 
 use super::config::ForceModel;
 use super::kinematics::{
-    Kinematics, fill_phase_one_contacts, fill_phase_two_contacts, fill_phase_two_state,
+    Kinematics, fill_phase_one_contacts, fill_phase_two_contacts_with, fill_phase_two_state,
     kinematics_at,
 };
 use super::solver::{ContactLoad, ForceSolver, InstantForces, LegForce};
-use crate::math::minimize::{Tolerance, brent_max};
+use crate::math::minimize::{
+    Tolerance, brent_max, end_bracket_is_monotone, end_bracket_may_be_monotone,
+};
 use crate::motion::phase_two::PhaseTwoEnd;
 use crate::motion::phase_two::PhaseTwoState;
 use crate::motion::run::{Mode, Motion};
@@ -58,11 +61,15 @@ const BRENT_TOL: Tolerance = Tolerance {
     abs: 1e-14,
 };
 
-/// Where a mode end's bracket is probed, as a fraction of the way to the first interior
-/// scan point: close enough that a rise into the mode shows as a larger value, far enough
-/// (1e-6 of the half-spacing, about 1e-8 of the mode at 64 points) that it is not lost in
-/// rounding for any slope that could move the extreme.
-const END_PROBE: f64 = 1e-6;
+/// The tolerance of a mode end's bracket that its monotone test did not skip: 1e-6 of the
+/// mode's parameter. There the search mostly converges onto the end, which is exact
+/// already (the offer is then not taken); where it finds an interior extreme, its value is
+/// still exact to rounding (an error d in the argument of a smooth extreme changes the
+/// value by ~f'' d^2 / 2, about 1e-12 of it), only its instant is located more loosely.
+const END_TOL: Tolerance = Tolerance {
+    rel: 1e-6,
+    abs: 1e-6,
+};
 
 /// A quantity of the force checks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -308,12 +315,15 @@ pub fn fill_at_param_with(
             let (beta, falling) = phase_two_param(p2, s);
             if lean {
                 let rate = p2.rate_at(beta);
+                // One sin_cos for the pose and Eq. (19)'s beta-ddot = -k cos(beta) (the cos of
+                // sin_cos is cos's, bit for bit: see the test in kinematics.rs).
+                let (sb, cb) = beta.sin_cos();
                 let st = PhaseTwoState {
                     beta,
                     beta_rate: if falling { -rate } else { rate },
-                    beta_accel: -p2.k * beta.cos(),
+                    beta_accel: -p2.k * cb,
                 };
-                fill_phase_two_contacts(sim, c, span.t1e, f64::NAN, &st, kin);
+                fill_phase_two_contacts_with(sim, c, span.t1e, f64::NAN, &st, (sb, cb), kin);
             } else {
                 let (tau, st) = p2.state_at_beta(beta, falling);
                 fill_phase_two_state(sim, c, span.t1e, tau, &st, kin);
@@ -439,6 +449,11 @@ impl Refiner<'_> {
                     if !v.is_finite() {
                         continue;
                     }
+                    // Most points: an interior point below a neighbour (the tests below, in
+                    // a cheaper form).
+                    if m > 0 && m + 1 < w && (row[m - 1] > v || row[m + 1] > v) {
+                        continue;
+                    }
                     let left = (m > 0).then(|| row[m - 1]);
                     let right = (m + 1 < w).then(|| row[m + 1]);
                     if left.is_some_and(|l| l > v) || right.is_some_and(|r| r > v) {
@@ -470,22 +485,34 @@ impl Refiner<'_> {
                         scan.param((m + 1).min(w - 1)),
                     );
                     let (x0, f0) = if m == 0 || m + 1 == w {
-                        // A mode end: searched only if the quantity rises into the mode
-                        // from it (see the module docs).
-                        let (end, inner) = if m == 0 { (a, b) } else { (b, a) };
-                        let probe = end + END_PROBE * (inner - end);
-                        // (NaN counts as not rising.)
-                        let rising = self.eval(q, comp, probe) > v;
-                        if !rising {
+                        // A mode end (exact already): skipped where the values falling away
+                        // from it prove that nothing in the bracket is more extreme (see
+                        // the module docs; the badness is maximised, the proof is for a
+                        // minimum: negated).
+                        let (f1, f2, quarter) = if m == 0 {
+                            (row[1], row[2], 0.25 / scan.pts as f64)
+                        } else {
+                            (row[w - 2], row[w - 3], 1.0 - 0.25 / scan.pts as f64)
+                        };
+                        // The quarter point is the bracket's middle, where the search
+                        // starts.
+                        let fq = self.eval(q, comp, quarter);
+                        if w >= 4
+                            && end_bracket_may_be_monotone(-v, -f1, -f2)
+                            && end_bracket_is_monotone(-v, -fq, -f1, -f2)
+                        {
                             continue;
                         }
-                        let x = 0.5 * (a + b);
-                        (x, self.eval(q, comp, x))
+                        (quarter, fq)
                     } else {
                         (scan.param(m), v)
                     };
-                    let best =
-                        brent_max(|s| self.eval(q, comp, s), a, b, Some((x0, f0)), BRENT_TOL);
+                    let tol = if m == 0 || m + 1 == w {
+                        END_TOL
+                    } else {
+                        BRENT_TOL
+                    };
+                    let best = brent_max(|s| self.eval(q, comp, s), a, b, Some((x0, f0)), tol);
                     let (x, fx) = (best.x, best.f);
                     if !fx.is_finite() || fx <= v {
                         continue;
