@@ -39,9 +39,10 @@ fn main() {
     let run = solve_with_legs(&model, &params);
     let el = start.elapsed().as_secs_f64();
     println!(
-        "{:?} sweeps {} integrations {} change {:.3e} consistent {} ({:.1} us)",
+        "{:?} sweeps {} newton {} integrations {} change {:.3e} consistent {} ({:.1} us)",
         run.motion.outcome.status,
         run.sweeps,
+        run.newton_iterations,
         run.integrations,
         run.fixed_point_change_s,
         run.consistent,

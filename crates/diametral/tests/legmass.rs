@@ -641,4 +641,74 @@ mod runs {
             assert!((d[0] - d[2]).abs() > 1e-6, "{d:?}");
         }
     }
+
+    /// Every cycle re-simulated from scratch on the run's reported schedule (Phase I to
+    /// the braking instant with the free legs on it, the braking impact, the Phase II
+    /// integration): the largest |F_c - T2_c| over the cycles, F_c the re-simulated
+    /// duration and T2_c the reported one.
+    fn fixed_point_residual(model: &Model, run: &diametral::motion::run_legs::LegRun) -> f64 {
+        use diametral::motion::body::{Kinematics as Kin, fill_phase_one_with};
+        use diametral::motion::impact_legs::braking_with_legs;
+        let p1 = &model.phase_one;
+        let t1 = p1.duration_s();
+        let mut worst: f64 = 0.0;
+        for (c, span) in run.motion.spans.iter().enumerate() {
+            let mut before = Kin::new(model.robot.legs as usize);
+            let sched = &run.motion.schedule;
+            fill_phase_one_with(
+                model,
+                sched,
+                c as u32,
+                span.t1s,
+                t1,
+                &p1.state(t1),
+                &mut before,
+            );
+            let brake = braking_with_legs(model, model.gait.impact_model, &before);
+            let setup =
+                LegPhaseTwoSetup::for_cycle(model, sched, c as u32, span.t1e, brake.rate_after);
+            let again = LegPhaseTwo::solve(setup);
+            assert!(again.completes(), "cycle {c}");
+            worst = worst.max((again.duration_s - (span.t2e - span.t1e)).abs());
+        }
+        worst
+    }
+
+    /// Just above the least rate that completes (paper robot, 1 kg, `rigid_body`, 3
+    /// cycles), where the schedule's fixed point is nearly singular (a fold of the
+    /// completing plans): the former Gauss-Seidel sweeps contracted by ~0.6 per sweep and
+    /// at 0.2732915084 m/s stopped at their cap of 30 sweeps unconverged (change 1.02e-11 s,
+    /// reported inconsistent). The quasi-Newton iteration converges there, and its run
+    /// satisfies the fixed-point equation: every cycle re-simulated on the reported schedule
+    /// lasts what the schedule says, to the tolerance.
+    #[test]
+    fn the_fixed_point_converges_next_to_the_least_rate() {
+        use diametral::motion::run_legs::FIXED_POINT_TOL_S;
+        for rate in [0.2732915084, 0.27329151, 0.3] {
+            let g = Gait {
+                impact_model: ImpactModel::RigidBody,
+                ..gait(70.0, rate)
+            };
+            let model = Model::new(&robot(1.0), &g).unwrap();
+            let run = solve_with_legs(&model, &params());
+            assert!(
+                run.consistent,
+                "{rate}: change {}",
+                run.fixed_point_change_s
+            );
+            assert_eq!(run.motion.outcome.status, Status::Completed, "{rate}");
+            assert!(run.fixed_point_change_s <= FIXED_POINT_TOL_S);
+            assert_eq!(build_schedule(&run.motion), run.motion.schedule);
+            let r = fixed_point_residual(&model, &run);
+            assert!(
+                r <= 2.0 * FIXED_POINT_TOL_S,
+                "{rate}: re-simulated residual {r:e}"
+            );
+            eprintln!(
+                "{rate}: {} quasi-Newton steps, {} sweeps, {} integrations, re-simulated \
+                 residual {r:.1e} s",
+                run.newton_iterations, run.sweeps, run.integrations
+            );
+        }
+    }
 }

@@ -7,7 +7,21 @@
 //! touchdown (the end of a later Phase II), so the plan that drives a Phase II depends on
 //! when that and later Phase IIs end, which with leg mass depends on the plans. The run is
 //! therefore solved as a fixed point over the Phase II durations T2(c) of all cycles
-//! (first guess the massless closed form). A cycle's own duration enters its own plan (the
+//! (first guess the massless closed form).
+//!
+//! First by a quasi-Newton iteration on the vector of durations (`newton_fixed_point`):
+//! the residual g(x) = F(x) - x with every cycle integrated on the schedule of x, a
+//! finite-difference Jacobian at the guess (banded: cycle c's plans involve only the
+//! durations within N - 2 cycles of it), then Broyden's updates; converged when
+//! max |g| <= [`FIXED_POINT_TOL_S`] (about 5 steps and 25 integrations for 3 cycles, and
+//! it also converges next to the least rate, where the sweeps below contract by only ~0.6
+//! per sweep). It hands over to the Gauss-Seidel sweeps when a cycle stalls (at the guess
+//! or on every halving of a step) or it stops making progress (below the fold of the
+//! completing plans its residual bottoms out); in the narrow band just above that fold
+//! where both a completing and a stalled consistent plan exist, the completing one is
+//! found.
+//!
+//! The sweeps: a cycle's own duration enters its own plan (the
 //! landing leg's move ends at its touchdown), and near a stall the duration is arbitrarily
 //! sensitive to it, so each cycle is solved for its own consistency: T2(c) is the root of
 //! g(T) = F(T) - T, F(T) the duration of the Phase II integrated on the schedule in which
@@ -60,8 +74,10 @@ pub struct LegRun {
     pub motion: Motion,
     /// One entry per started cycle.
     pub cycles: Vec<LegCycle>,
-    /// Gauss-Seidel sweeps used.
+    /// Gauss-Seidel sweeps used (0 when the quasi-Newton iteration converged).
     pub sweeps: usize,
+    /// Quasi-Newton steps used (0 when the Gauss-Seidel sweeps decided).
+    pub newton_iterations: usize,
     /// Phase II integrations used.
     pub integrations: usize,
     /// Largest change of a Phase II duration in the last sweep [s].
@@ -394,6 +410,211 @@ fn sweep(
     (pass, true, evals)
 }
 
+/// Every cycle integrated on the schedule of the completing durations `x` (Jacobi), or
+/// `None` as soon as one stalls (or `x` leaves (0, [`MAX_DURATION_S`])). With `only`, just
+/// the cycles in that range, the others taken from `base`.
+fn evaluate_all(
+    motion: &mut Motion,
+    model: &Model,
+    x: &[f64],
+    only: Option<(usize, usize)>,
+    base: Option<&[LegCycle]>,
+) -> Option<Vec<LegCycle>> {
+    if x.iter().any(|&d| !(d > 0.0 && d < MAX_DURATION_S)) {
+        return None;
+    }
+    let spans = spans_of(motion, x, false);
+    let starts: Vec<f64> = spans.iter().map(|s| s.t1s).collect();
+    let schedule = schedule_of(motion, spans);
+    let mut out = Vec::with_capacity(x.len());
+    for (c, &t1s) in starts.iter().enumerate() {
+        let cyc = match (only, base) {
+            (Some((lo, hi)), Some(b)) if c < lo || c > hi => b[c].clone(),
+            _ => solve_cycle(model, &schedule, c as u32, t1s),
+        };
+        if !cyc.phase_two.completes() {
+            return None;
+        }
+        out.push(cyc);
+    }
+    Some(out)
+}
+
+/// g(x) = F(x) - x of the cycles solved on the schedule of `x`.
+fn residual(cycles: &[LegCycle], x: &[f64]) -> Vec<f64> {
+    cycles
+        .iter()
+        .zip(x)
+        .map(|(c, &d)| c.phase_two.duration_s - d)
+        .collect()
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, &a| m.max(a.abs()))
+}
+
+/// Solves the dense system `a s = b` by Gaussian elimination with partial pivoting (`None`
+/// if singular).
+fn solve_linear(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+    let n = b.len();
+    for col in 0..n {
+        let piv = (col..n).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
+        let p = a[piv][col];
+        if p == 0.0 || !p.is_finite() {
+            return None;
+        }
+        a.swap(col, piv);
+        b.swap(col, piv);
+        let (top, rest) = a.split_at_mut(col + 1);
+        let pivot_row = &top[col];
+        for (r, row) in rest.iter_mut().enumerate() {
+            let f = row[col] / pivot_row[col];
+            if f != 0.0 {
+                for (x, &y) in row[col..].iter_mut().zip(&pivot_row[col..]) {
+                    *x -= f * y;
+                }
+                b[col + 1 + r] -= f * b[col];
+            }
+        }
+    }
+    let mut x = vec![0.0; n];
+    for i in (0..n).rev() {
+        let s: f64 = (i + 1..n).map(|j| a[i][j] * x[j]).sum();
+        x[i] = (b[i] - s) / a[i][i];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// Finite-difference step of the Jacobian [s].
+const JACOBIAN_STEP_S: f64 = 1e-6;
+/// Most integrations of the quasi-Newton iteration, per cycle, before it gives up.
+const NEWTON_MAX_EVALS: usize = 24;
+/// Steps without a new least residual after which the quasi-Newton iteration gives up.
+const NEWTON_STUCK: usize = 3;
+
+/// The result of the quasi-Newton iteration on the schedule's fixed point.
+struct NewtonRun {
+    pass: Pass,
+    change: f64,
+    iterations: usize,
+}
+
+/// The fixed point of the completing run by a quasi-Newton iteration on the vector of
+/// Phase II durations: the residual g(x) = F(x) - x, F(x) every cycle's duration
+/// integrated on the schedule of `x` (all cycles on the same schedule); the Jacobian of g
+/// by finite differences at the first guess (cycle c's plans depend only on the durations
+/// of the cycles within N - 2 of it: the free legs in its Phase II lifted at most N - 2
+/// brakings before and land at most N - 2 touchdowns after, so each column re-integrates
+/// only those cycles), then Broyden's rank-one updates, each step halved while it leads to a
+/// stall. Converged when max_c |g_c| <= [`FIXED_POINT_TOL_S`] (the schedule the cycles were
+/// integrated on is, to that tolerance, the one their events give). `None` when a cycle
+/// stalls at the guess, a step cannot avoid a stall, or it has not converged within
+/// [`NEWTON_MAX_EVALS`] evaluations: the Gauss-Seidel iteration then decides (with its
+/// stall logic). The integrations spent are added to `spent` either way.
+fn newton_fixed_point(
+    motion: &mut Motion,
+    model: &Model,
+    guess: &[f64],
+    spent: &mut usize,
+) -> Option<NewtonRun> {
+    let k = guess.len();
+    if k == 0 {
+        return None;
+    }
+    let band = (model.robot.legs as usize).saturating_sub(2);
+    let mut x = guess.to_vec();
+    *spent += k;
+    let mut cycles = evaluate_all(motion, model, &x, None, None)?;
+    let mut g = residual(&cycles, &x);
+    let budget = NEWTON_MAX_EVALS * k;
+    // The Jacobian of g at x, column by column.
+    let jacobian = |motion: &mut Motion,
+                    x: &[f64],
+                    g: &[f64],
+                    cycles: &[LegCycle],
+                    spent: &mut usize|
+     -> Option<Vec<Vec<f64>>> {
+        let mut jac = vec![vec![0.0; k]; k];
+        for j in 0..k {
+            let (lo, hi) = (j.saturating_sub(band), (j + band).min(k - 1));
+            let mut xp = x.to_vec();
+            let h = JACOBIAN_STEP_S;
+            xp[j] += h;
+            *spent += hi - lo + 1;
+            let cp = evaluate_all(motion, model, &xp, Some((lo, hi)), Some(cycles))?;
+            let gp = residual(&cp, &xp);
+            for i in 0..k {
+                jac[i][j] = (gp[i] - g[i]) / h;
+            }
+        }
+        Some(jac)
+    };
+    let start = *spent;
+    let mut jac = jacobian(motion, &x, &g, &cycles, spent)?;
+    let mut iterations = 0;
+    let mut best = f64::INFINITY;
+    let mut stuck = 0;
+    loop {
+        let change = max_abs(&g);
+        // Give up when the residual has not reached a new low in NEWTON_STUCK steps (below
+        // the fold of the completing plans it bottoms out and wanders) or the budget is
+        // spent.
+        if change < best {
+            best = change;
+            stuck = 0;
+        } else {
+            stuck += 1;
+        }
+        if stuck >= NEWTON_STUCK || *spent - start > budget {
+            return None;
+        }
+        if change <= FIXED_POINT_TOL_S {
+            let t2: Vec<f64> = cycles.iter().map(|c| c.phase_two.duration_s).collect();
+            let pass = Pass {
+                spans: spans_of(motion, &t2, false),
+                cycles,
+                stalled: false,
+            };
+            return Some(NewtonRun {
+                pass,
+                change,
+                iterations,
+            });
+        }
+        let step = solve_linear(jac.clone(), g.iter().map(|v| -v).collect())?;
+        // Halve the step while it leads to a stall.
+        let mut scale = 1.0;
+        let (xn, cn) = loop {
+            let xn: Vec<f64> = x.iter().zip(&step).map(|(a, s)| a + scale * s).collect();
+            *spent += k;
+            if let Some(cn) = evaluate_all(motion, model, &xn, None, None) {
+                break (xn, cn);
+            }
+            scale *= 0.5;
+            if scale < 0.1 {
+                return None;
+            }
+        };
+        iterations += 1;
+        let gn = residual(&cn, &xn);
+        // Broyden's update: jac += (dg - jac s) s^T / (s^T s).
+        let s: Vec<f64> = xn.iter().zip(&x).map(|(a, b)| a - b).collect();
+        let ss: f64 = s.iter().map(|v| v * v).sum();
+        if ss > 0.0 {
+            for i in 0..k {
+                let js: f64 = (0..k).map(|j| jac[i][j] * s[j]).sum();
+                let r = (gn[i] - g[i] - js) / ss;
+                for j in 0..k {
+                    jac[i][j] += r * s[j];
+                }
+            }
+        }
+        x = xn;
+        g = gn;
+        cycles = cn;
+    }
+}
+
 /// Solves the run of `model` with leg mass for `params.cycles` cycles (no samples). The
 /// caller has checked that the robot can start.
 pub fn solve_with_legs(model: &Model, params: &SimulationParams) -> LegRun {
@@ -401,9 +622,24 @@ pub fn solve_with_legs(model: &Model, params: &SimulationParams) -> LegRun {
     let mut motion = solve(model, params);
     let k = params.cycles as usize;
     let guess: Vec<f64> = motion.spans.iter().map(|s| s.t2e - s.t1e).collect();
+    let mut spent = 0;
+    if guess.len() == k
+        && let Some(nr) = newton_fixed_point(&mut motion, model, &guess, &mut spent)
+    {
+        let cycles = finish(model, &mut motion, nr.pass, true);
+        return LegRun {
+            motion,
+            cycles,
+            sweeps: 0,
+            newton_iterations: nr.iterations,
+            integrations: spent,
+            fixed_point_change_s: nr.change,
+            consistent: true,
+        };
+    }
     let mut t2 = guess.clone();
     let mut sweeps = 0;
-    let mut integrations = 0;
+    let mut integrations = spent;
     let mut change: f64;
     let mut pass;
     let mut cycles_ok;
@@ -447,6 +683,7 @@ pub fn solve_with_legs(model: &Model, params: &SimulationParams) -> LegRun {
         motion,
         cycles,
         sweeps,
+        newton_iterations: 0,
         integrations,
         fixed_point_change_s: change,
         consistent,
@@ -712,5 +949,33 @@ pub fn steady_cycle(model: &Model) -> SteadyCycle {
         schedule,
         converged,
         integrations,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::solve_linear;
+
+    /// Gaussian elimination against a system built from a known solution (with a zero
+    /// leading entry, so the pivoting matters), and a singular system.
+    #[test]
+    fn solve_linear_recovers_a_known_solution() {
+        let a = vec![
+            vec![0.0, 2.0, -1.0, 0.5],
+            vec![3.0, -1.0, 0.25, 1.0],
+            vec![1.0, 1.0, 4.0, -2.0],
+            vec![-2.0, 0.5, 1.0, 3.0],
+        ];
+        let x = [1.5, -0.75, 2.0, 0.125];
+        let b: Vec<f64> = a
+            .iter()
+            .map(|row| row.iter().zip(&x).map(|(p, q)| p * q).sum())
+            .collect();
+        let s = solve_linear(a, b).unwrap();
+        for (u, v) in s.iter().zip(&x) {
+            assert!((u - v).abs() < 1e-14, "{s:?}");
+        }
+        let singular = vec![vec![1.0, 2.0], vec![2.0, 4.0]];
+        assert!(solve_linear(singular, vec![1.0, 1.0]).is_none());
     }
 }
