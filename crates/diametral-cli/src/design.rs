@@ -5,7 +5,6 @@
 //! layouts are documented in `docs/output.md`). Design commands write no files.
 
 use std::fmt::Write as _;
-use std::io::IsTerminal;
 
 use anyhow::Result;
 use clap::{Args, Subcommand};
@@ -401,31 +400,15 @@ fn limits(args: &LimitsArgs) -> Result<String> {
     let scan = args.scan.as_deref().map(parse_scan).transpose()?;
     let loaded = load(&args.source)?;
     let threads = crate::workers::threads(args.threads)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| anyhow::anyhow!("cannot start the worker threads: {e}"))?;
+    let pool = crate::workers::pool(threads)?;
     // A spinner on a terminal: the count of evaluations (the total is not known ahead).
-    let bar = std::io::stderr().is_terminal().then(|| {
-        let pb = indicatif::ProgressBar::new_spinner();
-        pb.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} [{elapsed_precise}] design limits: {pos} evaluations ({per_sec})",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
-        );
-        pb
-    });
-    let rec = pool.install(|| {
-        limits_record(&loaded, scan, |n| {
-            if let Some(pb) = &bar {
-                pb.set_position(n as u64);
-            }
-        })
-    });
-    if let Some(pb) = &bar {
-        pb.finish_and_clear();
-    }
+    let bar = crate::progress::Progress::with_template(
+        true,
+        None,
+        "{spinner} [{elapsed_precise}] design limits: {pos} evaluations ({per_sec})",
+    );
+    let rec = pool.install(|| limits_record(&loaded, scan, |n| bar.set_position(n as u64)));
+    drop(bar);
     let rec = rec?;
     if args.json {
         return json_text(&rec);

@@ -9,7 +9,6 @@
 //! infeasible design and its failing checks).
 
 use std::fmt::Write as _;
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -26,6 +25,7 @@ use crate::config::{self, Config, ConfigSource, LoadedConfig, Source};
 use crate::console::num;
 use crate::error::InputError;
 use crate::output::OutputSet;
+use crate::progress::Progress;
 use crate::schema::{self, ValueKind};
 use crate::summary::{SourceRecord, Tool};
 
@@ -527,31 +527,14 @@ fn run_with_progress<T: Send>(
     bar: bool,
     work: impl FnOnce(&(dyn Fn(u64) + Sync)) -> T + Send,
 ) -> Result<(T, f64)> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(plan.threads)
-        .build()
-        .context("cannot start the worker threads")?;
-    let bar = (bar && std::io::stderr().is_terminal()).then(|| {
-        let pb = indicatif::ProgressBar::new(budget);
-        pb.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} [{elapsed_precise}] {bar:40} {pos} evaluations (at most {len}, {per_sec})",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        pb
-    });
+    let pool = crate::workers::pool(plan.threads)?;
+    let bar = Progress::with_template(
+        bar,
+        Some(budget),
+        "{spinner} [{elapsed_precise}] {bar:40} {pos} evaluations (at most {len}, {per_sec})",
+    );
     let started = Instant::now();
-    let out = pool.install(|| {
-        work(&|n| {
-            if let Some(pb) = &bar {
-                pb.set_position(n);
-            }
-        })
-    });
-    if let Some(pb) = &bar {
-        pb.finish_and_clear();
-    }
+    let out = pool.install(|| work(&|n| bar.set_position(n)));
     Ok((out, started.elapsed().as_secs_f64()))
 }
 

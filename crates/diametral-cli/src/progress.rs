@@ -34,17 +34,26 @@ impl Progress {
 
     /// A bar over `total` units named `unit`, if `show` and stderr is a terminal.
     pub fn bar(show: bool, total: u64, unit: &str) -> Self {
+        Self::with_template(
+            show,
+            Some(total),
+            &format!(
+                "{{spinner}} [{{elapsed_precise}}] {{bar:40}} {{pos}}/{{len}} {unit} ({{per_sec}}, eta {{eta}}) {{msg}}"
+            ),
+        )
+    }
+
+    /// A bar over `total` units (a counting spinner when `None`) drawn by the indicatif
+    /// `template`, if `show` and stderr is a terminal.
+    pub fn with_template(show: bool, total: Option<u64>, template: &str) -> Self {
         if !(show && std::io::stderr().is_terminal()) {
             return Self::none();
         }
-        let pb = ProgressBar::new(total);
-        let template = format!(
-            "{{spinner}} [{{elapsed_precise}}] {{bar:40}} {{pos}}/{{len}} {unit} ({{per_sec}}, eta {{eta}}) {{msg}}"
-        );
-        pb.set_style(
-            ProgressStyle::with_template(&template)
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
+        let (pb, fallback) = match total {
+            Some(n) => (ProgressBar::new(n), ProgressStyle::default_bar()),
+            None => (ProgressBar::new_spinner(), ProgressStyle::default_spinner()),
+        };
+        pb.set_style(ProgressStyle::with_template(template).unwrap_or(fallback));
         pb.enable_steady_tick(Duration::from_millis(250));
         Self(Some(pb))
     }
@@ -53,6 +62,13 @@ impl Progress {
     pub fn message(&self, message: &str) {
         if let Some(pb) = &self.0 {
             pb.set_message(message.to_string());
+        }
+    }
+
+    /// Sets the bar's position to `n` units done.
+    pub fn set_position(&self, n: u64) {
+        if let Some(pb) = &self.0 {
+            pb.set_position(n);
         }
     }
 

@@ -18,7 +18,7 @@
 //! not resumable: a rerun starts over).
 
 use std::fmt::Write as _;
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -32,6 +32,7 @@ use crate::config::{self, ConfigSource, LoadedConfig};
 use crate::error::InputError;
 use crate::heatmap;
 use crate::output::OutputSet;
+use crate::progress::Progress;
 use crate::summary::{SourceRecord, Tool};
 
 pub use diametral::sweep::{Axis, MAX_DESIGNS, METRICS, Row, SweepGrid};
@@ -334,32 +335,12 @@ pub fn run(args: &SweepArgs) -> Result<String> {
     };
 
     // Nothing touches the file system before every design is evaluated.
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("cannot start the worker threads")?;
-    let bar = std::io::stderr().is_terminal().then(|| {
-        let pb = indicatif::ProgressBar::new(plan.designs);
-        pb.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} designs ({per_sec}, eta {eta})",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        pb
-    });
+    let pool = crate::workers::pool(threads)?;
+    let bar = Progress::bar(true, plan.designs, "designs");
     let started = Instant::now();
-    let rows = pool.install(|| {
-        run_plan(&plan, |done| {
-            if let Some(pb) = &bar {
-                pb.set_position(done);
-            }
-        })
-    });
+    let rows = pool.install(|| run_plan(&plan, |done| bar.set_position(done)));
     let elapsed = started.elapsed().as_secs_f64();
-    if let Some(pb) = &bar {
-        pb.finish_and_clear();
-    }
+    drop(bar);
 
     let mut files = vec![args.out.display().to_string()];
     let mut csv_set = OutputSet::create(&csv_dir)?;

@@ -1,6 +1,8 @@
 //! The number of worker threads of the parallel commands (`sweep`, `design limits`,
 //! `design optimize`): one rule, one message.
 
+use anyhow::Context;
+
 use crate::error::InputError;
 
 /// Most worker threads, per core of the machine (`--threads` above this is refused).
@@ -18,4 +20,12 @@ pub fn threads(arg: Option<usize>) -> Result<usize, InputError> {
             "invalid --threads: {n}: must be an integer in 1..={max} (at most {THREADS_PER_CORE} per core; this machine has {cores} cores)"
         ))),
     }
+}
+
+/// A pool of `threads` workers for one parallel command.
+pub fn pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("cannot start the worker threads")
 }
