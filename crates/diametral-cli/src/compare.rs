@@ -879,32 +879,16 @@ pub fn table_rows(runs: &[Run]) -> Vec<TableRow> {
     rows
 }
 
-const CSS: &str = include_str!("report/report.css");
-
 /// The comparison page.
 pub fn render_html(runs: &[Run]) -> String {
     let mut s = String::with_capacity(256 * 1024);
     let names: Vec<&str> = runs.iter().map(|r| r.name.as_str()).collect();
-    s.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
-    s.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
-    let _ = writeln!(
-        s,
-        "<title>diametral compare: {}</title>",
-        esc(&names.join(" vs "))
+    crate::report::html::page_head(
+        &mut s,
+        &format!("diametral compare: {}", names.join(" vs ")),
+        "\ntr.differs th { background: #fff4d6; }\n",
     );
-    let _ = writeln!(
-        s,
-        "<style>\n:root {{ --ink: {}; --muted: {}; --line: {}; --good: {}; --alert: {}; --p1: {}; --p2: {}; \
-         --font: {}; }}\n{CSS}\ntr.differs th {{ background: #fff4d6; }}\n</style>\n</head>\n<body>",
-        style::INK.hex(),
-        style::MUTED.hex(),
-        style::GRID.hex(),
-        style::GOOD.hex(),
-        style::ALERT.hex(),
-        style::PHASE1_BAND.hex(),
-        style::PHASE2_BAND.hex(),
-        style::FONT
-    );
+    s.push_str("</head>\n<body>\n");
     let _ = writeln!(
         s,
         "<h1>Comparison of {} runs: {}</h1>",

@@ -805,19 +805,17 @@ fn heading(run: &RunData) -> String {
     }
 }
 
-/// Renders the whole report page.
-pub fn render_html(run: &RunData) -> Result<String> {
-    let sm = &run.summary;
-    let raw = &sm.raw;
-    let label = heading(run);
-    let mut s = String::with_capacity(256 * 1024);
+/// The start of a page of the report's style, up to its open `<head>`: the doctype, the
+/// `title` (escaped here) and the style sheet with the palette as CSS variables, then
+/// `extra_css`.
+pub(crate) fn page_head(s: &mut String, title: &str, extra_css: &str) {
     s.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
     s.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
-    let _ = writeln!(s, "<title>diametral report: {}</title>", esc(&label));
+    let _ = writeln!(s, "<title>{}</title>", esc(title));
     let _ = writeln!(
         s,
         "<style>\n:root {{ --ink: {}; --muted: {}; --line: {}; --good: {}; --alert: {}; --p1: {}; --p2: {}; \
-         --font: {}; }}\n{CSS}</style>",
+         --font: {}; }}\n{CSS}{extra_css}</style>",
         style::INK.hex(),
         style::MUTED.hex(),
         style::GRID.hex(),
@@ -827,6 +825,15 @@ pub fn render_html(run: &RunData) -> Result<String> {
         style::PHASE2_BAND.hex(),
         style::FONT
     );
+}
+
+/// Renders the whole report page.
+pub fn render_html(run: &RunData) -> Result<String> {
+    let sm = &run.summary;
+    let raw = &sm.raw;
+    let label = heading(run);
+    let mut s = String::with_capacity(256 * 1024);
+    page_head(&mut s, &format!("diametral report: {label}"), "");
     let _ = writeln!(s, "<script>\n{ERROR_HOOK}</script>\n</head>\n<body>");
     let _ = writeln!(s, "<h1>Gait report: {}</h1>", esc(&label));
     let f = |p: &str| raw.pointer(p).map_or("?".to_string(), value_text);
