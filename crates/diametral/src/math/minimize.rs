@@ -156,6 +156,47 @@ pub fn brent_max(
     Minimum { f: -m.f, ..m }
 }
 
+/// Whether a bracket reaching the end of a scanned interval (a mode's end) cannot hold a
+/// value below the end's, so that a search there would only crawl to the end (whose value
+/// the scan has): `b` the value at the end, and the values `fq`, `f0`, `f1` a quarter, a half and one and a
+/// half grid steps in (the last two are the scan's points next to the end; for a maximum,
+/// pass the values negated). A NaN `b` (no
+/// value there) is never monotone.
+///
+/// With the four values rising away from the end (`b < fq < f0 < f1`, `b` below `fq` by
+/// more than rounding), a point of the bracket below `b` needs, somewhere in the bracket, a
+/// second derivative of at least
+/// `min(gq / (h/4), (fq + f0 - 2 b) / (h/4)^2, (f0 + f1 - 2 b) / h^2)`, gq = (fq - b) / (h/4):
+/// by the mean value theorem, a dip below `b` within the first quarter step turns the slope
+/// from negative to at least gq within h/4, and a dip between two of the later points falls
+/// by more than the first's height above `b` and rises by more than the second's within
+/// their distance. The four values measure the second derivative twice (the parabolas
+/// through the first three and the last three); the bracket is skipped when the needed
+/// curvature is more than 32 times the larger measured one: the margin of the interior
+/// brackets' pruning (a dip of four second differences against a parabola's eighth). The
+/// quarter point keeps a curvature that changes sign between the check points (a dip hard
+/// by the end, whose three-point curvature cancels) from passing as a straight rise.
+pub fn end_bracket_is_monotone(b: f64, fq: f64, f0: f64, f1: f64) -> bool {
+    if !(b.is_finite() && fq - b > 1e-12 * b.abs() && f0 > fq && f1 > f0) {
+        return false;
+    }
+    // In units of the grid step h = 1: points at 0, 1/4, 1/2, 3/2.
+    let (sq, s1) = ((fq - b) / 0.25, (f0 - fq) / 0.25);
+    let s2 = f1 - f0;
+    let near = ((s1 - sq) / 0.25).abs();
+    let far = ((s2 - s1) / 0.625).abs();
+    let needed = (sq / 0.25)
+        .min((fq + f0 - 2.0 * b) / 0.0625)
+        .min(f0 + f1 - 2.0 * b);
+    needed > 32.0 * near.max(far)
+}
+
+/// Whether [`end_bracket_is_monotone`] can hold, before the quarter point is computed.
+#[inline]
+pub fn end_bracket_may_be_monotone(b: f64, f0: f64, f1: f64) -> bool {
+    b.is_finite() && f0 - b > 1e-12 * b.abs() && f1 > f0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -285,5 +326,80 @@ mod tests {
         // Never worse than the start.
         let m = brent_min(|x| x * x, -1.0, 1.0, Some((0.0, 0.0)), TIGHT);
         assert_eq!(m.f, 0.0);
+    }
+}
+
+#[cfg(test)]
+mod end_bracket_tests {
+    use super::end_bracket_is_monotone;
+
+    /// A deterministic stream of numbers in [0, 1).
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// The least of `f` over the bracket [0, 1.5] (grid step 1), by a dense scan.
+    fn dense_min(f: impl Fn(f64) -> f64) -> f64 {
+        (0..=3_000)
+            .map(|i| f(1.5 * f64::from(i) / 3_000.0))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Over random quadratics and sinusoids (whose curvature varies little over the bracket)
+    /// and functions with a dip near the mode's end as wide as the grid can resolve: whenever the rule skips a bracket, a
+    /// dense scan finds nothing below the end's value.
+    #[test]
+    fn an_end_bracket_is_skipped_only_when_nothing_in_it_is_lower() {
+        let mut rng = Lcg(20261216);
+        let (mut skipped, mut kept_with_dip) = (0, 0);
+        for k in 0..6_000 {
+            let (a, b, c) = (
+                rng.next() - 0.5,
+                2.0 * rng.next() - 1.0,
+                2.0 * rng.next() - 1.0,
+            );
+            let (w, p) = (0.6 * rng.next(), 6.3 * rng.next());
+            let f = move |s: f64| match k % 3 {
+                0 => a + b * s + c * s * s,
+                1 => a + b * s + c * (w * s + p).sin(),
+                // A dip of depth c^2 / 10 at s = w / 2, as wide as the grid resolves (a
+                // width of 0.3 to 1 grid step), on a rising line.
+                _ => {
+                    let width = 0.3 + 1.1 * w;
+                    a + b.abs() * s - 0.1 * c * c * (-((s - 0.5 * w) / width).powi(2)).exp()
+                }
+            };
+            let (e, fq, f0, f1) = (f(0.0), f(0.25), f(0.5), f(1.5));
+            let low = dense_min(f);
+            if end_bracket_is_monotone(e, fq, f0, f1) {
+                skipped += 1;
+                assert!(
+                    low >= e - 1e-12,
+                    "case {k}: skipped, but {low} < {e} (a {a} b {b} c {c} w {w} p {p}; f0 {f0} f1 {f1})"
+                );
+            } else if low < e - 1e-9 {
+                kept_with_dip += 1;
+            }
+        }
+        // Both branches are exercised.
+        assert!(skipped > 500, "{skipped}");
+        assert!(kept_with_dip > 500, "{kept_with_dip}");
+    }
+
+    #[test]
+    fn a_rising_line_is_skipped_and_a_missing_end_value_is_not() {
+        assert!(end_bracket_is_monotone(0.0, 0.25, 0.5, 1.5));
+        assert!(!end_bracket_is_monotone(f64::NAN, 0.25, 0.5, 1.5));
+        // Falling toward the check points: the minimum may be inside.
+        assert!(!end_bracket_is_monotone(0.5, 0.2, 0.0, 1.0));
+        // Rising, but curved enough to hide a dip: searched.
+        assert!(!end_bracket_is_monotone(0.0, 1e-4, 1e-3, 1.0));
     }
 }

@@ -16,6 +16,11 @@
 //!   side, and Brent's method (parabolic interpolation safeguarded by golden section;
 //!   Brent 1973, ch. 5) finds the extremum inside the bracket to 2e-8 of the mode's
 //!   parameter, so the value is exact to rounding;
+//! * a bracket from a mode end (the scan's exact end value more extreme than the point
+//!   next to it) is not searched when the end, the bracket's midpoint and the next two scan
+//!   points show the quantity falling away from the end with a curvature far too small to
+//!   turn back within the bracket ([`crate::math::minimize::end_bracket_is_monotone`]):
+//!   the end is then the bracket's extreme, and a search would only crawl to it;
 //! * a bracket is searched only where it can matter: when its scan value plus four times
 //!   its second difference reaches the worst value known so far (for a parabola the peak
 //!   exceeds the best scan point of its bracket by at most half the second difference, so
@@ -35,7 +40,7 @@ use super::kinematics::{
     kinematics_at,
 };
 use super::solver::{ForceSolver, InstantForces, LegForce};
-use crate::math::minimize::{Tolerance, brent_max};
+use crate::math::minimize::{Tolerance, brent_max, end_bracket_is_monotone};
 use crate::motion::phase_two::PhaseTwoEnd;
 use crate::motion::phase_two::PhaseTwoState;
 use crate::motion::run::{Mode, Motion};
@@ -383,6 +388,15 @@ impl Refiner<'_> {
                     } else {
                         (scan.param(m), v)
                     };
+                    // A mode end falling away inward: the end (in the scan) is the bracket's
+                    // extreme, a search would only crawl to it. The midpoint is the quarter
+                    // step, the next two scan points half and one and a half steps in.
+                    if w >= 4 && (m == 0 || m + 1 == w) {
+                        let (n1, n2) = if m == 0 { (1, 2) } else { (w - 2, w - 3) };
+                        if end_bracket_is_monotone(-v, -f0, -row[n1], -row[n2]) {
+                            continue;
+                        }
+                    }
                     let best =
                         brent_max(|s| self.eval(q, comp, s), a, b, Some((x0, f0)), BRENT_TOL);
                     let (x, fx) = (best.x, best.f);
