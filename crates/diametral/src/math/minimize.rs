@@ -197,6 +197,39 @@ pub fn end_bracket_may_be_monotone(b: f64, f0: f64, f1: f64) -> bool {
     b.is_finite() && f0 - b > 1e-12 * b.abs() && f1 > f0
 }
 
+/// For a bracket from a mode's end to the first check point (half a grid step h) whose
+/// [`end_bracket_is_monotone`] failed (the curvature is too large at the grid's scale),
+/// the same proof one scale closer to the end: `b`, `fq`, `f0`, `f1` the values at 0, h/4,
+/// h/2 and 3h/2 as there, and `z` those at h/16, h/8 and 3h/8. True when nothing in
+/// [0, h/2] can be below `b`:
+///
+/// * on [0, 3h/8], by [`end_bracket_is_monotone`] at the step h/4 (on `b`, `z`);
+/// * on (3h/8, h/2), whose ends are above `b` by d1 = z[2] - b and d2 = f0 - b at distance
+///   h/8: a point there below `b` needs, by the mean value theorem (a slope below -d1 / s
+///   and one above d2 / (h/8 - s) within h/8), a second derivative of at least
+///   (d1 + d2) / (h/8)^2, which must exceed 32 times the largest one the second divided
+///   differences of the seven points measure (the margin of [`end_bracket_is_monotone`]).
+pub fn end_half_step_is_monotone(b: f64, fq: f64, f0: f64, f1: f64, z: [f64; 3]) -> bool {
+    if !end_bracket_is_monotone(b, z[0], z[1], z[2]) {
+        return false;
+    }
+    let (d1, d2) = (z[2] - b, f0 - b);
+    if !(d1 > 0.0 && d2 > 0.0) {
+        return false;
+    }
+    // In units of h.
+    let x = [0.0, 0.0625, 0.125, 0.25, 0.375, 0.5, 1.5];
+    let f = [b, z[0], z[1], fq, z[2], f0, f1];
+    let mut curvature = 0.0f64;
+    for i in 0..5 {
+        let s1 = (f[i + 1] - f[i]) / (x[i + 1] - x[i]);
+        let s2 = (f[i + 2] - f[i + 1]) / (x[i + 2] - x[i + 1]);
+        curvature = curvature.max((2.0 * (s2 - s1) / (x[i + 2] - x[i])).abs());
+    }
+    // NaN anywhere fails the comparison.
+    (d1 + d2) / (0.125 * 0.125) > 32.0 * curvature
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -269,6 +302,76 @@ mod tests {
                 assert!(m.evaluations <= golden_count(a, b, t) + 5, "{m:?}");
             }
         }
+    }
+
+    /// Over random quadratics, sinusoids and cubics (curvature varying over the bracket)
+    /// and dips within the first half step as wide as the closer proof's points resolve
+    /// (0.3 to 1 of their step h/4; narrower ones no sampling can see): whenever the closer proof passes, a dense scan of the first half step
+    /// finds nothing below the end's value; and it passes for many brackets whose
+    /// grid-scale test fails.
+    #[test]
+    fn the_half_step_proof_never_hides_a_lower_point() {
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut passed, mut rescued, mut kept_with_dip) = (0, 0, 0);
+        for k in 0..20_000 {
+            let (a, b, c, d) = (
+                next() - 0.5,
+                2.0 * next() - 1.0,
+                4.0 * next() - 2.0,
+                2.0 * next() - 1.0,
+            );
+            let (w, p) = (3.0 * next(), 6.3 * next());
+            let f = move |s: f64| match k % 5 {
+                0 => a + b * s + c * s * s,
+                1 => a + b * s + c * (w * s + p).sin(),
+                2 => a + b * s + c * s * s + d * s * s * s,
+                // A dip between the last two points of the closer proof (3/8 to 1/2 of the
+                // step) on a rising line, as wide as the closer points resolve (0.3 to 1 of
+                // their step h/4).
+                3 => {
+                    let width = 0.075 + 0.175 * next_unit(w);
+                    let at = 0.375 + 0.125 * (p / 6.3);
+                    a + b.abs() * s - 0.05 * c * c * (-((s - at) / width).powi(2)).exp()
+                }
+                // A dip within the first half step on a rising line, as wide as the closer
+                // points resolve.
+                _ => {
+                    let width = 0.075 + 0.175 * next_unit(w);
+                    a + b.abs() * s - 0.05 * c * c * (-((s - w / 6.0) / width).powi(2)).exp()
+                }
+            };
+            let (e, fq, f0, f1) = (f(0.0), f(0.25), f(0.5), f(1.5));
+            let z = [f(0.0625), f(0.125), f(0.375)];
+            let low = (0..=5_000)
+                .map(|i| f(0.5 * f64::from(i) / 5_000.0))
+                .fold(f64::INFINITY, f64::min);
+            if end_half_step_is_monotone(e, fq, f0, f1, z) {
+                passed += 1;
+                if !end_bracket_is_monotone(e, fq, f0, f1) {
+                    rescued += 1;
+                }
+                assert!(
+                    low >= e - 1e-12,
+                    "case {k}: passed, but {low} < {e} (a {a} b {b} c {c} d {d} w {w} p {p})"
+                );
+            } else if low < e - 1e-9 {
+                kept_with_dip += 1;
+            }
+        }
+        assert!(passed > 800, "{passed} {rescued} {kept_with_dip}");
+        assert!(rescued > 300, "{rescued}");
+        assert!(kept_with_dip > 5_000, "{kept_with_dip}");
+    }
+
+    /// w in [0, 3) to [0, 1).
+    fn next_unit(w: f64) -> f64 {
+        w / 3.0
     }
 
     #[test]

@@ -252,25 +252,23 @@ fn fill_phase_one_inner(
         Some(cp(rear, -s.center)),
         Some(cp(front, Vec2::new(g.step_length_m, 0.0) - s.center)),
     ];
-    for (leg, lm) in out.legs.iter_mut().enumerate() {
-        *lm = if leg == rear % n {
-            let e = LegMotion {
-                protrusion_m: s.r1,
-                rate_mps: s.r1_rate,
-                accel_mps2: s.r1_accel,
-            };
-            reference(e, rear < n, travel)
-        } else if leg == front % n {
-            let e = LegMotion {
-                protrusion_m: s.r2,
-                rate_mps: s.r2_rate,
-                accel_mps2: s.r2_accel,
-            };
-            reference(e, front < n, travel)
-        } else if let Some(schedule) = schedule {
-            free_leg_motion(&schedule.legs[leg], t, travel, g.max_extension_m)
-        } else {
-            continue;
-        };
+    let rear_leg = LegMotion {
+        protrusion_m: s.r1,
+        rate_mps: s.r1_rate,
+        accel_mps2: s.r1_accel,
+    };
+    let front_leg = LegMotion {
+        protrusion_m: s.r2,
+        rate_mps: s.r2_rate,
+        accel_mps2: s.r2_accel,
+    };
+    out.legs[rear % n] = reference(rear_leg, rear < n, travel);
+    out.legs[front % n] = reference(front_leg, front < n, travel);
+    if let Some(schedule) = schedule {
+        for (leg, lm) in out.legs.iter_mut().enumerate() {
+            if leg != rear % n && leg != front % n {
+                *lm = free_leg_motion(&schedule.legs[leg], t, travel, g.max_extension_m);
+            }
+        }
     }
 }

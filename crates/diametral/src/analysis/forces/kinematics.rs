@@ -115,19 +115,18 @@ fn fill_phase_two_inner(
             lever: Vec2::new(cb, -sb) * rho,
         }),
     ];
-    for (leg, lm) in out.legs.iter_mut().enumerate() {
-        *lm = if leg == pivot % n {
-            let e = LegMotion {
-                protrusion_m: g.min_extension_m,
-                rate_mps: 0.0,
-                accel_mps2: 0.0,
-            };
-            reference(e, pivot < n, travel)
-        } else if free_legs {
-            free_leg_motion(&sim.schedule.legs[leg], t, travel, g.max_extension_m)
-        } else {
-            continue;
-        };
+    let e = LegMotion {
+        protrusion_m: g.min_extension_m,
+        rate_mps: 0.0,
+        accel_mps2: 0.0,
+    };
+    out.legs[pivot % n] = reference(e, pivot < n, travel);
+    if free_legs {
+        for (leg, lm) in out.legs.iter_mut().enumerate() {
+            if leg != pivot % n {
+                *lm = free_leg_motion(&sim.schedule.legs[leg], t, travel, g.max_extension_m);
+            }
+        }
     }
 }
 

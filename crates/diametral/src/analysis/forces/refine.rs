@@ -20,7 +20,9 @@
 //!   the values falling away from it (the end, a point a quarter of a scan spacing in, and
 //!   the two scan points next to it) prove by the mean value theorem, with the same 32-fold
 //!   curvature margin as the clearance refinement's, that nothing in it is more extreme
-//!   ([`end_bracket_is_monotone`], shared with the clearance refinement): most mode ends
+//!   ([`end_bracket_is_monotone`], shared with the clearance refinement; where the
+//!   curvature is too large at the scan's scale, the same proof a quarter of the scale
+//!   closer to the end, [`end_half_step_is_monotone`], three more evaluations): most mode ends
 //!   that are extreme are a monotone approach to a transition, where a search only
 //!   converges onto the end (25-55 evaluations at the interior tolerance; a mode end's
 //!   bracket that is searched is searched to [`END_TOL`]);
@@ -49,6 +51,7 @@ use super::kinematics::{
 use super::solver::{ContactLoad, ForceSolver, InstantForces, LegForce};
 use crate::math::minimize::{
     Tolerance, brent_max, end_bracket_is_monotone, end_bracket_may_be_monotone,
+    end_half_step_is_monotone,
 };
 use crate::motion::phase_two::PhaseTwoEnd;
 use crate::motion::phase_two::PhaseTwoState;
@@ -497,11 +500,21 @@ impl Refiner<'_> {
                         // The quarter point is the bracket's middle, where the search
                         // starts.
                         let fq = self.eval(q, comp, quarter);
-                        if w >= 4
-                            && end_bracket_may_be_monotone(-v, -f1, -f2)
-                            && end_bracket_is_monotone(-v, -fq, -f1, -f2)
-                        {
-                            continue;
+                        if w >= 4 && end_bracket_may_be_monotone(-v, -f1, -f2) {
+                            if end_bracket_is_monotone(-v, -fq, -f1, -f2) {
+                                continue;
+                            }
+                            // One scale closer to the end (h/16, h/8, 3h/8 from it).
+                            let (end, h) = if m == 0 {
+                                (0.0, 1.0 / scan.pts as f64)
+                            } else {
+                                (1.0, -1.0 / scan.pts as f64)
+                            };
+                            let z =
+                                [0.0625, 0.125, 0.375].map(|u| -self.eval(q, comp, end + u * h));
+                            if end_half_step_is_monotone(-v, -fq, -f1, -f2, z) {
+                                continue;
+                            }
                         }
                         (quarter, fq)
                     } else {
