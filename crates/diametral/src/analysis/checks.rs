@@ -95,6 +95,77 @@ pub struct ClearanceScratch {
     at_ends: Vec<f64>,
 }
 
+/// The least of sin over the angle interval [lo, hi] (hi - lo < 2 pi) [rad].
+fn min_sin(lo: f64, hi: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let k = ((lo - 1.5 * PI) / TAU).ceil();
+    if 1.5 * PI + k * TAU <= hi {
+        -1.0
+    } else {
+        lo.sin().min(hi.sin())
+    }
+}
+
+/// A floor under the height of a free end over a mode [m], from the range [lo, hi] of its
+/// direction angle and the floor `y_lo` of the centre's height: y_C + (r + p) sin(alpha) >=
+/// y_lo + r sin(alpha) when sin(alpha) >= 0 (protrusion p >= 0), and no floor (-inf) for an
+/// end that can point below the horizontal. Shaved by 1e-12 m against rounding.
+fn free_end_height_floor(lo: f64, hi: f64, y_lo: f64, r: f64) -> f64 {
+    let s = min_sin(lo, hi);
+    if s < 0.0 {
+        f64::NEG_INFINITY
+    } else {
+        y_lo + r * s - 1e-12 * (1.0 + y_lo.abs() + r)
+    }
+}
+
+/// For `mode` of cycle `c`: the range [lo, hi] of the direction angle of the cycle's rear
+/// end (end c) and a floor under the centre's height, both over the whole mode (not only its
+/// grid instants) [rad, rad, m]. `None` with leg mass in Phase II (the integrated motion has
+/// no closed-form range).
+///
+/// Phase I: every profile is monotone, so r1 and with it theta = pi - phi - asin((r + r1) /
+/// 2R) move monotonically between their values at the mode's ends; the rear end points at
+/// pi + theta; y_C = (r + r1) sin(theta) = R [cos(phi) - cos(phi + 2 theta)] has no interior
+/// minimum for 0 < theta < pi - phi (its only critical point, phi + 2 theta = pi, is a
+/// maximum), so it is least at an end. Phase II: beta runs from its start to touchdown or the
+/// apex (and back), the rear end points at 2 pi - beta - phi, and y_C = rho sin(beta) is
+/// least at an end of that range (sin is concave on [0, pi]).
+fn free_end_floor(sim: &Motion, c: u32, mode: Mode) -> Option<(f64, f64, f64)> {
+    use std::f64::consts::{PI, TAU};
+    let model = &sim.model;
+    let g = &model.geometry;
+    match mode {
+        Mode::PhaseOne => {
+            let p1 = &model.phase_one;
+            let two_r = 2.0 * p1.geometry.circle_radius_m;
+            let at = |tau: f64| {
+                let rho = p1.core_radius_m + p1.profile.at(tau).r;
+                let theta = PI - g.phi_rad - (rho / two_r).clamp(-1.0, 1.0).asin();
+                (theta, rho * theta.sin())
+            };
+            let (ta, ya) = at(0.0);
+            let (tb, yb) = at(p1.duration_s());
+            Some((PI + ta.min(tb), PI + ta.max(tb), ya.min(yb)))
+        }
+        Mode::PhaseTwo if sim.leg_cycle(c).is_some() => None,
+        Mode::PhaseTwo => {
+            let p2 = &sim.spans[c as usize].phase_two;
+            let top = match p2.end {
+                PhaseTwoEnd::Touchdown { .. } => p2.beta_end,
+                PhaseTwoEnd::Stall { apex_beta, .. } => apex_beta,
+            };
+            let (b_lo, b_hi) = (p2.beta_start.min(top), p2.beta_start.max(top));
+            let rho = g.pivot_radius_m;
+            Some((
+                TAU - b_hi - g.phi_rad,
+                TAU - b_lo - g.phi_rad,
+                rho * b_lo.sin().min(b_hi.sin()),
+            ))
+        }
+    }
+}
+
 /// The Phase I grid, uniform in time: the same in every cycle (the profile restarts from
 /// the same state).
 fn phase_one_grid(model: &Model, pts: usize, out: &mut Vec<GridPoint>) {
@@ -531,6 +602,7 @@ pub fn grid_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> Dynami
             // mode: the lowest value and its first instant. Ends are taken in order and a
             // later one replaces the best only when strictly lower, or as low and earlier,
             // so the result is the first occurrence in time (then end) order.
+            let reach = free_end_floor(sim, c, mode);
             let mut e = rear;
             for (j, &(sj, cj)) in rot.iter().enumerate() {
                 if j > 0 {
@@ -544,6 +616,21 @@ pub fn grid_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> Dynami
                 }
                 let (leg, flip) = if e < n { (e, false) } else { (e - n, true) };
                 let is_swing = j == swings[0] || j == swings[1];
+                // A free end that stays above the lowest free end found so far throughout
+                // the mode (between the grid instants too) can neither be the lowest nor
+                // hold a minimum worth refining: not scanned.
+                if !is_swing
+                    && reach.is_some_and(|(lo, hi, y_lo)| {
+                        free_end_height_floor(
+                            lo + j as f64 * g.phi_rad,
+                            hi + j as f64 * g.phi_rad,
+                            y_lo,
+                            r,
+                        ) > free.0
+                    })
+                {
+                    continue;
+                }
                 let end = EndScan {
                     grid,
                     t0,
@@ -688,6 +775,132 @@ mod tests {
             }
         }
         [free, swing]
+    }
+
+    /// The least sine over an interval against a dense scan of it, intervals anywhere.
+    #[test]
+    fn min_sin_equals_a_dense_scan() {
+        for k in 0..2000 {
+            let lo = -20.0 + 40.0 * f64::from(k) / 2000.0;
+            let hi = lo + 6.2 * f64::from(k % 97) / 96.0;
+            let dense = (0..=4000)
+                .map(|i| (lo + (hi - lo) * f64::from(i) / 4000.0).sin())
+                .fold(f64::INFINITY, f64::min);
+            let m = min_sin(lo, hi);
+            assert!(
+                m <= dense + 1e-15 && m >= dense - 2e-6,
+                "[{lo}, {hi}]: {m} vs {dense}"
+            );
+        }
+    }
+
+    /// The floor under a free end's height that lets the grid skip an end is below every
+    /// height of that end in that mode: a dense scan (1,000 instants per mode, full samples)
+    /// over random designs, every cycle, mode and end, stalled runs included.
+    #[test]
+    fn the_free_end_floor_is_below_every_height_of_the_end() {
+        let (mut checked, mut floors) = (0usize, 0usize);
+        let mut seed = 7u64;
+        let mut next = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for k in 0..24 {
+            let legs = 2 + (k % 7) as u32;
+            let (lo, hi) = crate::theta0_range_deg(legs);
+            let robot = Robot {
+                legs,
+                leg_length_m: 0.9 + 0.8 * next(),
+                ..Robot::default()
+            };
+            let gait = Gait {
+                theta0_deg: lo + (hi - lo) * (0.05 + 0.9 * next()),
+                profile: Profile::ConstantRate {
+                    rate_mps: 0.05 + 1.5 * next(),
+                },
+                ..Gait::default()
+            };
+            let Ok(model) = Model::new(&robot, &gait) else {
+                continue;
+            };
+            let params = SimulationParams {
+                cycles: 4,
+                sample_rate_hz: 0.0,
+                check_points_per_mode: 16,
+            };
+            let Ok(sim) = simulate(&model, &params) else {
+                continue;
+            };
+            let n = legs as usize;
+            let n_ends = 2 * n;
+            let r = model.robot.core_radius_m;
+            let phi = model.geometry.phi_rad;
+            for (ci, span) in sim.spans.iter().enumerate() {
+                let c = ci as u32;
+                for (mode, t0, t1) in [
+                    (Mode::PhaseOne, span.t1s, span.t1e),
+                    (Mode::PhaseTwo, span.t1e, span.t2e),
+                ] {
+                    let Some((a_lo, a_hi, y_lo)) = free_end_floor(&sim, c, mode) else {
+                        continue;
+                    };
+                    // The pieces, exact: the centre's least height and the rear end's
+                    // direction range are those of the dense scan (both are reached at the
+                    // mode's ends, which the scan includes).
+                    let (mut y_min, mut a_min, mut a_max) =
+                        (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+                    for i in 0..=1000 {
+                        let st = core_state(&sim, mode, c, (t1 - t0) * f64::from(i) / 1000.0);
+                        y_min = y_min.min(st.center.y);
+                        let a = st.core_angle_rad + ci as f64 * phi;
+                        let a = a_lo + (a - a_lo + 1e-9).rem_euclid(std::f64::consts::TAU) - 1e-9;
+                        a_min = a_min.min(a);
+                        a_max = a_max.max(a);
+                    }
+                    assert!(
+                        (y_lo - y_min).abs() < 1e-9,
+                        "{k} {ci} {mode:?}: {y_lo} vs {y_min}"
+                    );
+                    assert!(
+                        (a_min - a_lo).abs() < 1e-9 && (a_max - a_hi).abs() < 1e-9,
+                        "{k} {ci} {mode:?}: [{a_lo}, {a_hi}] vs [{a_min}, {a_max}]"
+                    );
+                    for j in 0..n_ends {
+                        let floor = free_end_height_floor(
+                            a_lo + j as f64 * phi,
+                            a_hi + j as f64 * phi,
+                            y_lo,
+                            r,
+                        );
+                        if floor == f64::NEG_INFINITY {
+                            continue;
+                        }
+                        floors += 1;
+                        let e = (ci + j) % n_ends;
+                        for i in 0..=1000 {
+                            let tau = (t1 - t0) * f64::from(i) / 1000.0;
+                            let st = core_state(&sim, mode, c, tau);
+                            let p_ref = leg_protrusion(&sim, e % n, &st).0;
+                            let p = if e < n {
+                                p_ref
+                            } else {
+                                model.leg_travel_m() - p_ref
+                            };
+                            let h =
+                                st.center.y + (r + p) * (st.core_angle_rad + e as f64 * phi).sin();
+                            assert!(
+                                h >= floor,
+                                "design {k} cycle {ci} {mode:?} end {e}: {h} < floor {floor}"
+                            );
+                            checked += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(floors > 100 && checked > 100_000, "{floors} {checked}");
     }
 
     #[test]
