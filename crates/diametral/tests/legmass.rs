@@ -712,3 +712,40 @@ mod runs {
         }
     }
 }
+
+/// The fixed point's trial integrations keep no steps: they give the same duration, end,
+/// end state and work, bit for bit, as the integration that keeps them (the same accepted
+/// steps and event search), over the top and in a stall; `with_steps` integrates again.
+#[test]
+fn lean_trial_integrations_equal_the_stored_ones() {
+    let model = Model::new(&robot(1.0), &gait(70.0, 0.3)).unwrap();
+    let mut seen = (false, false);
+    for scale in [1.0, 0.5, 1.3] {
+        let setup = cycle_one_setup(&model, scale);
+        let full = LegPhaseTwo::solve(setup.clone());
+        if full.completes() {
+            seen.0 = true;
+        } else {
+            seen.1 = true;
+        }
+        let lean = LegPhaseTwo::solve_lean(setup);
+        assert!(full.has_steps() && !lean.has_steps());
+        assert_eq!(
+            full.duration_s.to_bits(),
+            lean.duration_s.to_bits(),
+            "{scale}"
+        );
+        assert_eq!(full.end, lean.end);
+        assert_eq!(full.end_state, lean.end_state);
+        assert_eq!(full.work_j.to_bits(), lean.work_j.to_bits());
+        assert_eq!(full.accepted_steps, lean.accepted_steps);
+        let again = lean.with_steps();
+        assert!(again.has_steps());
+        assert_eq!(again.duration_s.to_bits(), full.duration_s.to_bits());
+        assert_eq!(again.ground_contact, full.ground_contact);
+        for tau in [0.1, 0.2, 0.3] {
+            assert_eq!(again.state(tau), full.state(tau));
+        }
+    }
+    assert_eq!(seen, (true, true), "a completion and a stall");
+}

@@ -285,6 +285,10 @@ pub struct LegSystem {
     offset: f64,
     travel: f64,
     j0: f64,
+    /// The legs whose plan is not a hold (the right-hand side evaluates only these).
+    moving: Vec<usize>,
+    /// The held legs' constant parts of the sums of |w_k|^2, S_z and S_y (without M_r).
+    held: (f64, f64, f64),
 }
 
 impl LegSystem {
@@ -301,15 +305,32 @@ impl LegSystem {
                     a_cross_v: -rho * v.y,
                 }
             })
-            .collect();
+            .collect::<Vec<LegConst>>();
+        let plans: Vec<Plan> = setup.plans.iter().map(Plan::of).collect();
+        let offset = b.core_radius_m - 0.5 * b.leg_length_m;
+        let mut held = (0.0, 0.0, 0.0);
+        let mut moving = Vec::new();
+        for (k, (plan, c)) in plans.iter().zip(&consts).enumerate() {
+            match *plan {
+                Plan::Hold(p) => {
+                    let d = p + offset;
+                    held.0 += rho * rho + 2.0 * d * c.a_dot_v + d * d;
+                    held.1 += -rho + d * c.v.z;
+                    held.2 += d * c.v.y;
+                }
+                _ => moving.push(k),
+            }
+        }
         Self {
-            plans: setup.plans.iter().map(Plan::of).collect(),
-            offset: b.core_radius_m - 0.5 * b.leg_length_m,
+            plans,
+            offset,
             travel: b.travel_m(),
             j0: b.core_inertia_kgm2
                 + b.legs as f64 * b.leg_inertia_kgm2
                 + b.core_mass_kg * rho * rho,
             consts,
+            moving,
+            held,
             setup,
         }
     }
@@ -359,12 +380,16 @@ impl LegSystem {
         // x_k-ddot . u_k = C-ddot . u_k + d_k-ddot - d_k beta-dot^2 with
         // C-ddot = rho beta-ddot (sin, cos)(beta) + rho beta-dot^2 (cos, -sin)(beta), so
         // P = beta-ddot P1 + P0 (P1, P0 summed here with the rest).
-        let (mut jl, mut jdot, mut hdot, mut sz, mut sy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        // The held legs' terms are constant (summed once); the moving legs' here.
+        let (mut jl, mut sz, mut sy) = self.held;
+        let (mut jdot, mut hdot) = (0.0, 0.0);
         let (mut p1, mut p0) = (0.0, 0.0);
         let ca = Vec2::new(sb, cb) * rho;
         let cb2 = Vec2::new(cb, -sb) * (rho * rate * rate);
-        for (k, c) in self.consts.iter().enumerate() {
-            let lm = self.leg_motion(k, tau);
+        let t = self.setup.t_start_s + tau;
+        for &k in &self.moving {
+            let c = &self.consts[k];
+            let lm = self.plans[k].at(t, self.travel);
             let d = lm.protrusion_m + self.offset;
             jl += rho * rho + 2.0 * d * c.a_dot_v + d * d;
             jdot += lm.rate_mps * (c.a_dot_v + d);
@@ -555,6 +580,8 @@ pub struct LegPhaseTwo {
     pub accepted_steps: usize,
     /// Right-hand side evaluations.
     pub evaluations: usize,
+    stored: bool,
+    tolerance: (f64, f64),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -577,9 +604,43 @@ struct Recorder<'a> {
     last: Option<(f64, [f64; 3])>,
     /// The largest of the last two accepted steps (the last may be cut to a breakpoint).
     step_h: f64,
+    /// The last accepted step's length.
+    last_h: f64,
+    /// Whether the steps are kept (and the ground contact sought); without, only the
+    /// events and the end state are found.
+    store: bool,
 }
 
 impl Recorder<'_> {
+    /// Keeps the step [t_prev, t_curr] as a Hermite interpolant through its ends and
+    /// three interior points of the dense output.
+    fn keep_step<I>(
+        &mut self,
+        t_prev: f64,
+        t_curr: f64,
+        y_prev: &[f64; 3],
+        y_curr: &[f64; 3],
+        interp: &mut I,
+    ) where
+        I: Interpolation<f64, [f64; 3]> + ?Sized,
+    {
+        let h = t_curr - t_prev;
+        let mut ys = [*y_prev; INNER + 2];
+        let mut fs = [[0.0; 3]; INNER + 2];
+        fs[0] = match self.last_f {
+            Some((t, f)) if t == t_prev => f,
+            _ => self.deriv(t_prev, y_prev),
+        };
+        for i in 1..=INNER {
+            let t = t_prev + S_NODES[i] * h;
+            ys[i] = interp.interpolate(t).unwrap_or(*y_curr);
+            fs[i] = self.deriv(t, &ys[i]);
+        }
+        ys[INNER + 1] = *y_curr;
+        fs[INNER + 1] = self.deriv(t_curr, y_curr);
+        self.last_f = Some((t_curr, fs[INNER + 1]));
+        self.steps.push(Step::new(t_prev, t_curr, &ys, &fs));
+    }
     fn deriv(&mut self, t: f64, y: &[f64; 3]) -> [f64; 3] {
         self.evals += 1;
         let (a, p) = self.sys.accel_power(t, y[0], y[1]);
@@ -641,26 +702,15 @@ impl Solout<f64, [f64; 3]> for Recorder<'_> {
             return ControlFlag::Continue;
         }
         let h = t_curr - t_prev;
-        self.step_h = h.max(self.steps.last().map_or(0.0, |s| s.h));
+        self.step_h = h.max(self.last_h);
+        self.last_h = h;
         self.last = Some((t_curr, *y_curr));
-        let mut ys = [*y_prev; INNER + 2];
-        let mut fs = [[0.0; 3]; INNER + 2];
-        fs[0] = match self.last_f {
-            Some((t, f)) if t == t_prev => f,
-            _ => self.deriv(t_prev, y_prev),
-        };
-        for i in 1..=INNER {
-            let t = t_prev + S_NODES[i] * h;
-            ys[i] = interp.interpolate(t).unwrap_or(*y_curr);
-            fs[i] = self.deriv(t, &ys[i]);
+        if self.store {
+            self.keep_step(t_prev, t_curr, y_prev, y_curr, interp);
         }
-        ys[INNER + 1] = *y_curr;
-        fs[INNER + 1] = self.deriv(t_curr, y_curr);
-        self.last_f = Some((t_curr, fs[INNER + 1]));
-        self.steps.push(Step::new(t_prev, t_curr, &ys, &fs));
         let mut at = |t: f64| interp.interpolate(t).unwrap_or(*y_curr);
         // Ground contact (recorded, not terminal).
-        if self.ground.is_none() {
+        if self.store && self.ground.is_none() {
             let sys = self.sys;
             let low = |t: f64, y: &[f64; 3]| sys.lowest_point(t, y[0]);
             let (g0, _) = low(t_prev, y_prev);
@@ -728,6 +778,34 @@ impl LegPhaseTwo {
 
     /// [`LegPhaseTwo::solve`] at relative tolerance `rtol` and absolute tolerance `atol`.
     pub fn solve_with_tolerance(setup: LegPhaseTwoSetup, rtol: f64, atol: f64) -> Self {
+        Self::solve_inner(setup, rtol, atol, true)
+    }
+
+    /// [`LegPhaseTwo::solve`] without keeping the steps: the same duration, end, end state,
+    /// work and apex (the same accepted steps and the same event search on the solver's
+    /// dense output, bit for bit), but no interpolant and no ground contact; for the
+    /// schedule's fixed point, whose trial integrations need only those.
+    /// [`LegPhaseTwo::with_steps`] integrates it again with the steps.
+    pub fn solve_lean(setup: LegPhaseTwoSetup) -> Self {
+        Self::solve_inner(setup, RTOL, ATOL, false)
+    }
+
+    /// Whether the steps were kept (always, except after [`LegPhaseTwo::solve_lean`]).
+    pub fn has_steps(&self) -> bool {
+        self.stored
+    }
+
+    /// This phase with its steps (integrated again if they were not kept).
+    pub fn with_steps(self) -> Self {
+        if self.stored {
+            self
+        } else {
+            let (rtol, atol) = self.tolerance;
+            Self::solve_inner(self.system.setup, rtol, atol, true)
+        }
+    }
+
+    fn solve_inner(setup: LegPhaseTwoSetup, rtol: f64, atol: f64, store: bool) -> Self {
         let system = LegSystem::new(setup);
         let s = system.setup();
         let beta_start = s.theta0_rad;
@@ -746,6 +824,8 @@ impl LegPhaseTwo {
             last_f: None,
             last: None,
             step_h: 0.0,
+            last_h: 0.0,
+            store,
         };
         let mut evaluations = 0;
         let mut accepted = 0;
@@ -766,14 +846,17 @@ impl LegPhaseTwo {
                 let mut y = y0;
                 let mut h0: f64 = 0.0;
                 let ends = system.breakpoints();
+                // One method for all pieces (its `init` restarts it; building its tableau
+                // costs about 15 right-hand sides). Its step counter is not reset by `init`,
+                // so it is not reused across integrations.
+                let mut method = ExplicitRungeKutta::rkv988e()
+                    .rtol(rtol)
+                    .atol(atol)
+                    .max_steps(1_000_000);
                 for &te in ends.iter().chain(std::iter::once(&MAX_DURATION_S)) {
                     if te <= t0 + BREAK_MIN_S {
                         continue;
                     }
-                    let mut method = ExplicitRungeKutta::rkv988e()
-                        .rtol(rtol)
-                        .atol(atol)
-                        .max_steps(1_000_000);
                     if h0 > 0.0 {
                         method = method.h0(h0.min(te - t0));
                     }
@@ -831,6 +914,8 @@ impl LegPhaseTwo {
             accepted_steps: accepted,
             evaluations,
             system,
+            stored: store,
+            tolerance: (rtol, atol),
         }
     }
 

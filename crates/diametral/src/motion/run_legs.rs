@@ -123,6 +123,18 @@ fn schedule_of(motion: &mut Motion, spans: Vec<CycleSpan>) -> LegSchedule {
 
 /// Solves cycle `c` (Phase I from the profile, braking, Phase II, touchdown) on `schedule`.
 fn solve_cycle(model: &Model, schedule: &LegSchedule, c: u32, t1s: f64) -> LegCycle {
+    solve_cycle_with(model, schedule, c, t1s, true)
+}
+
+/// [`solve_cycle`]; without `store` the Phase II keeps no steps
+/// ([`LegPhaseTwo::solve_lean`]: a trial of the fixed point).
+fn solve_cycle_with(
+    model: &Model,
+    schedule: &LegSchedule,
+    c: u32,
+    t1s: f64,
+    store: bool,
+) -> LegCycle {
     let p1 = &model.phase_one;
     let t1 = p1.duration_s();
     let n = model.robot.legs as usize;
@@ -132,7 +144,11 @@ fn solve_cycle(model: &Model, schedule: &LegSchedule, c: u32, t1s: f64) -> LegCy
     // At the braking instant the lifted leg's plan starts; the other free legs are mid-move.
     let braking = braking_with_legs(model, im, &before);
     let setup = LegPhaseTwoSetup::for_cycle(model, schedule, c, t1s + t1, braking.rate_after);
-    let phase_two = LegPhaseTwo::solve(setup);
+    let phase_two = if store {
+        LegPhaseTwo::solve(setup)
+    } else {
+        LegPhaseTwo::solve_lean(setup)
+    };
     let touchdown = phase_two.completes().then(|| {
         let mut at = Kinematics::new(n);
         phase_two
@@ -419,6 +435,7 @@ fn evaluate_all(
     x: &[f64],
     only: Option<(usize, usize)>,
     base: Option<&[LegCycle]>,
+    store: bool,
 ) -> Option<Vec<LegCycle>> {
     if x.iter().any(|&d| !(d > 0.0 && d < MAX_DURATION_S)) {
         return None;
@@ -430,7 +447,7 @@ fn evaluate_all(
     for (c, &t1s) in starts.iter().enumerate() {
         let cyc = match (only, base) {
             (Some((lo, hi)), Some(b)) if c < lo || c > hi => b[c].clone(),
-            _ => solve_cycle(model, &schedule, c as u32, t1s),
+            _ => solve_cycle_with(model, &schedule, c as u32, t1s, store),
         };
         if !cyc.phase_two.completes() {
             return None;
@@ -489,6 +506,9 @@ fn solve_linear(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
 const JACOBIAN_STEP_S: f64 = 1e-6;
 /// Most integrations of the quasi-Newton iteration, per cycle, before it gives up.
 const NEWTON_MAX_EVALS: usize = 24;
+/// A step from a residual below this [s] is expected to converge: its integrations keep
+/// their steps.
+const NEWTON_STORE_S: f64 = 1e-8;
 /// Steps without a new least residual after which the quasi-Newton iteration gives up.
 const NEWTON_STUCK: usize = 3;
 
@@ -524,7 +544,8 @@ fn newton_fixed_point(
     let band = (model.robot.legs as usize).saturating_sub(2);
     let mut x = guess.to_vec();
     *spent += k;
-    let mut cycles = evaluate_all(motion, model, &x, None, None)?;
+    // The trials keep no steps until the iteration is about to converge.
+    let mut cycles = evaluate_all(motion, model, &x, None, None, false)?;
     let mut g = residual(&cycles, &x);
     let budget = NEWTON_MAX_EVALS * k;
     // The Jacobian of g at x, column by column.
@@ -541,7 +562,7 @@ fn newton_fixed_point(
             let h = JACOBIAN_STEP_S;
             xp[j] += h;
             *spent += hi - lo + 1;
-            let cp = evaluate_all(motion, model, &xp, Some((lo, hi)), Some(cycles))?;
+            let cp = evaluate_all(motion, model, &xp, Some((lo, hi)), Some(cycles), false)?;
             let gp = residual(&cp, &xp);
             for i in 0..k {
                 jac[i][j] = (gp[i] - g[i]) / h;
@@ -569,6 +590,15 @@ fn newton_fixed_point(
             return None;
         }
         if change <= FIXED_POINT_TOL_S {
+            // The same integrations, now with their steps where the trial kept none.
+            *spent += cycles.iter().filter(|c| !c.phase_two.has_steps()).count();
+            let cycles: Vec<LegCycle> = cycles
+                .into_iter()
+                .map(|c| LegCycle {
+                    phase_two: c.phase_two.with_steps(),
+                    ..c
+                })
+                .collect();
             let t2: Vec<f64> = cycles.iter().map(|c| c.phase_two.duration_s).collect();
             let pass = Pass {
                 spans: spans_of(motion, &t2, false),
@@ -587,7 +617,8 @@ fn newton_fixed_point(
         let (xn, cn) = loop {
             let xn: Vec<f64> = x.iter().zip(&step).map(|(a, s)| a + scale * s).collect();
             *spent += k;
-            if let Some(cn) = evaluate_all(motion, model, &xn, None, None) {
+            let store = change < NEWTON_STORE_S;
+            if let Some(cn) = evaluate_all(motion, model, &xn, None, None, store) {
                 break (xn, cn);
             }
             scale *= 0.5;
