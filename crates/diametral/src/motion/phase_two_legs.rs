@@ -62,8 +62,11 @@ use crate::motion::phase_two::{PhaseTwoEnd, PhaseTwoState};
 use crate::motion::schedule::{LegSchedule, Segment, quintic_blend};
 
 /// Relative tolerance of the Phase II integration (absolute: [`ATOL`]): event times to
-/// ~1e-11 s and the energy balance to ~1e-10 relative (tested against 1e-9 s and 1e-8).
-pub const RTOL: f64 = 1e-11;
+/// ~1e-11 s (with M_r = 0 against the closed form: end times within 1.1e-11 s, beta within
+/// 2e-11 rad) and the energy balance to ~1e-10 relative (tested against 1e-10, 1e-9 s and
+/// 1e-8). 1e-11 took ~11 % more work; 1e-10 left beta within only 1.5x of the closed-form
+/// test's 1e-10.
+pub const RTOL: f64 = 3e-11;
 /// Absolute tolerance of the Phase II integration.
 pub const ATOL: f64 = 1e-12;
 /// Event times are located to this many seconds on the dense output.
