@@ -278,3 +278,29 @@ fn state_at_beta_inverts_state_at_time() {
         }
     }
 }
+
+#[test]
+fn time_at_beta_matches_independent_integration() {
+    // The closed-form time of an angle (over the top, and the rise and fall of a stall):
+    // an independent integration of Eq. (19) for that long must arrive at the angle, to
+    // within (1e-9 s) * beta-dot.
+    let m = Model::new(&paper_robot(), &gait(70.0, 0.25)).unwrap();
+    let need = m.required_beta_rate();
+    for (w, falling) in [(1.3 * need, false), (0.8 * need, false), (0.8 * need, true)] {
+        let p2 = m.phase_two(w);
+        let top = match p2.end {
+            PhaseTwoEnd::Touchdown { .. } => p2.beta_end,
+            PhaseTwoEnd::Stall { apex_beta, .. } => apex_beta,
+        };
+        for i in 1..10 {
+            let beta = p2.beta_start + (top - p2.beta_start) * f64::from(i) / 10.0;
+            let t = p2.time_at_beta(beta, falling);
+            let (b, rate) = integrate(p2.k, p2.beta_start, p2.beta_rate_start, t);
+            let time_error = (b - beta).abs() / rate.abs();
+            assert!(
+                time_error < 1e-9,
+                "w {w}, falling {falling}, beta {beta}: time off by {time_error} s"
+            );
+        }
+    }
+}

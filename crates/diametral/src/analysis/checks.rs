@@ -5,7 +5,7 @@
 use super::boundary::{GridMinimum, shortfall};
 use crate::math::elliptic::carlson_rf;
 use crate::model::Model;
-use crate::motion::phase_two::{PhaseTwo, PhaseTwoEnd, g_over};
+use crate::motion::phase_two::{PhaseTwo, PhaseTwoEnd};
 use crate::motion::phase_two_legs::LegPhaseTwo;
 use crate::motion::run::{Mode, Motion};
 use crate::motion::schedule::{Segment, quintic_blend};
@@ -225,9 +225,8 @@ fn phase_two_grid(
     match p2.end {
         PhaseTwoEnd::Touchdown { duration_s, .. } => {
             let a = p2.energy - 1.0;
-            let xs = 0.5 * (p2.beta_start - half_pi);
             let clock = (2.0 / p2.k).sqrt();
-            let g_start = g_over(xs, a);
+            let g_start = p2.g_start;
             let span = p2.beta_end - p2.beta_start;
             // With x = (beta - 90 deg) / 2: sin(beta) = cos 2x, cos(beta) = -sin 2x, and the
             // time is clock (G(x) - G(xs)) with G(x) = sin x R_F(a cos^2 x, a + 2 sin^2 x, a)

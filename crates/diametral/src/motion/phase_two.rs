@@ -58,6 +58,9 @@ pub struct PhaseTwo {
     pub energy: f64,
     /// How the phase ends.
     pub end: PhaseTwoEnd,
+    /// Over the top: G(x_s) of the start angle, the origin of every time of an angle (a
+    /// constant of the mode, kept so that each time costs one G); 0 after a stall.
+    pub(crate) g_start: f64,
 }
 
 /// State of Phase II at one instant.
@@ -105,7 +108,14 @@ impl PhaseTwo {
                 duration_s: 0.0,
                 beta_rate: w,
             },
+            g_start: 0.0,
         };
+        if energy > 1.0 {
+            p.g_start = g_over(
+                0.5 * (beta_start - std::f64::consts::FRAC_PI_2),
+                energy - 1.0,
+            );
+        }
         p.end = if beta_end <= beta_start {
             PhaseTwoEnd::Touchdown {
                 duration_s: 0.0,
@@ -177,9 +187,8 @@ impl PhaseTwo {
         match self.end {
             PhaseTwoEnd::Touchdown { .. } => {
                 let a = self.energy - 1.0;
-                let xs = 0.5 * (self.beta_start - std::f64::consts::FRAC_PI_2);
                 let x = 0.5 * (beta - std::f64::consts::FRAC_PI_2);
-                (2.0 / self.k).sqrt() * (g_over(x, a) - g_over(xs, a))
+                (2.0 / self.k).sqrt() * (g_over(x, a) - self.g_start)
             }
             PhaseTwoEnd::Stall { apex_time_s, .. } => {
                 let to_apex = self.time_to_apex(beta);
@@ -250,7 +259,7 @@ impl PhaseTwo {
     fn beta_over_top(&self, t: f64) -> f64 {
         let a = self.energy - 1.0;
         let xs = 0.5 * (self.beta_start - std::f64::consts::FRAC_PI_2);
-        let target = g_over(xs, a) + t * (0.5 * self.k).sqrt();
+        let target = self.g_start + t * (0.5 * self.k).sqrt();
         let (mut lo, mut hi) = (xs, -xs);
         let mut x = lo + (hi - lo) * (t / self.end_time_s()).clamp(0.0, 1.0);
         for _ in 0..200 {
