@@ -447,14 +447,20 @@ impl Refiner<'_> {
                     continue;
                 }
                 let row = &scan.vals[scan.slot(q, comp) * w..][..w];
+                // A row of one value throughout (an absent contact's -inf, a held leg's zero
+                // speed) has no point above a neighbour and nothing inside: every point of
+                // it would be passed over below.
+                if row.iter().all(|&x| x == row[0]) {
+                    continue;
+                }
                 for m in 0..w {
                     let v = row[m];
-                    if !v.is_finite() {
-                        continue;
-                    }
                     // Most points: an interior point below a neighbour (the tests below, in
                     // a cheaper form).
                     if m > 0 && m + 1 < w && (row[m - 1] > v || row[m + 1] > v) {
+                        continue;
+                    }
+                    if !v.is_finite() {
                         continue;
                     }
                     let left = (m > 0).then(|| row[m - 1]);
