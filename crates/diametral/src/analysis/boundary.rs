@@ -32,7 +32,7 @@ use crate::analysis::forces::refine::{phase_two_param, time_at_param};
 use crate::math::minimize::{
     Tolerance, brent_min, end_bracket_is_monotone, end_bracket_may_be_monotone,
 };
-use crate::motion::phase_two::PhaseTwoEnd;
+use crate::motion::phase_two::{PhaseTwoEnd, PhaseTwoState};
 use crate::motion::run::{
     EventKind, Mode, Motion, Sample, core_state, leg_protrusion, phase_two_sample,
 };
@@ -229,6 +229,12 @@ pub(crate) fn include_boundaries_and_minima(
     // Equal grid values at the same instant of the same mode are the same end's motion in
     // another solved cycle (the motion relative to the contacts repeats, with the ends
     // rotated): refined once, in the earliest cycle (whose instant is reported).
+    // A minimum whose reach is above the lowest value already known is passed over below
+    // (that value only falls): dropped before the sort, which then orders only the few that
+    // can matter (most of them with many legs).
+    let (free_0, swing_0) = (free.map(|b| b.0), swing.map(|b| b.0));
+    let kept = partition_reaching(minima, free_0, swing_0);
+    let minima = &mut minima[..kept];
     minima.sort_unstable_by(|a, b| {
         a.value
             .total_cmp(&b.value)
@@ -252,8 +258,7 @@ pub(crate) fn include_boundaries_and_minima(
         } else {
             (Kind::Free, &mut *free)
         };
-        let reach = g.value - 4.0 * g.d2.max(0.0) - 1e-12 * g.value.abs();
-        if best.is_some_and(|b| reach > b.0) {
+        if best.is_some_and(|b| reach(g) > b.0) {
             continue;
         }
         // A bracket reaching the mode's end: its end value is already offered above.
@@ -276,7 +281,7 @@ pub(crate) fn include_boundaries_and_minima(
                 let sq = if at_end { 1.0 - q } else { q };
                 let fq = refined_value(
                     m,
-                    &state_at_param(m, g.mode, g.cycle, sq),
+                    &pose_at_param(m, g.mode, g.cycle, sq),
                     g.end as usize,
                     kind,
                 );
@@ -292,6 +297,29 @@ pub(crate) fn include_boundaries_and_minima(
     }
 }
 
+/// The lowest value the bracket of grid minimum `g` can reach (a parabola through its grid
+/// values dips below the lowest by at most an eighth of the second difference: a 32-fold
+/// margin, and 1e-12 of the value for rounding).
+fn reach(g: &GridMinimum) -> f64 {
+    g.value - 4.0 * g.d2.max(0.0) - 1e-12 * g.value.abs()
+}
+
+/// Moves the minima that can reach below the lowest free (`free`) and swing (`swing`) value
+/// known (every one where none is known) to the front of `minima`, in their order; returns
+/// how many.
+fn partition_reaching(minima: &mut [GridMinimum], free: Option<f64>, swing: Option<f64>) -> usize {
+    let mut kept = 0;
+    for i in 0..minima.len() {
+        let g = minima[i];
+        let best = if g.swing { swing } else { free };
+        if best.is_none_or(|b| reach(&g) <= b) {
+            minima[kept] = g;
+            kept += 1;
+        }
+    }
+    kept
+}
+
 /// Where end `e`'s value at the start (`at_end` false) or end of `mode` of cycle `c` is kept
 /// in [`include_boundaries_and_minima`]'s buffer.
 #[inline]
@@ -304,8 +332,12 @@ fn end_value_index(n_ends: usize, c: u32, mode: Mode, at_end: bool, e: usize) ->
 }
 
 /// The sample of `mode` of cycle `c` at grid parameter `s` in (0, 1) (the grid's own
-/// parameterisation, as [`crate::analysis::forces::refine::fill_at_param`]), and its time.
-fn state_at_param(m: &Motion, mode: Mode, c: u32, s: f64) -> Sample {
+/// parameterisation, as [`crate::analysis::forces::refine::fill_at_param`]), and its time,
+/// for the heights of the ends: in the closed-form Phase II only the pose and the time are
+/// computed, the pendulum's rate and acceleration are left zero (a height needs neither;
+/// this saves a sine, a square root and a cosine per instant of a search), so the sample's
+/// velocity, acceleration and kinetic energy are not the motion's there.
+fn pose_at_param(m: &Motion, mode: Mode, c: u32, s: f64) -> Sample {
     let span = &m.spans[c as usize];
     match mode {
         Mode::PhaseOne => core_state(m, mode, c, (span.t1e - span.t1s) * s),
@@ -316,8 +348,12 @@ fn state_at_param(m: &Motion, mode: Mode, c: u32, s: f64) -> Sample {
         Mode::PhaseTwo => {
             let p2 = &span.phase_two;
             let (beta, falling) = phase_two_param(p2, s);
-            let (tau, st) = p2.state_at_beta(beta, falling);
-            phase_two_sample(m, c, tau, &st)
+            let pose = PhaseTwoState {
+                beta,
+                beta_rate: 0.0,
+                beta_accel: 0.0,
+            };
+            phase_two_sample(m, c, p2.time_at_beta(beta, falling), &pose)
         }
     }
 }
@@ -347,9 +383,9 @@ fn refine(m: &Motion, g: &GridMinimum, kind: Kind) -> Option<(f64, f64)> {
         let (t, v) = least(f, t_lo, t_hi);
         return Some((v, span.t1e + t));
     }
-    let f = |s: f64| refined_value(m, &state_at_param(m, g.mode, g.cycle, s), e, kind);
+    let f = |s: f64| refined_value(m, &pose_at_param(m, g.mode, g.cycle, s), e, kind);
     let (s, v) = least(f, lo, hi);
-    Some((v, state_at_param(m, g.mode, g.cycle, s).t_s))
+    Some((v, pose_at_param(m, g.mode, g.cycle, s).t_s))
 }
 
 /// The search's tolerance on its parameter (the grid's in [0, 1], or time [s] across a
