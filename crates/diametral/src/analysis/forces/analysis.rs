@@ -577,8 +577,10 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                     }
                     for (leg, j) in order {
                         if leg != usize::MAX {
-                            best[2].offer(vals[4 + j], leg_of(leg), at);
-                            best[3].offer(vals[6 + j], leg_of(leg), at);
+                            // A contact's leg is already 0-based in 0..N.
+                            let index = leg as u32 + 1;
+                            best[2].offer(vals[4 + j], index, at);
+                            best[3].offer(vals[6 + j], index, at);
                         }
                     }
                     continue;

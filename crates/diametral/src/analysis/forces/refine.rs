@@ -455,12 +455,15 @@ impl Refiner<'_> {
                 }
                 for m in 0..w {
                     let v = row[m];
-                    // Most points: an interior point below a neighbour (the tests below, in
-                    // a cheaper form).
-                    if m > 0 && m + 1 < w && (row[m - 1] > v || row[m + 1] > v) {
-                        continue;
-                    }
-                    if !v.is_finite() {
+                    // Most points: a point below a neighbour (the tests below, in a cheaper
+                    // form: a missing neighbour of a mode end is -inf, below everything).
+                    let l = if m > 0 { row[m - 1] } else { f64::NEG_INFINITY };
+                    let r = if m + 1 < w {
+                        row[m + 1]
+                    } else {
+                        f64::NEG_INFINITY
+                    };
+                    if l > v || r > v || !v.is_finite() {
                         continue;
                     }
                     let left = (m > 0).then(|| row[m - 1]);
