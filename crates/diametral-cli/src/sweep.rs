@@ -168,7 +168,10 @@ pub fn run_plan(plan: &Plan, mut progress: impl FnMut(u64)) -> Vec<Row> {
         let end = (start + CHUNK).min(plan.designs);
         let chunk: Vec<Row> = (start..end)
             .into_par_iter()
-            .map(|i| plan.grid.evaluate(i))
+            // One workspace per rayon work split, reused for its designs.
+            .map_init(diametral::Workspace::default, |ws, i| {
+                plan.grid.evaluate_with(i, ws)
+            })
             .collect();
         rows.extend(chunk);
         start = end;

@@ -32,7 +32,7 @@ use serde::Serialize;
 
 use crate::design::keys::{self, Config, Effect, KeyError, KeySpec, ValueKind};
 use crate::error::{ParamError, fmt_num};
-use crate::pipeline::evaluate::{DesignSummary, evaluate_model};
+use crate::pipeline::evaluate::{DesignSummary, Workspace, evaluate_model_with};
 
 /// Most designs one sweep may have.
 pub const MAX_DESIGNS: u64 = 10_000_000;
@@ -406,22 +406,33 @@ impl SweepGrid {
     }
 
     /// Evaluates design `index`: [`Config::validate`], then the summary-only evaluation
-    /// ([`evaluate_model`]). A design the library rejects is [`Row::Invalid`] with the
-    /// reason.
+    /// ([`evaluate_model_with`]). A design the library rejects is [`Row::Invalid`] with the
+    /// reason. A worker evaluating many designs should use [`SweepGrid::evaluate_with`].
     pub fn evaluate(&self, index: u64) -> Row {
-        let c = match self.config(index) {
-            Ok(c) => c,
-            Err(e) => return Row::Invalid(e.to_string()),
-        };
-        evaluate_config(&c)
+        self.evaluate_with(index, &mut Workspace::default())
+    }
+
+    /// [`SweepGrid::evaluate`] with the worker's own workspace (its buffers are reused from
+    /// design to design; the row does not depend on what the workspace held before).
+    pub fn evaluate_with(&self, index: u64, ws: &mut Workspace) -> Row {
+        match self.config(index) {
+            Ok(c) => evaluate_config_with(&c, ws),
+            Err(e) => Row::Invalid(e.to_string()),
+        }
     }
 }
 
-/// The summary-only evaluation of a config: [`Config::validate`] then [`evaluate_model`].
+/// The summary-only evaluation of a config: [`Config::validate`] then
+/// [`evaluate_model_with`].
 pub fn evaluate_config(config: &Config) -> Row {
+    evaluate_config_with(config, &mut Workspace::default())
+}
+
+/// [`evaluate_config`] with a caller-owned workspace.
+pub fn evaluate_config_with(config: &Config, ws: &mut Workspace) -> Row {
     let result = config
         .validate()
-        .and_then(|model| evaluate_model(&model, &config.simulation, &config.forces));
+        .and_then(|model| evaluate_model_with(&model, &config.simulation, &config.forces, ws));
     match result {
         Ok(s) => Row::Done(s),
         Err(e) => Row::Invalid(e.to_string()),
@@ -552,6 +563,34 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// One workspace reused across designs of different leg counts, rates and angles, in
+    /// a scrambled order (its buffers grow, shrink and hold another design's numbers), gives
+    /// exactly the rows of a fresh workspace per design.
+    #[test]
+    fn a_reused_workspace_gives_the_rows_of_fresh_ones() {
+        let axes = vec![
+            Axis::new("robot.legs", vec![3.0, 4.0, 6.0, 12.0], "constant_rate").unwrap(),
+            Axis::new("gait.theta0_deg", vec![62.0, 75.0, 86.0], "constant_rate").unwrap(),
+            Axis::new(
+                "gait.profile.rate_mps",
+                vec![0.05, 0.3, 1.2],
+                "constant_rate",
+            )
+            .unwrap(),
+        ];
+        let grid = SweepGrid::new(base(), axes).unwrap();
+        let mut ws = Workspace::default();
+        let mut done = 0;
+        // 7 is prime to the 36 designs: every index once, neighbours far apart.
+        for k in 0..grid.len() {
+            let i = (k * 7) % grid.len();
+            let reused = grid.evaluate_with(i, &mut ws);
+            assert_eq!(reused, grid.evaluate(i), "design {i}");
+            done += usize::from(matches!(reused, Row::Done(_)));
+        }
+        assert!(done >= 12, "only {done} designs evaluated");
     }
 
     /// A grid row equals the direct evaluation of the same design; an out-of-range design
