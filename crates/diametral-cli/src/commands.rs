@@ -228,17 +228,7 @@ pub fn rebuild_report(dir: &std::path::Path) -> Result<String> {
         .map_err(|e| InputError::new(format!("{}: not a diametral run: {e:#}", dir.display())))?;
     let html = report::render_html(&run)?;
     let figures = report::figure_files(&run)?;
-    let listed: Vec<String> = run
-        .summary
-        .raw
-        .get("files")
-        .and_then(|f| f.as_array())
-        .map(|a| {
-            a.iter()
-                .filter_map(|v| v.as_str().map(str::to_string))
-                .collect()
-        })
-        .unwrap_or_default();
+    let listed = run.summary.files.clone();
     let rebuilt = |n: &str| n == report::REPORT_FILE || figures.iter().any(|(f, _)| *f == n);
     let mut kept: Vec<String> = vec![summary::FILE_NAME.to_string()];
     kept.extend(

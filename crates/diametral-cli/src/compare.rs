@@ -5,11 +5,10 @@
 //! outcome, every check's margin, step length, speeds, energy, peaks), differing rows
 //! marked.
 //!
-//! The runs are read from their output files only: `summary.json` through typed serde
-//! records ([`RunSummary`], with the library's [`Config`], [`Outcome`] and [`CheckKind`]),
-//! the CSV files through the report's parsers ([`RunData`]). Every run must have been
-//! written by this version of the tool (the output layout is a per-version contract).
-//! Invalid input (a missing directory, one that is not a run, fewer than two runs, another
+//! The runs are read from their output files only, as the report reads them ([`RunData`]):
+//! `summary.json` through the typed records of [`crate::summary`] ([`SummaryRecord`]), the
+//! CSV files by column name. Every run must have been written by this version of the tool
+//! (the output layout is a per-version contract). Invalid input (a missing directory, one that is not a run, fewer than two runs, another
 //! version) is one error naming the directory, exit 2, before anything is written; the page
 //! is written atomically ([`OutputSet`]): never half a file.
 
@@ -21,14 +20,14 @@ use clap::Args;
 use serde::Deserialize;
 
 use diametral::CheckKind;
-use diametral::keys::Config;
-use diametral::simulation::{Outcome, Status};
+use diametral::simulation::Status;
 
 use crate::error::InputError;
 use crate::output::OutputSet;
 use crate::report::RunData;
 use crate::report::data::contact_end_force;
 use crate::report::style::{self, Colour, coord, esc, num};
+use crate::summary::{CycleRow, PeakRecord, PeaksRecord, SummaryRecord, Tool, status_name};
 
 /// Arguments of `compare`.
 #[derive(Debug, Args)]
@@ -41,192 +40,31 @@ pub struct CompareArgs {
     pub out: PathBuf,
 }
 
-/// The tool that wrote a run.
-#[derive(Debug, Clone, Deserialize)]
-pub struct ToolRecord {
-    /// `diametral`.
-    pub name: String,
-    /// Its version.
-    pub version: String,
+/// The average forward speed over the completed cycles of `s`: their distance over their
+/// time (touchdown of the last completed cycle minus the start of the first) \[m/s\].
+pub fn average_speed_mps(s: &SummaryRecord) -> Option<f64> {
+    let done: Vec<&CycleRow> = s
+        .cycles
+        .iter()
+        .filter(|c| c.phase2_end_s.is_some())
+        .collect();
+    let (first, last) = (done.first()?, done.last()?);
+    let dt = last.phase2_end_s? - first.phase1_start_s?;
+    let dz = last.end_z_m? - first.start_z_m?;
+    (dt > 0.0).then(|| dz / dt)
 }
 
-/// Where a run's config came from.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum SourceRecord {
-    /// A built-in preset.
-    Preset {
-        /// Its name.
-        name: String,
-    },
-    /// A config file.
-    File {
-        /// The path as given.
-        path: String,
-    },
-}
-
-impl std::fmt::Display for SourceRecord {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            SourceRecord::Preset { name } => write!(f, "preset {name}"),
-            SourceRecord::File { path } => write!(f, "{path}"),
-        }
+/// Kinetic energy lost at the impacts, braking and touchdown, over every cycle of `s` \[J\].
+pub fn impact_loss_j(s: &SummaryRecord) -> Option<f64> {
+    if s.cycles.is_empty() {
+        return None;
     }
-}
-
-/// One check of `summary.json` (its margin `null` when not finite).
-#[derive(Debug, Clone, Deserialize)]
-pub struct CheckRecord {
-    /// Which check (the library's enum).
-    pub name: CheckKind,
-    /// Whether it passed.
-    pub ok: bool,
-    /// Signed margin in `unit`.
-    pub margin: Option<f64>,
-    /// Unit of the margin.
-    pub unit: String,
-}
-
-/// The geometry fields the comparison shows.
-#[derive(Debug, Clone, Deserialize)]
-pub struct GeometryRecord {
-    /// Step length a \[m\].
-    pub step_length_m: f64,
-    /// Duration of each Phase I \[s\].
-    pub phase1_duration_s: f64,
-}
-
-/// The cycle fields the comparison shows.
-#[derive(Debug, Clone, Deserialize)]
-pub struct CycleRecord {
-    /// Start of Phase I \[s\].
-    pub phase1_start_s: f64,
-    /// Speed of C just before braking \[m/s\].
-    pub speed_before_braking_mps: Option<f64>,
-    /// Touchdown time \[s\] (`null` if Phase II stalled).
-    pub phase2_end_s: Option<f64>,
-    /// Forward position of C at the start of the cycle \[m\].
-    pub start_z_m: Option<f64>,
-    /// Forward position of C at touchdown \[m\].
-    pub end_z_m: Option<f64>,
-    /// Kinetic energy lost at braking \[J\].
-    pub braking_loss_j: Option<f64>,
-    /// Kinetic energy lost at touchdown \[J\].
-    pub touchdown_loss_j: Option<f64>,
-}
-
-/// A peak of the force analysis.
-#[derive(Debug, Clone, Deserialize)]
-pub struct PeakRecord {
-    /// Its value.
-    pub value: Option<f64>,
-}
-
-/// The whole-run peaks of the force analysis.
-#[derive(Debug, Clone, Deserialize)]
-pub struct PeaksRecord {
-    /// Largest |F_m| \[N\].
-    pub max_actuator_force_n: Option<PeakRecord>,
-    /// Largest required friction ratio.
-    pub max_mu_required: Option<PeakRecord>,
-    /// Least normal force \[N\].
-    pub min_normal_force_n: Option<PeakRecord>,
-}
-
-/// The run peaks: Phase I, Phase II and the whole run.
-#[derive(Debug, Clone, Deserialize)]
-pub struct RunPeaksRecord {
-    /// The whole run.
-    pub all: PeaksRecord,
-}
-
-/// The energy table's totals.
-#[derive(Debug, Clone, Deserialize)]
-pub struct EnergyRecord {
-    /// Actuator input over the completed cycles \[J\].
-    pub total_input_j: Option<f64>,
-    /// Distance over the completed cycles \[m\].
-    pub total_distance_m: Option<f64>,
-    /// Cost of transport.
-    pub cost_of_transport: Option<f64>,
-}
-
-/// The force model's name.
-#[derive(Debug, Clone, Deserialize)]
-pub struct ForceConfigRecord {
-    /// `particle`, `min_norm` or `min_friction`.
-    pub model: String,
-}
-
-/// The force analysis fields the comparison shows.
-#[derive(Debug, Clone, Deserialize)]
-pub struct ForcesRecord {
-    /// Its config.
-    pub config: ForceConfigRecord,
-    /// Peaks over the run.
-    pub run: RunPeaksRecord,
-    /// The energy table.
-    pub energy: Option<EnergyRecord>,
-}
-
-/// `summary.json`, the fields `compare` reads, typed (other fields are ignored).
-#[derive(Debug, Clone, Deserialize)]
-pub struct RunSummary {
-    /// The tool and version.
-    pub tool: ToolRecord,
-    /// Where the config came from.
-    pub source: SourceRecord,
-    /// The full effective config.
-    pub config: Config,
-    /// The verdict.
-    pub feasible: bool,
-    /// How the run ended.
-    pub outcome: Outcome,
-    /// Every check.
-    pub checks: Vec<CheckRecord>,
-    /// The failing static checks the run went past.
-    #[serde(default)]
-    pub allowed_checks: Vec<CheckKind>,
-    /// Closed-form geometry.
-    pub geometry: GeometryRecord,
-    /// The force analysis, if the run started.
-    pub forces: Option<ForcesRecord>,
-    /// One record per started cycle.
-    pub cycles: Vec<CycleRecord>,
-    /// Rows of `trajectory.csv`.
-    pub samples: usize,
-    /// End time of the run \[s\].
-    pub end_time_s: f64,
-}
-
-impl RunSummary {
-    /// The average forward speed over the completed cycles: their distance over their time
-    /// (touchdown of the last completed cycle minus the start of the first) \[m/s\].
-    pub fn average_speed_mps(&self) -> Option<f64> {
-        let done: Vec<&CycleRecord> = self
-            .cycles
+    Some(
+        s.cycles
             .iter()
-            .filter(|c| c.phase2_end_s.is_some())
-            .collect();
-        let (first, last) = (done.first()?, done.last()?);
-        let dt = last.phase2_end_s? - first.phase1_start_s;
-        let dz = last.end_z_m? - first.start_z_m?;
-        (dt > 0.0).then(|| dz / dt)
-    }
-
-    /// Kinetic energy lost at the impacts, braking and touchdown, over every cycle \[J\].
-    pub fn impact_loss_j(&self) -> Option<f64> {
-        if self.cycles.is_empty() {
-            return None;
-        }
-        Some(
-            self.cycles
-                .iter()
-                .map(|c| c.braking_loss_j.unwrap_or(0.0) + c.touchdown_loss_j.unwrap_or(0.0))
-                .sum(),
-        )
-    }
+            .map(|c| c.braking_loss_j.unwrap_or(0.0) + c.touchdown_loss_j.unwrap_or(0.0))
+            .sum(),
+    )
 }
 
 /// One run to compare.
@@ -236,22 +74,12 @@ pub struct Run {
     pub dir: PathBuf,
     /// Its short name in legends and tables (the directory's name, made unique).
     pub name: String,
-    /// `summary.json`, typed.
-    pub summary: RunSummary,
-    /// The output files, as the report reads them.
+    /// The output files, as the report reads them (`summary.json` typed, the CSV files).
     pub data: RunData,
 }
 
-fn status_name(s: Status) -> &'static str {
-    match s {
-        Status::Completed => "completed",
-        Status::Stalled => "stalled",
-        Status::NotStarted => "not_started",
-    }
-}
-
 /// Reads the run in `dir`; every failure is an [`InputError`] naming it.
-pub fn read_run(dir: &Path) -> Result<(RunSummary, RunData), InputError> {
+pub fn read_run(dir: &Path) -> Result<RunData, InputError> {
     let bad = |why: String| InputError::new(format!("{}: {why}", dir.display()));
     if !dir.exists() {
         return Err(bad("no such directory".into()));
@@ -270,7 +98,7 @@ pub fn read_run(dir: &Path) -> Result<(RunSummary, RunData), InputError> {
     // parse error of a changed layout.
     #[derive(Deserialize)]
     struct Head {
-        tool: ToolRecord,
+        tool: Tool,
     }
     let head: Head = serde_json::from_slice(&bytes).map_err(|e| {
         bad(format!(
@@ -291,10 +119,7 @@ pub fn read_run(dir: &Path) -> Result<(RunSummary, RunData), InputError> {
             head.tool.version
         )));
     }
-    let summary: RunSummary =
-        serde_json::from_slice(&bytes).map_err(|e| bad(format!("invalid `summary.json`: {e}")))?;
-    let data = RunData::from_dir(dir).map_err(|e| bad(format!("not a diametral run: {e:#}")))?;
-    Ok((summary, data))
+    RunData::from_dir(dir).map_err(|e| bad(format!("not a diametral run: {e:#}")))
 }
 
 /// Reads every run of `dirs` (at least two).
@@ -307,7 +132,7 @@ pub fn read_runs(dirs: &[PathBuf]) -> Result<Vec<Run>, InputError> {
     }
     let mut runs = Vec::with_capacity(dirs.len());
     for dir in dirs {
-        let (summary, data) = read_run(dir)?;
+        let data = read_run(dir)?;
         let base = dir
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
@@ -316,7 +141,6 @@ pub fn read_runs(dirs: &[PathBuf]) -> Result<Vec<Run>, InputError> {
         runs.push(Run {
             dir: dir.clone(),
             name: base,
-            summary,
             data,
         });
     }
@@ -620,8 +444,9 @@ pub fn friction_svg(runs: &[Run]) -> Option<String> {
                 });
             }
         }
-        let mu = r.summary.config.robot.friction_coefficient;
-        if !mus.contains(&mu) {
+        if let Some(mu) = r.data.summary.config.robot.friction_coefficient
+            && !mus.contains(&mu)
+        {
             mus.push(mu);
         }
     }
@@ -715,11 +540,15 @@ fn opt(v: Option<f64>) -> String {
     v.map_or_else(|| "\u{2013}".to_string(), num)
 }
 
+fn opt_count(v: Option<impl ToString>) -> String {
+    v.map_or_else(|| "\u{2013}".to_string(), |n| n.to_string())
+}
+
 /// The summary table: one row per quantity, one column per run.
 pub fn table_rows(runs: &[Run]) -> Vec<TableRow> {
     let mut rows = Vec::new();
-    let mut row = |id: &str, label: &str, f: &dyn Fn(&RunSummary) -> (String, bool)| {
-        let (cells, failed) = runs.iter().map(|r| f(&r.summary)).unzip();
+    let mut row = |id: &str, label: &str, f: &dyn Fn(&SummaryRecord) -> (String, bool)| {
+        let (cells, failed) = runs.iter().map(|r| f(&r.data.summary)).unzip();
         rows.push(TableRow {
             id: id.to_string(),
             label: label.to_string(),
@@ -727,7 +556,14 @@ pub fn table_rows(runs: &[Run]) -> Vec<TableRow> {
             failed,
         });
     };
-    row("source", "config", &|s| (s.source.to_string(), false));
+    row("source", "config", &|s| {
+        (
+            s.source
+                .as_ref()
+                .map_or("?".to_string(), ToString::to_string),
+            false,
+        )
+    });
     row("verdict", "verdict", &|s| {
         (
             if s.feasible { "feasible" } else { "infeasible" }.to_string(),
@@ -744,7 +580,8 @@ pub fn table_rows(runs: &[Run]) -> Vec<TableRow> {
         (
             format!(
                 "{} of {}",
-                s.outcome.cycles_completed, s.config.simulation.cycles
+                opt_count(s.outcome.cycles_completed),
+                opt_count(s.config.simulation.cycles)
             ),
             false,
         )
@@ -754,7 +591,7 @@ pub fn table_rows(runs: &[Run]) -> Vec<TableRow> {
             .checks
             .iter()
             .filter(|c| !c.ok)
-            .map(|c| c.name.name())
+            .map(|c| c.name.as_str())
             .collect();
         if failed.is_empty() {
             ("none".into(), false)
@@ -763,12 +600,11 @@ pub fn table_rows(runs: &[Run]) -> Vec<TableRow> {
         }
     });
     row("allowed_checks", "allowed (--allow)", &|s| {
-        let a: Vec<&str> = s.allowed_checks.iter().map(|k| k.name()).collect();
         (
-            if a.is_empty() {
+            if s.allowed_checks.is_empty() {
                 "\u{2013}".into()
             } else {
-                a.join(", ")
+                s.allowed_checks.join(", ")
             },
             false,
         )
@@ -777,7 +613,7 @@ pub fn table_rows(runs: &[Run]) -> Vec<TableRow> {
     for kind in CheckKind::ALL {
         if !runs
             .iter()
-            .any(|r| r.summary.checks.iter().any(|c| c.name == kind))
+            .any(|r| r.data.summary.checks.iter().any(|c| c.name == kind.name()))
         {
             continue;
         }
@@ -785,7 +621,7 @@ pub fn table_rows(runs: &[Run]) -> Vec<TableRow> {
         row(&format!("check:{}", kind.name()), &label, &|s| match s
             .checks
             .iter()
-            .find(|c| c.name == kind)
+            .find(|c| c.name == kind.name())
         {
             Some(c) => (
                 format!(
@@ -800,27 +636,19 @@ pub fn table_rows(runs: &[Run]) -> Vec<TableRow> {
         });
     }
     row("theta0_deg", "\u{3b8}0 [deg]", &|s| {
-        (num(s.config.gait.theta0_deg), false)
+        (opt(s.config.gait.theta0_deg), false)
     });
     row("legs", "N legs", &|s| {
         (s.config.robot.legs.to_string(), false)
     });
     row("impact_model", "impact model", &|s| {
         (
-            serde_json::to_value(s.config.gait.impact_model)
-                .ok()
-                .and_then(|v| v.as_str().map(str::to_string))
-                .unwrap_or_default(),
+            s.config.gait.impact_model.clone().unwrap_or_default(),
             false,
         )
     });
     row("force_model", "force model", &|s| {
-        (
-            s.forces
-                .as_ref()
-                .map_or("\u{2013}".into(), |f| f.config.model.clone()),
-            false,
-        )
+        (s.force_model().unwrap_or("\u{2013}").to_string(), false)
     });
     row("step_length_m", "step length a [m]", &|s| {
         (num(s.geometry.step_length_m), false)
@@ -841,14 +669,14 @@ pub fn table_rows(runs: &[Run]) -> Vec<TableRow> {
     row(
         "average_speed_mps",
         "average speed, completed cycles [m/s]",
-        &|s| (opt(s.average_speed_mps()), false),
+        &|s| (opt(average_speed_mps(s)), false),
     );
     row(
         "impact_loss_j",
         "kinetic energy lost at the impacts [J]",
-        &|s| (opt(s.impact_loss_j()), false),
+        &|s| (opt(impact_loss_j(s)), false),
     );
-    let energy = |s: &RunSummary| s.forces.as_ref().and_then(|f| f.energy.clone());
+    let energy = |s: &SummaryRecord| s.forces.as_ref().and_then(|f| f.energy.clone());
     row(
         "total_input_j",
         "actuator input, completed cycles [J]",
@@ -857,10 +685,11 @@ pub fn table_rows(runs: &[Run]) -> Vec<TableRow> {
     row("cost_of_transport", "cost of transport [-]", &|s| {
         (opt(energy(s).and_then(|e| e.cost_of_transport)), false)
     });
-    let peak = |s: &RunSummary, f: fn(&PeaksRecord) -> &Option<PeakRecord>| {
+    let peak = |s: &SummaryRecord, f: fn(&PeaksRecord) -> &Option<PeakRecord>| {
         s.forces
             .as_ref()
-            .and_then(|x| f(&x.run.all).as_ref())
+            .and_then(|x| x.run.as_ref())
+            .and_then(|r| f(&r.all).as_ref())
             .and_then(|p| p.value)
     };
     row("max_actuator_force_n", "peak |F_m| [N]", &|s| {
@@ -872,9 +701,9 @@ pub fn table_rows(runs: &[Run]) -> Vec<TableRow> {
     row("min_normal_force_n", "least normal force [N]", &|s| {
         (opt(peak(s, |p| &p.min_normal_force_n)), false)
     });
-    row("samples", "samples", &|s| (s.samples.to_string(), false));
+    row("samples", "samples", &|s| (opt_count(s.samples), false));
     row("end_time_s", "end time [s]", &|s| {
-        (num(s.end_time_s), false)
+        (opt(s.end_time_s), false)
     });
     rows
 }

@@ -71,7 +71,7 @@ struct Stage {
 
 fn stage(run: &RunData) -> Stage {
     let tr = &run.trajectory;
-    let robot = &run.summary.robot;
+    let robot = &run.summary.config.robot;
     let reach = robot.leg_length_m - robot.core_radius_m;
     let (mut z_lo, mut z_hi, mut y_hi) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
     for i in 0..tr.len() {
@@ -111,7 +111,7 @@ pub fn section(run: &RunData) -> String {
         return s;
     }
     let tr = &run.trajectory;
-    let robot = &run.summary.robot;
+    let robot = &run.summary.config.robot;
     let st = stage(run);
     let ends = robot.ends();
     let (t0, t1) = tr.span();
@@ -195,7 +195,7 @@ pub fn section(run: &RunData) -> String {
             style::num(z)
         );
     }
-    if let Some(hh) = run.summary.geometry("transition_height_m") {
+    if let Some(hh) = crate::summary::finite(run.summary.geometry.transition_height_m) {
         let _ = writeln!(
             s,
             "<line x1=\"0\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-dasharray=\"6 4\" opacity=\"0.6\"/>",
@@ -261,7 +261,7 @@ pub fn section(run: &RunData) -> String {
 /// The embedded samples and stage constants.
 fn data_json(run: &RunData, st: &Stage) -> String {
     let tr = &run.trajectory;
-    let robot = &run.summary.robot;
+    let robot = &run.summary.config.robot;
     let n = tr.len();
     let step = n.div_ceil(MAX_FRAMES).max(1);
     let rows: Vec<usize> = (0..n)
@@ -281,7 +281,7 @@ fn data_json(run: &RunData, st: &Stage) -> String {
         coord(st.left, 3),
         coord(st.world_width, 2),
         STAGE_WIDTH,
-        json_str(&run.summary.outcome.status)
+        json_str(crate::summary::status_name(run.summary.outcome.status))
     );
     array(&mut s, "t", rows.iter().map(|&i| tr.t[i]), 7);
     array(&mut s, "z", rows.iter().map(|&i| tr.z[i]), 6);

@@ -1,11 +1,11 @@
 //! A run's output files, parsed: `summary.json`, `trajectory.csv`, `legs.csv` and, when the
 //! forces were computed, `forces.csv`. The CSV files are read by column name, not position,
 //! and extra columns or JSON fields are ignored. Empty CSV fields read as NaN (no value).
+//! `summary.json` is read through the typed records of [`crate::summary`].
 
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
-use serde_json::{Map, Value};
 
 /// Name of the summary file.
 pub const SUMMARY_FILE: &str = "summary.json";
@@ -58,7 +58,8 @@ impl RunData {
     ) -> Result<Self> {
         let summary = Summary::parse(summary).context("cannot parse `summary.json`")?;
         let trajectory = Trajectory::parse(trajectory).context("cannot parse `trajectory.csv`")?;
-        let legs = Legs::parse(legs, summary.robot.legs).context("cannot parse `legs.csv`")?;
+        let legs =
+            Legs::parse(legs, summary.config.robot.legs).context("cannot parse `legs.csv`")?;
         if legs.rows() != trajectory.len() {
             bail!(
                 "`legs.csv` has {} rows but `trajectory.csv` has {}",
@@ -83,163 +84,10 @@ impl RunData {
     }
 }
 
-/// The robot parameters the drawings need.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RobotParams {
-    /// Core radius r \[m\].
-    pub core_radius_m: f64,
-    /// Number of legs N.
-    pub legs: usize,
-    /// Leg length L \[m\].
-    pub leg_length_m: f64,
-    /// Available friction coefficient, if given.
-    pub friction_coefficient: Option<f64>,
-}
-
-impl RobotParams {
-    /// Number of leg ends, 2N.
-    pub fn ends(&self) -> usize {
-        2 * self.legs
-    }
-
-    /// Sum of the protrusions of a leg's two ends, L - 2r \[m\].
-    pub fn leg_travel_m(&self) -> f64 {
-        self.leg_length_m - 2.0 * self.core_radius_m
-    }
-}
-
-/// How the run ended.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Outcome {
-    /// `completed`, `stalled` or `not_started`.
-    pub status: String,
-    /// One line saying why.
-    pub reason: String,
-    /// Cycles that reached their touchdown.
-    pub cycles_completed: Option<u64>,
-}
-
-/// One feasibility check.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CheckRow {
-    /// Its name.
-    pub name: String,
-    /// Whether it passed.
-    pub ok: bool,
-    /// Signed margin (NaN when not finite).
-    pub margin: f64,
-    /// Unit of the margin.
-    pub unit: String,
-    /// One line of detail.
-    pub detail: String,
-    /// Worst instant \[s\], if the check varies in time.
-    pub worst_time_s: Option<f64>,
-}
-
-/// `summary.json`: the typed fields the report relies on, and the whole document.
-#[derive(Debug, Clone)]
-pub struct Summary {
-    /// The whole document.
-    pub raw: Value,
-    /// Tool name (`diametral`).
-    pub tool_name: String,
-    /// Tool version.
-    pub tool_version: String,
-    /// Robot parameters from `config.robot`.
-    pub robot: RobotParams,
-    /// Whether every check passed and every cycle completed.
-    pub feasible: bool,
-    /// How the run ended.
-    pub outcome: Outcome,
-    /// Every check.
-    pub checks: Vec<CheckRow>,
-    /// The `cycles` records, field by field.
-    pub cycles: Vec<Map<String, Value>>,
-}
-
-fn str_at<'a>(v: &'a Value, pointer: &str) -> Option<&'a str> {
-    v.pointer(pointer).and_then(Value::as_str)
-}
-
-/// The number at `pointer` in `v`, if there is one (null reads as `None`).
-pub fn f64_at(v: &Value, pointer: &str) -> Option<f64> {
-    v.pointer(pointer).and_then(Value::as_f64)
-}
-
-impl Summary {
-    /// Parses `summary.json`.
-    pub fn parse(bytes: &[u8]) -> Result<Self> {
-        let raw: Value = serde_json::from_slice(bytes)?;
-        if !raw.is_object() {
-            bail!("the summary is not a JSON object");
-        }
-        let need_f64 = |p: &str| f64_at(&raw, p).with_context(|| format!("missing number `{p}`"));
-        let legs = raw
-            .pointer("/config/robot/legs")
-            .and_then(Value::as_u64)
-            .filter(|&n| (2..=1000).contains(&n))
-            .context("missing or invalid `/config/robot/legs`")? as usize;
-        let robot = RobotParams {
-            core_radius_m: need_f64("/config/robot/core_radius_m")?,
-            legs,
-            leg_length_m: need_f64("/config/robot/leg_length_m")?,
-            friction_coefficient: f64_at(&raw, "/config/robot/friction_coefficient"),
-        };
-        let outcome = Outcome {
-            status: str_at(&raw, "/outcome/status")
-                .context("missing `/outcome/status`")?
-                .to_string(),
-            reason: str_at(&raw, "/outcome/reason").unwrap_or("").to_string(),
-            cycles_completed: raw
-                .pointer("/outcome/cycles_completed")
-                .and_then(Value::as_u64),
-        };
-        let checks = match raw.get("checks").and_then(Value::as_array) {
-            Some(a) => a
-                .iter()
-                .map(|c| CheckRow {
-                    name: str_at(c, "/name").unwrap_or("?").to_string(),
-                    ok: c.get("ok").and_then(Value::as_bool).unwrap_or(false),
-                    margin: f64_at(c, "/margin").unwrap_or(f64::NAN),
-                    unit: str_at(c, "/unit").unwrap_or("").to_string(),
-                    detail: str_at(c, "/detail").unwrap_or("").to_string(),
-                    worst_time_s: f64_at(c, "/worst_time_s"),
-                })
-                .collect(),
-            None => Vec::new(),
-        };
-        let cycles = match raw.get("cycles").and_then(Value::as_array) {
-            Some(a) => a.iter().filter_map(|c| c.as_object().cloned()).collect(),
-            None => Vec::new(),
-        };
-        Ok(Self {
-            tool_name: str_at(&raw, "/tool/name")
-                .unwrap_or("diametral")
-                .to_string(),
-            tool_version: str_at(&raw, "/tool/version").unwrap_or("?").to_string(),
-            feasible: raw
-                .get("feasible")
-                .and_then(Value::as_bool)
-                .unwrap_or(false),
-            robot,
-            outcome,
-            checks,
-            cycles,
-            raw,
-        })
-    }
-
-    /// A number of the `geometry` object.
-    pub fn geometry(&self, key: &str) -> Option<f64> {
-        self.raw.get("geometry")?.get(key)?.as_f64()
-    }
-
-    /// The force model of the run's force analysis: `forces.config.model` (or a string
-    /// `forces.model`), if any.
-    pub fn force_model(&self) -> Option<&str> {
-        str_at(&self.raw, "/forces/config/model").or_else(|| str_at(&self.raw, "/forces/model"))
-    }
-}
+/// The robot parameters the drawings need (`config.robot`).
+pub use crate::summary::RobotRecord as RobotParams;
+/// `summary.json`, typed (see [`crate::summary::SummaryRecord`]).
+pub use crate::summary::SummaryRecord as Summary;
 
 /// A CSV file as a header and rows of text fields.
 struct Table {
@@ -626,7 +474,7 @@ pub fn contact_end_force(run: &RunData, j: usize) -> Option<Vec<f64>> {
     if f.t.len() != tr.len() {
         return None;
     }
-    let n = run.summary.robot.legs;
+    let n = run.summary.config.robot.legs;
     let ends = 2 * n;
     let leg = |k: usize| f.legs.iter().find(|(i, _)| *i == k).map(|(_, v)| v);
     Some(

@@ -32,7 +32,7 @@ pub struct Pose {
 /// of an event instant, which share the pose).
 pub fn pose(run: &RunData, i: usize, j: usize) -> Pose {
     let tr = &run.trajectory;
-    let robot = &run.summary.robot;
+    let robot = &run.summary.config.robot;
     let r = robot.core_radius_m;
     let ends = robot.ends();
     let phi = 180.0 / robot.legs as f64;
@@ -105,7 +105,7 @@ pub fn gait_svg(run: &RunData) -> Result<String> {
         bail!("the run has no samples: there is no gait to draw");
     }
     let tr = &run.trajectory;
-    let robot = &run.summary.robot;
+    let robot = &run.summary.config.robot;
     let (events, cut) = drawn_events(run);
     let last_row = events.last().map_or(tr.len() - 1, |e| e.last_row);
     let poses: Vec<(Pose, &Event)> = events
@@ -197,7 +197,7 @@ pub fn gait_svg(run: &RunData) -> Result<String> {
     );
 
     // Transition height h.
-    if let Some(h) = run.summary.geometry("transition_height_m") {
+    if let Some(h) = crate::summary::finite(run.summary.geometry.transition_height_m) {
         let _ = writeln!(
             s,
             "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-dasharray=\"6 4\"/>\
@@ -303,7 +303,7 @@ fn robot_group(s: &mut String, v: &View, run: &RunData, p: &Pose, e: &Event, k: 
     } else {
         ""
     };
-    let r_px = coord(run.summary.robot.core_radius_m * v.scale, 2);
+    let r_px = coord(run.summary.config.robot.core_radius_m * v.scale, 2);
     let _ = writeln!(
         s,
         "<g class=\"robot\" data-event=\"{}\" data-t=\"{}\" data-index=\"{k}\">",

@@ -5,11 +5,13 @@
 use std::fmt::Write as _;
 
 use anyhow::Result;
+use serde::Deserialize;
 use serde_json::{Map, Value};
 
 use super::data::RunData;
 use super::style::{self, esc, num, signed, unit_of};
 use super::{animation, gait, plots, preview};
+use crate::summary::{PeakRecord, status_name};
 
 const CSS: &str = include_str!("report.css");
 const PAGE_JS: &str = include_str!("page.js");
@@ -175,9 +177,8 @@ fn kv_table(s: &mut String, id: &str, rows: &[(String, &Value, &str)]) {
 }
 
 fn parameters(s: &mut String, run: &RunData) {
-    let raw = &run.summary.raw;
     s.push_str("<div class=\"cols\">\n");
-    let Some(config) = raw.get("config").and_then(Value::as_object) else {
+    let Some(config) = run.summary.section("config") else {
         s.push_str("<p class=\"note\">The summary has no config.</p></div>\n");
         return;
     };
@@ -193,10 +194,7 @@ fn parameters(s: &mut String, run: &RunData) {
         s.push_str("</div>\n");
     }
     s.push_str("</div>\n");
-    if raw
-        .pointer("/config/robot/core_inertia_kgm2")
-        .is_some_and(Value::is_null)
-    {
+    if run.summary.config.robot.core_inertia_kgm2 == Some(None) {
         s.push_str(
             "<p class=\"note\">core_inertia_kgm2 \u{2013}: the default 1/2 M_d r\u{b2} (a uniform disc), \
              listed under the derived mass properties.</p>\n",
@@ -205,8 +203,7 @@ fn parameters(s: &mut String, run: &RunData) {
 }
 
 fn geometry(s: &mut String, run: &RunData) {
-    let raw = &run.summary.raw;
-    let Some(geo) = raw.get("geometry").and_then(Value::as_object) else {
+    let Some(geo) = run.summary.section("geometry") else {
         s.push_str("<p class=\"note\">The summary has no geometry.</p>\n");
         return;
     };
@@ -224,7 +221,7 @@ fn geometry(s: &mut String, run: &RunData) {
     s.push_str("<div class=\"cols\"><div>\n");
     kv_table(s, "geometry-table", &rows);
     s.push_str("</div>\n");
-    if let Some(model) = raw.get("model").and_then(Value::as_object) {
+    if let Some(model) = run.summary.section("model") {
         let mut flat = Vec::new();
         flatten("", model, &mut flat);
         let rows: Vec<(String, &Value, &str)> = flat.into_iter().map(|(k, v)| (k, v, "")).collect();
@@ -237,25 +234,23 @@ fn geometry(s: &mut String, run: &RunData) {
 
 /// The suggestions of `summary.json` (`suggestions`), as `(check, text)` lines.
 fn suggestion_texts(run: &RunData) -> Vec<(String, String)> {
-    let Some(list) = run.summary.raw.get("suggestions").and_then(Value::as_array) else {
-        return Vec::new();
-    };
-    list.iter()
+    run.summary
+        .suggestions
+        .iter()
         .filter_map(|c| {
-            let check = c.get("check")?.as_str()?.to_string();
-            let key = c.get("key")?.as_str()?;
-            let value = c.get("value")?.as_f64()?;
-            let current = c.get("current").and_then(Value::as_f64).unwrap_or(f64::NAN);
-            let up = c.get("side").and_then(Value::as_str) == Some("at_least");
-            let unit = match c.get("unit").and_then(Value::as_str) {
+            let value = c.value?;
+            let current = c.current.unwrap_or(f64::NAN);
+            let up = c.side.as_deref() == Some("at_least");
+            let unit = match c.unit.as_deref() {
                 Some("-") | None => String::new(),
                 Some(u) => format!(" {u}"),
             };
-            let all = c.get("passes_all_static").and_then(Value::as_bool) == Some(true);
+            let all = c.passes_all_static;
             Some((
-                check,
+                c.check.clone(),
                 format!(
-                    "{key} {} {}{unit} (now {}{unit}){}",
+                    "{} {} {}{unit} (now {}{unit}){}",
+                    c.key,
                     if up { "\u{2265}" } else { "\u{2264}" },
                     crate::console::num_toward(value, up),
                     num(current),
@@ -270,27 +265,12 @@ fn suggestion_texts(run: &RunData) -> Vec<(String, String)> {
         .collect()
 }
 
-/// The names in `allowed_checks` of `summary.json` (failed static checks the run went
-/// past).
-pub(super) fn allowed_checks(run: &RunData) -> Vec<String> {
-    run.summary
-        .raw
-        .get("allowed_checks")
-        .and_then(Value::as_array)
-        .map(|a| {
-            a.iter()
-                .filter_map(|v| v.as_str().map(str::to_string))
-                .collect()
-        })
-        .unwrap_or_default()
-}
-
 /// The first screen: the verdict, every failed check on its own line (what, by how much,
 /// where and when), the outcome, and the smallest change passing each failed static check.
 fn verdict(s: &mut String, run: &RunData) {
     let sm = &run.summary;
     let failed: Vec<_> = sm.checks.iter().filter(|c| !c.ok).collect();
-    let allowed = allowed_checks(run);
+    let allowed = &sm.allowed_checks;
     let cls = if sm.feasible { "ok" } else { "bad" };
     let word = if sm.feasible {
         "FEASIBLE"
@@ -306,26 +286,27 @@ fn verdict(s: &mut String, run: &RunData) {
         "<div id=\"verdict\" class=\"verdict {cls}\" data-feasible=\"{}\" data-status=\"{}\">\
          <span class=\"big\">{word}</span> \u{2014} {}; outcome <b>{}</b>{cycles}.",
         sm.feasible,
-        esc(&sm.outcome.status),
+        status_name(sm.outcome.status),
         if failed.is_empty() {
             format!("all {} checks pass", sm.checks.len())
         } else {
             format!("{} of {} checks failed", failed.len(), sm.checks.len())
         },
-        esc(&sm.outcome.status.replace('_', " ")),
+        status_name(sm.outcome.status).replace('_', " "),
     );
     if !failed.is_empty() {
         s.push_str("<ul id=\"failed-checks\">\n");
         for c in &failed {
-            let by = if c.margin.is_finite() {
-                let unit = if c.unit == "ratio" || c.unit.is_empty() {
-                    String::new()
-                } else {
-                    format!(" {}", c.unit)
-                };
-                format!(" fails by {}{unit}", num(c.margin.abs()))
-            } else {
-                " fails".to_string()
+            let by = match c.margin {
+                Some(m) => {
+                    let unit = if c.unit == "ratio" || c.unit.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" {}", c.unit)
+                    };
+                    format!(" fails by {}{unit}", num(m.abs()))
+                }
+                None => " fails".to_string(),
             };
             let when = c.worst_time_s.map_or(String::new(), |t| {
                 format!(" <span class=\"when\">(worst at t = {} s)</span>", num(t))
@@ -387,7 +368,7 @@ fn checks(s: &mut String, run: &RunData) {
             } else {
                 "\u{2717} FAIL"
             },
-            esc(&signed(c.margin)),
+            esc(&signed(c.margin.unwrap_or(f64::NAN))),
             esc(&c.unit),
             esc(&c.detail),
             c.worst_time_s.map_or("\u{2013}".to_string(), num)
@@ -400,7 +381,15 @@ fn checks(s: &mut String, run: &RunData) {
 }
 
 fn cycles(s: &mut String, run: &RunData) {
-    let recs = &run.summary.cycles;
+    // Every field of every record as written, the documented ones first.
+    let recs: Vec<&Map<String, Value>> = run
+        .summary
+        .document
+        .get("cycles")
+        .and_then(Value::as_array)
+        .map_or(Vec::new(), |a| {
+            a.iter().filter_map(Value::as_object).collect()
+        });
     if recs.is_empty() {
         s.push_str("<p class=\"note\">No cycle started.</p>\n");
         return;
@@ -410,7 +399,7 @@ fn cycles(s: &mut String, run: &RunData) {
         .copied()
         .filter(|f| recs.iter().any(|r| r.contains_key(*f)))
         .collect();
-    for r in recs {
+    for r in &recs {
         for k in r.keys() {
             if !fields.contains(&k.as_str()) {
                 fields.push(k);
@@ -421,7 +410,7 @@ fn cycles(s: &mut String, run: &RunData) {
     if recs.len() <= TRANSPOSE_CYCLES {
         // One column per cycle, one row per field: a few cycles read best side by side.
         s.push_str("<thead><tr><th>field</th><th>unit</th>");
-        for r in recs {
+        for r in &recs {
             let idx = r.get("index").map_or("?".to_string(), value_text);
             let _ = write!(s, "<th>cycle {}</th>", esc(&idx));
         }
@@ -433,7 +422,7 @@ fn cycles(s: &mut String, run: &RunData) {
                 esc(f),
                 esc(unit_of(f))
             );
-            for r in recs {
+            for r in &recs {
                 let v = r.get(f).unwrap_or(&Value::Null);
                 let _ = write!(s, "<td class=\"num\">{}</td>", esc(&value_text(v)));
             }
@@ -452,7 +441,7 @@ fn cycles(s: &mut String, run: &RunData) {
             let _ = write!(s, "<th><code>{}</code>{}</th>", esc(f), esc(&unit));
         }
         s.push_str("</tr></thead><tbody>\n");
-        for r in recs {
+        for r in &recs {
             s.push_str("<tr class=\"cycle-row\">");
             for f in &fields {
                 let v = r.get(*f).unwrap_or(&Value::Null);
@@ -621,21 +610,32 @@ fn not_started_plots(s: &mut String, run: &RunData) -> Result<()> {
     Ok(())
 }
 
-/// An `Extreme` of the force analysis, `{value, time_s, index}`, as text.
+/// A peak of the force analysis as written, `{value, time_s, index}` (see [`peak_text`]), or
+/// any other value, as text.
 fn extreme_text(v: &Value, index_name: &str) -> String {
     match v {
-        Value::Object(m) if m.contains_key("value") => {
-            let mut out = m.get("value").map_or("\u{2013}".to_string(), value_text);
-            if let Some(t) = m.get("time_s").and_then(Value::as_f64) {
-                let _ = write!(out, " at t = {} s", num(t));
-            }
-            if let Some(i) = m.get("index").and_then(Value::as_u64) {
-                let _ = write!(out, " ({index_name} {i})");
-            }
-            out
-        }
+        Value::Object(m) if m.contains_key("value") => match PeakRecord::deserialize(v) {
+            Ok(p) => peak_text(Some(&p), index_name),
+            Err(_) => value_text(v),
+        },
         other => value_text(other),
     }
+}
+
+/// A typed peak of the force analysis as text (as [`extreme_text`]; `\u{2013}` when
+/// missing).
+fn peak_text(p: Option<&PeakRecord>, index_name: &str) -> String {
+    let Some(p) = p else {
+        return "\u{2013}".to_string();
+    };
+    let mut out = p.value.map_or("\u{2013}".to_string(), num);
+    if let Some(t) = p.time_s {
+        let _ = write!(out, " at t = {} s", num(t));
+    }
+    if let Some(i) = p.index {
+        let _ = write!(out, " ({index_name} {i})");
+    }
+    out
 }
 
 /// Which index an extreme's `index` counts: legs for actuator quantities, contacts for
@@ -651,10 +651,10 @@ fn index_name(key: &str) -> &'static str {
 /// The summary's force analysis (`forces`): what every force model needs, the run's peaks
 /// and the energy totals. Nothing when the summary has none.
 fn force_analysis(s: &mut String, run: &RunData) {
-    let Some(forces) = run.summary.raw.get("forces").and_then(Value::as_object) else {
+    let Some(forces) = run.summary.section("forces") else {
         return;
     };
-    if let Some(models) = forces.get("models").and_then(Value::as_array) {
+    if let Some(models) = run.summary.forces.as_ref().and_then(|f| f.models.as_ref()) {
         s.push_str(
             "<h3>Force models</h3>\n<div class=\"scroll\"><table id=\"force-models\"><thead><tr><th>model</th>\
              <th>max \u{3bc} required</th><th>min normal force [N]</th><th>max actuator force [N]</th>\
@@ -662,9 +662,7 @@ fn force_analysis(s: &mut String, run: &RunData) {
              </tr></thead><tbody>\n",
         );
         for m in models {
-            let name = m.get("model").and_then(Value::as_str).unwrap_or("?");
-            let chosen = m.get("chosen").and_then(Value::as_bool) == Some(true);
-            let flag = |k: &str| match m.get(k).and_then(Value::as_bool) {
+            let flag = |ok: Option<bool>| match ok {
                 Some(true) => "<td class=\"pass\">\u{2713} yes</td>",
                 Some(false) => "<td class=\"fail\">\u{2717} no</td>",
                 None => "<td>\u{2013}</td>",
@@ -673,29 +671,19 @@ fn force_analysis(s: &mut String, run: &RunData) {
                 s,
                 "<tr><td><code>{}</code>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>\
                  <td class=\"num\">{}</td>{}{}<td class=\"num\">{}</td></tr>",
-                esc(name),
-                if chosen {
+                esc(m.model.as_deref().unwrap_or("?")),
+                if m.chosen {
                     " (decides the checks; plotted)"
                 } else {
                     ""
                 },
-                esc(&extreme_text(
-                    m.get("max_mu_required").unwrap_or(&Value::Null),
-                    "contact"
-                )),
-                esc(&extreme_text(
-                    m.get("min_normal_force_n").unwrap_or(&Value::Null),
-                    "contact"
-                )),
-                esc(&extreme_text(
-                    m.get("max_actuator_force_n").unwrap_or(&Value::Null),
-                    "leg"
-                )),
-                flag("normal_ok"),
-                flag("friction_ok"),
-                esc(&m
-                    .get("nonpositive_normal_instants")
-                    .map_or("\u{2013}".to_string(), value_text)),
+                esc(&peak_text(m.max_mu_required.as_ref(), "contact")),
+                esc(&peak_text(m.min_normal_force_n.as_ref(), "contact")),
+                esc(&peak_text(m.max_actuator_force_n.as_ref(), "leg")),
+                flag(m.normal_ok),
+                flag(m.friction_ok),
+                m.nonpositive_normal_instants
+                    .map_or("\u{2013}".to_string(), |n| num(n as f64)),
             );
         }
         s.push_str("</tbody></table></div>\n");
@@ -749,19 +737,18 @@ fn collapsible(s: &mut String, id: &str, title: &str, open: bool, body: impl FnO
 /// allowed failures and the tool version.
 pub fn run_label(run: &RunData) -> String {
     let sm = &run.summary;
-    let raw = &sm.raw;
-    let f = |p: &str| raw.pointer(p).map_or("?".to_string(), value_text);
-    let allowed = allowed_checks(run);
+    let gait = &sm.config.gait;
+    let allowed = &sm.allowed_checks;
     format!(
         "{} \u{b7} N = {}, r = {} m, L = {} m, \u{3b8}0 = {} deg, r1,0 = {} m, {}, {} impacts{} \u{b7} {} \u{b7} {} {}",
         heading(run),
-        sm.robot.legs,
-        num(sm.robot.core_radius_m),
-        num(sm.robot.leg_length_m),
-        f("/config/gait/theta0_deg"),
-        f("/config/gait/r10_m"),
-        profile_text(raw),
-        f("/config/gait/impact_model").replace('_', " "),
+        sm.config.robot.legs,
+        num(sm.config.robot.core_radius_m),
+        num(sm.config.robot.leg_length_m),
+        number_or_unknown(gait.theta0_deg),
+        number_or_unknown(gait.r10_m),
+        profile_text(run),
+        text_or_unknown(gait.impact_model.as_deref()).replace('_', " "),
         if allowed.is_empty() {
             String::new()
         } else {
@@ -772,37 +759,37 @@ pub fn run_label(run: &RunData) -> String {
         } else {
             "infeasible"
         },
-        sm.tool_name,
-        sm.tool_version
+        sm.tool.name,
+        sm.tool.version
     )
 }
 
+/// A number of the config as text, `?` when the summary has none.
+fn number_or_unknown(x: Option<f64>) -> String {
+    x.map_or("?".to_string(), num)
+}
+
+/// A name of the config, `?` when the summary has none.
+fn text_or_unknown(s: Option<&str>) -> &str {
+    s.unwrap_or("?")
+}
+
 /// The profile in words: its kind and, for a constant rate, the rate.
-fn profile_text(raw: &Value) -> String {
-    let kind = raw
-        .pointer("/config/gait/profile/kind")
-        .and_then(Value::as_str)
-        .unwrap_or("?");
-    match raw
-        .pointer("/config/gait/profile/rate_mps")
-        .and_then(Value::as_f64)
-    {
-        Some(v) => format!("{} {} m/s", kind.replace('_', " "), num(v)),
-        None => kind.replace('_', " "),
+fn profile_text(run: &RunData) -> String {
+    let profile = &run.summary.config.gait.profile;
+    let kind = text_or_unknown(profile.kind.as_deref()).replace('_', " ");
+    match profile.rate_mps {
+        Some(v) => format!("{kind} {} m/s", num(v)),
+        None => kind,
     }
 }
 
+/// The run's name: `preset NAME`, the config file's path, or `run` when not recorded.
 fn heading(run: &RunData) -> String {
-    let raw = &run.summary.raw;
-    match (
-        raw.pointer("/source/kind").and_then(Value::as_str),
-        raw.pointer("/source/name").and_then(Value::as_str),
-        raw.pointer("/source/path").and_then(Value::as_str),
-    ) {
-        (Some("preset"), Some(name), _) => format!("preset {name}"),
-        (_, _, Some(path)) => path.to_string(),
-        _ => "run".to_string(),
-    }
+    run.summary
+        .source
+        .as_ref()
+        .map_or("run".to_string(), ToString::to_string)
 }
 
 /// The start of a page of the report's style, up to its open `<head>`: the doctype, the
@@ -830,29 +817,28 @@ pub(crate) fn page_head(s: &mut String, title: &str, extra_css: &str) {
 /// Renders the whole report page.
 pub fn render_html(run: &RunData) -> Result<String> {
     let sm = &run.summary;
-    let raw = &sm.raw;
+    let config = &sm.config;
     let label = heading(run);
     let mut s = String::with_capacity(256 * 1024);
     page_head(&mut s, &format!("diametral report: {label}"), "");
     let _ = writeln!(s, "<script>\n{ERROR_HOOK}</script>\n</head>\n<body>");
     let _ = writeln!(s, "<h1>Gait report: {}</h1>", esc(&label));
-    let f = |p: &str| raw.pointer(p).map_or("?".to_string(), value_text);
     let _ = writeln!(
         s,
         "<p class=\"sub\">{} {} \u{b7} N = {} legs, r = {} m, L = {} m, M_d = {} kg, \u{3b8}0 = {} deg, r1,0 = {} m, \
          profile {}, {} impacts, {} cycles at {} Hz</p>",
-        esc(&sm.tool_name),
-        esc(&sm.tool_version),
-        sm.robot.legs,
-        num(sm.robot.core_radius_m),
-        num(sm.robot.leg_length_m),
-        esc(&f("/config/robot/core_mass_kg")),
-        esc(&f("/config/gait/theta0_deg")),
-        esc(&f("/config/gait/r10_m")),
-        esc(&f("/config/gait/profile/kind").replace('_', " ")),
-        esc(&f("/config/gait/impact_model").replace('_', " ")),
-        esc(&f("/config/simulation/cycles")),
-        esc(&f("/config/simulation/sample_rate_hz")),
+        esc(&sm.tool.name),
+        esc(&sm.tool.version),
+        config.robot.legs,
+        num(config.robot.core_radius_m),
+        num(config.robot.leg_length_m),
+        esc(&number_or_unknown(config.robot.core_mass_kg)),
+        esc(&number_or_unknown(config.gait.theta0_deg)),
+        esc(&number_or_unknown(config.gait.r10_m)),
+        esc(&text_or_unknown(config.gait.profile.kind.as_deref()).replace('_', " ")),
+        esc(&text_or_unknown(config.gait.impact_model.as_deref()).replace('_', " ")),
+        esc(&number_or_unknown(config.simulation.cycles.map(f64::from))),
+        esc(&number_or_unknown(config.simulation.sample_rate_hz)),
     );
     s.push_str("<pre id=\"js-errors\"></pre>\n");
     verdict(&mut s, run);
@@ -884,8 +870,8 @@ pub fn render_html(run: &RunData) -> Result<String> {
         s,
         "<footer>Made by {} {} from {files}; <code>diametral report DIR</code> rebuilds it from those \
          files.</footer>",
-        esc(&sm.tool_name),
-        esc(&sm.tool_version)
+        esc(&sm.tool.name),
+        esc(&sm.tool.version)
     );
     if run.has_motion() {
         let _ = writeln!(s, "<script>\n{}</script>", animation::SCRIPT);

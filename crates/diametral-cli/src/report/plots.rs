@@ -14,6 +14,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::data::{Event, RunData, Segment};
 use super::style::{self, Colour};
+use crate::summary::finite;
 
 /// Largest number of points drawn per series (longer runs are thinned, keeping every event
 /// row).
@@ -507,18 +508,13 @@ pub fn eq5_thresholds(run: &RunData) -> (Option<f64>, Option<f64>) {
         .checks
         .iter()
         .find(|c| c.name == "phase2_energy")
-        .filter(|c| c.margin.is_finite())
         .and_then(|c| {
-            let v = sm
-                .cycles
-                .first()?
-                .get("speed_before_braking_mps")?
-                .as_f64()?;
-            Some(v - c.margin)
+            let v = sm.cycles.first()?.speed_before_braking_mps?;
+            Some(v - c.margin?)
         });
     let after = match (
-        super::data::f64_at(&sm.raw, "/model/required_beta_rate_radps"),
-        sm.geometry("pivot_radius_m"),
+        finite(sm.model.required_beta_rate_radps),
+        finite(sm.geometry.pivot_radius_m),
     ) {
         (Some(w), Some(rho)) => Some(w * rho),
         _ => None,
@@ -551,7 +547,7 @@ pub fn motion_svg(run: &RunData) -> Result<String> {
         "centre height y_C [m]",
         vec![series_of(run, &rows, "y_C", 0, &tr.y)],
     );
-    if let Some(h) = run.summary.geometry("transition_height_m") {
+    if let Some(h) = finite(run.summary.geometry.transition_height_m) {
         height
             .hlines
             .push(HLine::new(format!("h = {} m", style::num(h)), h));
@@ -616,7 +612,7 @@ pub fn forces_svg(run: &RunData) -> Result<Option<String>> {
     let rows: Vec<usize> = (0..n).filter(|&i| i % step == 0 || i + 1 == n).collect();
     let pts = |ys: &[f64]| rows.iter().map(|&i| (f.t[i], ys[i])).collect::<Vec<_>>();
     let tl = Timeline::of(run);
-    let mu_avail = run.summary.robot.friction_coefficient;
+    let mu_avail = run.summary.config.robot.friction_coefficient;
     let failures = super::data::force_failures(f, mu_avail);
     let shade = || {
         Some((
@@ -773,37 +769,34 @@ pub fn cycle_energies(run: &RunData) -> Vec<CycleEnergy> {
     let tr = &run.trajectory;
     let total = tr.total_energy();
     let mut out = Vec::new();
+    let energy_cycles = run
+        .summary
+        .forces
+        .as_ref()
+        .and_then(|f| f.energy.as_ref())
+        .map_or(&[][..], |e| &e.cycles[..]);
     for rec in &run.summary.cycles {
-        let Some(index) = rec.get("index").and_then(|v| v.as_u64()) else {
+        let Some(index) = rec.index else {
             continue;
         };
-        let index = index as u32;
         let rows: Vec<usize> = (0..tr.len())
             .filter(|&i| tr.cycle[i] == index && tr.phase[i] == 1)
             .collect();
         let (Some(&first), Some(&last)) = (rows.first(), rows.last()) else {
             continue;
         };
-        let get = |k: &str| rec.get(k).and_then(|v| v.as_f64()).unwrap_or(0.0);
-        let input = run
-            .summary
-            .raw
-            .pointer("/forces/energy/cycles")
-            .and_then(|v| v.as_array())
-            .and_then(|a| {
-                a.iter()
-                    .find(|c| c.get("index").and_then(|i| i.as_u64()) == Some(u64::from(index)))
-            })
-            .and_then(|c| c.get("input_j"))
-            .and_then(|v| v.as_f64())
+        let input = energy_cycles
+            .iter()
+            .find(|c| c.index == Some(index))
+            .and_then(|c| c.input_j)
             .unwrap_or(f64::NAN);
         out.push(CycleEnergy {
             actuator_input_j: input,
             index,
             phase1_gain_j: total[last] - total[first],
-            braking_loss_j: get("braking_loss_j"),
-            touchdown_loss_j: get("touchdown_loss_j"),
-            speed_jump_j: get("speed_jump_energy_j"),
+            braking_loss_j: rec.braking_loss_j.unwrap_or(0.0),
+            touchdown_loss_j: rec.touchdown_loss_j.unwrap_or(0.0),
+            speed_jump_j: rec.speed_jump_energy_j.unwrap_or(0.0),
         });
     }
     out
@@ -1022,9 +1015,9 @@ fn spans_where(t: &[f64], bad: impl Fn(usize) -> bool) -> Vec<(f64, f64)> {
 /// The travel violation of the contact ends of `preview` (see [`TravelViolation`]).
 pub fn travel_violation(preview: &RunData) -> TravelViolation {
     let tr = &preview.trajectory;
-    let raw = &preview.summary.raw;
-    let max_p = super::data::f64_at(raw, "/model/max_protrusion_m").unwrap_or(f64::INFINITY);
-    let min_p = super::data::f64_at(raw, "/config/robot/min_protrusion_m").unwrap_or(0.0);
+    let sm = &preview.summary;
+    let max_p = finite(sm.model.max_protrusion_m).unwrap_or(f64::INFINITY);
+    let min_p = sm.config.robot.min_protrusion_m.unwrap_or(0.0);
     let top = |i: usize| tr.r1[i].max(tr.r2[i]);
     let low = |i: usize| tr.r1[i].min(tr.r2[i]);
     let (mut over_m, mut over_t, mut under_m) = (f64::NEG_INFINITY, 0.0, f64::NEG_INFINITY);
@@ -1056,7 +1049,7 @@ pub fn phase1_profile_svg(preview: &RunData) -> Result<String> {
     let tr = &preview.trajectory;
     let rows = plot_rows(preview);
     let tl = Timeline::of(preview);
-    let raw = &preview.summary.raw;
+    let sm = &preview.summary;
     let angle = Panel::new(
         "angle [deg]",
         vec![
@@ -1072,14 +1065,14 @@ pub fn phase1_profile_svg(preview: &RunData) -> Result<String> {
         ],
     );
     let v = travel_violation(preview);
-    if let Some(max_p) = super::data::f64_at(raw, "/model/max_protrusion_m") {
+    if let Some(max_p) = finite(sm.model.max_protrusion_m) {
         ext.hlines.push(HLine {
             label: format!("available travel {} m", style::num(max_p)),
             y: max_p,
             colour: style::ALERT,
         });
     }
-    let min_p = super::data::f64_at(raw, "/config/robot/min_protrusion_m").unwrap_or(0.0);
+    let min_p = sm.config.robot.min_protrusion_m.unwrap_or(0.0);
     ext.hlines.push(HLine::new(
         format!("least protrusion {} m", style::num(min_p)),
         min_p,
@@ -1107,9 +1100,9 @@ pub fn phase1_profile_svg(preview: &RunData) -> Result<String> {
     height.hlines.push(HLine {
         label: format!(
             "core radius r = {} m",
-            style::num(preview.summary.robot.core_radius_m)
+            style::num(preview.summary.config.robot.core_radius_m)
         ),
-        y: preview.summary.robot.core_radius_m,
+        y: preview.summary.config.robot.core_radius_m,
         colour: style::ALERT,
     });
     time_plot(

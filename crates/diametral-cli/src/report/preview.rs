@@ -42,7 +42,7 @@ pub fn phase_one(run: &RunData) -> Result<Option<RunData>> {
     }
     let config: Config = serde_json::from_value(
         run.summary
-            .raw
+            .document
             .get("config")
             .cloned()
             .context("the summary has no `config`")?,
@@ -64,7 +64,7 @@ pub fn phase_one(run: &RunData) -> Result<Option<RunData>> {
     crate::tables::write_trajectory(&sim, &mut trajectory)?;
     let mut legs = Vec::new();
     crate::tables::write_legs(&sim, &mut legs)?;
-    let summary = serde_json::to_vec(&run.summary.raw)?;
+    let summary = serde_json::to_vec(&run.summary.document)?;
     let mut data = RunData::from_bytes(&summary, &trajectory, &legs, None)?;
     // Up to the braking instant: its first row (the end of Phase I).
     let tr = &mut data.trajectory;

@@ -108,10 +108,14 @@ fn report_contains_every_section_plot_and_control() {
             "{}",
             c.name
         );
-        assert!(html.contains(&style::signed(c.margin)), "{}", c.name);
+        assert!(
+            html.contains(&style::signed(c.margin.unwrap_or(f64::NAN))),
+            "{}",
+            c.name
+        );
     }
-    for rec in &run.summary.cycles {
-        for key in rec.keys() {
+    for rec in run.summary.document["cycles"].as_array().unwrap() {
+        for key in rec.as_object().unwrap().keys() {
             assert!(html.contains(&format!("<code>{key}</code>")), "{key}");
         }
     }
@@ -194,7 +198,7 @@ fn gait_diagram_draws_one_robot_per_transition() {
         assert_eq!(count(&svg, "<g class=\"robot\""), instants.len(), "{name}");
         assert_eq!(count(&svg, "class=\"core\""), instants.len(), "{name}");
         // All 2N ends of every robot.
-        let ends = 2 * run.summary.robot.legs;
+        let ends = 2 * run.summary.config.robot.legs;
         assert_eq!(count(&svg, "<line class=\"leg"), ends * instants.len());
         // At a transition both the old and the new contacts touch the ground: two points at
         // each (and at the start); at a stall apex the robot stands on its pivot alone.
@@ -438,7 +442,10 @@ fn animation_data_is_valid_json_with_every_sample() {
     for key in ["t", "z", "y", "angle", "theta", "beta", "phase", "cycle"] {
         assert_eq!(v[key].as_array().unwrap().len(), n, "{key}");
     }
-    assert_eq!(v["ends"].as_array().unwrap().len(), run.summary.robot.legs);
+    assert_eq!(
+        v["ends"].as_array().unwrap().len(),
+        run.summary.config.robot.legs
+    );
     let kinds: Vec<&str> = v["events"]
         .as_array()
         .unwrap()
@@ -664,7 +671,7 @@ fn the_first_screen_is_the_verdict_with_every_failed_check_then_the_figures() {
                 .find(|l| l.contains(&format!("data-check=\"{}\"", c.name)))
                 .unwrap_or_else(|| panic!("{name}: no line for {}", c.name));
             assert!(
-                line.contains(&format!("fails by {}", style::num(c.margin.abs()))),
+                line.contains(&format!("fails by {}", style::num(c.margin.unwrap().abs()))),
                 "{line}"
             );
             assert!(line.contains(&style::esc(&c.detail)), "{line}");
@@ -719,7 +726,7 @@ fn an_allowed_run_draws_the_paper_sim2_motion_and_marks_the_allowance() {
     assert!(html.contains("INFEASIBLE"));
     assert!(html.contains("[allowed: the motion was simulated anyway]"));
     assert_eq!(count(&html, "<figure class=\"plot\""), 4);
-    assert_eq!(super::html::allowed_checks(&run), ["leg_travel"]);
+    assert_eq!(run.summary.allowed_checks, ["leg_travel"]);
     // Phase I starts at theta0 = 80 deg (the paper's Simulation 2, Fig. 9).
     assert!((run.trajectory.theta_deg[0] - 80.0).abs() < 1e-9);
 }
@@ -760,7 +767,7 @@ fn fig7_has_the_speed_panel_with_the_eq5_thresholds_and_the_90_degree_line() {
         printed(reason, "after braking "),
         printed(reason, "needs > "),
     );
-    let v_after = run.summary.cycles[0]["speed_after_braking_mps"]
+    let v_after = run.summary.document["cycles"][0]["speed_after_braking_mps"]
         .as_f64()
         .unwrap();
     assert!(
@@ -776,7 +783,7 @@ fn fig7_has_the_speed_panel_with_the_eq5_thresholds_and_the_90_degree_line() {
         .find(|e| e.kind == "braking")
         .unwrap();
     assert!(tr.speed[b.last_row] < tr.speed[b.first_row] - 0.1);
-    let v0 = run.summary.cycles[0]["speed_before_braking_mps"]
+    let v0 = run.summary.document["cycles"][0]["speed_before_braking_mps"]
         .as_f64()
         .unwrap();
     assert!((tr.speed[b.first_row] - v0).abs() < 1e-6);
@@ -828,7 +835,7 @@ fn fig8_forces_are_the_contact_end_forces_of_the_paper() {
 fn failing_force_intervals_cover_exactly_the_failing_samples() {
     let run = fixture("allowed");
     let f = run.forces.as_ref().unwrap();
-    let mu = run.summary.robot.friction_coefficient;
+    let mu = run.summary.config.robot.friction_coefficient;
     let spans = super::data::force_failures(f, mu);
     assert!(!spans.is_empty());
     let inside = |t: f64| spans.iter().any(|&(a, b, _)| t >= a && t <= b);
@@ -947,12 +954,12 @@ fn a_run_that_did_not_start_draws_its_closed_form_phase_one_with_the_exceedance_
     // paper-sim2: leg_travel fails by 9.6 mm, the run does not start.
     let run = fixture("not_started");
     let sm = &run.summary;
-    let g = |k: &str| sm.geometry(k).unwrap();
+    let g = |k: &str| sm.document["geometry"][k].as_f64().unwrap();
     let margin = sm
         .checks
         .iter()
         .find(|c| c.name == "leg_travel")
-        .map(|c| c.margin)
+        .and_then(|c| c.margin)
         .unwrap();
     assert!(margin < 0.0);
     let p1 = super::preview::phase_one(&run).unwrap().unwrap();
@@ -966,7 +973,7 @@ fn a_run_that_did_not_start_draws_its_closed_form_phase_one_with_the_exceedance_
     assert_eq!(tr.event[tr.len() - 1], "braking");
     // The closed form: the rear leg stands at theta on the ground, y_C = (r + r1) sin theta,
     // and the largest protrusion is 2R sin theta0 - r (Eq. 2), beyond the travel by -margin.
-    let r = sm.robot.core_radius_m;
+    let r = sm.config.robot.core_radius_m;
     for i in 0..tr.len() {
         let y = (r + tr.r1[i]) * tr.theta_deg[i].to_radians().sin();
         assert!((y - tr.y[i]).abs() < 1e-9, "row {i}: {y} vs {}", tr.y[i]);
@@ -992,4 +999,205 @@ fn a_run_that_did_not_start_draws_its_closed_form_phase_one_with_the_exceedance_
     assert!(html.contains("simulate --allow leg_travel"));
     // Rebuilt from the same files, the same bytes.
     assert_eq!(render_html(&fixture("not_started")).unwrap(), html);
+}
+
+/// The completed fixture with a distinct sentinel value in every summary field the report
+/// reads by name (each differs from every other number and from the field of the same name
+/// elsewhere in the document, e.g. `geometry.theta0_deg` stays 72 while `config.gait`'s is
+/// 72.123), rendered: each value must show where that field belongs.
+#[test]
+fn every_summary_field_shows_where_it_belongs() {
+    let mut v: serde_json::Value =
+        serde_json::from_slice(&read("completed", "summary.json")).unwrap();
+    v["tool"] = serde_json::json!({"name": "toolname-S1", "version": "ver-S2"});
+    v["source"] = serde_json::json!({"kind": "file", "path": "cfg-S3.toml"});
+    let robot = &mut v["config"]["robot"];
+    robot["core_radius_m"] = serde_json::json!(0.1512);
+    robot["leg_length_m"] = serde_json::json!(0.6013);
+    robot["core_mass_kg"] = serde_json::json!(5.111);
+    robot["core_inertia_kgm2"] = serde_json::Value::Null;
+    robot["min_protrusion_m"] = serde_json::json!(0.0123);
+    robot["friction_coefficient"] = serde_json::json!(0.777);
+    let gait = &mut v["config"]["gait"];
+    gait["theta0_deg"] = serde_json::json!(72.123);
+    gait["r10_m"] = serde_json::json!(0.1471);
+    gait["profile"] = serde_json::json!({"kind": "kind_s4", "rate_mps": 0.2233});
+    gait["impact_model"] = serde_json::json!("impact_s5");
+    v["config"]["simulation"]["cycles"] = serde_json::json!(7);
+    v["config"]["simulation"]["sample_rate_hz"] = serde_json::json!(55.5);
+    v["feasible"] = serde_json::json!(false);
+    v["outcome"] =
+        serde_json::json!({"status": "stalled", "reason": "reason-S6", "cycles_completed": 5});
+    v["geometry"]["transition_height_m"] = serde_json::json!(0.2777);
+    v["geometry"]["pivot_radius_m"] = serde_json::json!(0.5);
+    v["model"]["required_beta_rate_radps"] = serde_json::json!(3.0);
+    v["model"]["max_protrusion_m"] = serde_json::json!(0.2);
+    v["checks"][0] = serde_json::json!({"name": "check_s7", "ok": false, "margin": -0.0456,
+        "unit": "unit_s8", "detail": "detail-S9", "worst_time_s": 0.4321});
+    let energy_check = v["checks"]
+        .as_array_mut()
+        .unwrap()
+        .iter_mut()
+        .find(|c| c["name"] == "phase2_energy")
+        .unwrap();
+    energy_check["margin"] = serde_json::json!(0.2);
+    v["allowed_checks"] = serde_json::json!(["check_s7"]);
+    v["suggestions"] = serde_json::json!([{"check": "check_s7", "key": "gait.key_s10",
+        "unit": "mm_s", "current": 1.25, "value": 2.5, "side": "at_least",
+        "passes_all_static": true}]);
+    v["forces"]["config"]["model"] = serde_json::json!("model_s11");
+    v["forces"]["models"][0] = serde_json::json!({"model": "fm_s12", "chosen": true,
+        "max_mu_required": {"value": 0.6543, "time_s": 0.321, "index": 2},
+        "min_normal_force_n": {"value": -1.75, "time_s": 0.123, "index": 1},
+        "max_actuator_force_n": {"value": 98.5, "time_s": 0.0625, "index": 3},
+        "normal_ok": false, "friction_ok": true, "nonpositive_normal_instants": 17});
+    let cycle0 = &mut v["cycles"][0];
+    cycle0["speed_before_braking_mps"] = serde_json::json!(0.9);
+    cycle0["braking_loss_j"] = serde_json::json!(0.0301);
+    cycle0["touchdown_loss_j"] = serde_json::json!(0.0402);
+    cycle0["speed_jump_energy_j"] = serde_json::json!(0.0503);
+    // The per-cycle actuator inputs in reverse order: they are matched by index.
+    let energy = v["forces"]["energy"]["cycles"].as_array_mut().unwrap();
+    energy.reverse();
+    for c in energy.iter_mut() {
+        let i = c["index"].as_f64().unwrap();
+        c["input_j"] = serde_json::json!(11.5 + i);
+    }
+    let run = RunData::from_bytes(
+        &serde_json::to_vec(&v).unwrap(),
+        &read("completed", "trajectory.csv"),
+        &read("completed", "legs.csv"),
+        Some(&read("completed", "forces.csv")),
+    )
+    .unwrap();
+    let html = render_html(&run).unwrap();
+    let has = |needle: &str| assert!(html.contains(needle), "no `{needle}`");
+    has("<title>diametral report: cfg-S3.toml</title>");
+    has("<h1>Gait report: cfg-S3.toml</h1>");
+    has(
+        "<p class=\"sub\">toolname-S1 ver-S2 \u{b7} N = 3 legs, r = 0.1512 m, L = 0.6013 m, \
+         M_d = 5.111 kg, \u{3b8}0 = 72.123 deg, r1,0 = 0.1471 m, profile kind s4, impact s5 \
+         impacts, 7 cycles at 55.5 Hz</p>",
+    );
+    has("<footer>Made by toolname-S1 ver-S2 from");
+    has("data-feasible=\"false\" data-status=\"stalled\"><span class=\"big\">INFEASIBLE</span>");
+    has("outcome <b>stalled</b>, 5 cycle(s) completed.");
+    has("<div id=\"outcome\" class=\"outcome\">Outcome: reason-S6</div>");
+    has(
+        "<li class=\"failed-check\" data-check=\"check_s7\"><b><code>check_s7</code> fails by \
+         0.0456 unit_s8</b> <span class=\"allowed\">[allowed: the motion was simulated \
+         anyway]</span>: detail-S9 <span class=\"when\">(worst at t = 0.4321 s)</span></li>",
+    );
+    has(
+        "<tr class=\"fail\"><td><code>check_s7</code></td><td class=\"fail\">\u{2717} FAIL</td>\
+         <td class=\"num\">-0.0456</td><td>unit_s8</td><td>detail-S9</td>\
+         <td class=\"num\">0.4321</td></tr>",
+    );
+    has(
+        "<li><code>check_s7</code>: <code>gait.key_s10 \u{2265} 2.5 mm_s (now 1.25 mm_s); \
+         every static check then passes</code></li>",
+    );
+    has("core_inertia_kgm2 \u{2013}: the default 1/2 M_d r\u{b2}");
+    has(
+        "<tr><td><code>fm_s12</code> (decides the checks; plotted)</td>\
+         <td class=\"num\">0.6543 at t = 0.321 s (contact 2)</td>\
+         <td class=\"num\">-1.75 at t = 0.123 s (contact 1)</td>\
+         <td class=\"num\">98.5 at t = 0.0625 s (leg 3)</td>\
+         <td class=\"fail\">\u{2717} no</td><td class=\"pass\">\u{2713} yes</td>\
+         <td class=\"num\">17</td></tr>",
+    );
+    // The figures: h, the Eq. 5 thresholds, the force model and the available friction.
+    let motion = plots::motion_svg(&run).unwrap();
+    assert!(motion.contains("h = 0.2777 m"));
+    assert!(gait_svg(&run).unwrap().contains("h = 0.2777 m</text>"));
+    let (before, after) = plots::eq5_thresholds(&run);
+    assert!((before.unwrap() - (0.9 - 0.2)).abs() < 1e-15, "{before:?}");
+    assert!((after.unwrap() - 3.0 * 0.5).abs() < 1e-15, "{after:?}");
+    let forces = plots::forces_svg(&run).unwrap().unwrap();
+    assert!(forces.contains("Forces and friction (model: model_s11)"));
+    assert!(forces.contains("available \u{3bc} = 0.777"));
+    // The energy flows of each cycle, its actuator input found by index.
+    let flows = plots::cycle_energies(&run);
+    assert_eq!(flows.len(), 3);
+    assert_eq!(
+        (
+            flows[0].braking_loss_j,
+            flows[0].touchdown_loss_j,
+            flows[0].speed_jump_j
+        ),
+        (0.0301, 0.0402, 0.0503)
+    );
+    for c in &flows {
+        assert_eq!(
+            c.actuator_input_j,
+            11.5 + f64::from(c.index),
+            "cycle {}",
+            c.index
+        );
+    }
+    // The travel limits: the largest protrusion over `model.max_protrusion_m`, the least
+    // under `config.robot.min_protrusion_m`, computed from the file's r1 and r2.
+    let tr = &run.trajectory;
+    let top = tr
+        .r1
+        .iter()
+        .zip(&tr.r2)
+        .map(|(a, b)| a.max(*b))
+        .fold(f64::MIN, f64::max);
+    let low = tr
+        .r1
+        .iter()
+        .zip(&tr.r2)
+        .map(|(a, b)| a.min(*b))
+        .fold(f64::MAX, f64::min);
+    let tv = plots::travel_violation(&run);
+    assert_eq!(tv.over_m, top - 0.2);
+    assert_eq!(tv.under_m, 0.0123 - low);
+    // The label of the standalone figures.
+    assert_eq!(
+        super::html::run_label(&run),
+        "cfg-S3.toml \u{b7} N = 3, r = 0.1512 m, L = 0.6013 m, \u{3b8}0 = 72.123 deg, \
+         r1,0 = 0.1471 m, kind s4 0.2233 m/s, impact s5 impacts \u{b7} allowed: check_s7 \
+         \u{b7} infeasible \u{b7} toolname-S1 ver-S2"
+    );
+}
+
+/// A summary without a required field is one error naming it.
+#[test]
+fn a_missing_required_summary_field_is_an_error_naming_it() {
+    let v: serde_json::Value = serde_json::from_slice(&read("completed", "summary.json")).unwrap();
+    type Edit = fn(&mut serde_json::Value);
+    let cases: [(&str, Edit); 5] = [
+        ("`outcome`", |v| {
+            v.as_object_mut().unwrap().remove("outcome");
+        }),
+        ("`status`", |v| {
+            v["outcome"].as_object_mut().unwrap().remove("status");
+        }),
+        ("`config`", |v| {
+            v.as_object_mut().unwrap().remove("config");
+        }),
+        ("`legs`", |v| {
+            v["config"]["robot"].as_object_mut().unwrap().remove("legs");
+        }),
+        ("`config.robot.legs` = 1", |v| {
+            v["config"]["robot"]["legs"] = serde_json::json!(1)
+        }),
+    ];
+    for (want, edit) in cases {
+        let mut s = v.clone();
+        edit(&mut s);
+        let err = RunData::from_bytes(
+            &serde_json::to_vec(&s).unwrap(),
+            &read("completed", "trajectory.csv"),
+            &read("completed", "legs.csv"),
+            None,
+        )
+        .unwrap_err();
+        let msg = format!("{err:#}");
+        assert!(
+            msg.contains(want) && msg.contains("summary.json"),
+            "{want}: {msg}"
+        );
+    }
 }
