@@ -308,3 +308,55 @@ fn clearance_minima_equal_the_dense_optimum() {
     assert_eq!(cases, 30, "only {cases} runs in {attempts} attempts");
     // The designs exercise the defect of refining only the worst grid instant.
 }
+
+/// The four-legs robot (paper-sim1 with N = 4) over its sweep's range: the landing end,
+/// held at the locked extension through the start of Phase II, has a ratio of exactly 1
+/// there (dense samples), a flat run from the mode's start that the refinement no longer
+/// searches (it only crawled along the plateau); the checks' minima still equal the dense
+/// optimum.
+#[test]
+fn a_swing_end_held_locked_is_flat_and_the_minima_stay_the_dense_ones() {
+    let robot = Robot {
+        core_radius_m: 0.15,
+        legs: 4,
+        leg_length_m: 0.6,
+        core_mass_kg: 5.0,
+        core_inertia_kgm2: Some(0.0562),
+        ..Robot::default()
+    };
+    let mut flat = 0;
+    for (theta0_deg, rate_mps) in [(72.0, 0.1), (75.0, 0.25), (77.6, 0.61), (79.96, 1.09)] {
+        let gait = Gait {
+            theta0_deg,
+            r10_m: 0.15,
+            profile: Profile::ConstantRate { rate_mps },
+            ..Gait::default()
+        };
+        let model = Model::new(&robot, &gait).unwrap();
+        let params = SimulationParams {
+            cycles: 3,
+            sample_rate_hz: 0.0,
+            check_points_per_mode: 64,
+        };
+        let m = solve(&model, &params);
+        for (c, span) in m.spans.iter().enumerate() {
+            if !span.completed {
+                continue;
+            }
+            // The landing end, j = 2 from the rear end c: over the first 1/32 of Phase II
+            // (the first check point's bracket is 1.5/64 of the grid's parameter).
+            let e = (c + 2) % 8;
+            let dur = span.t2e - span.t1e;
+            let held = (0..=200).all(|i| {
+                let s = state(&m, Mode::PhaseTwo, c, dur * i as f64 / 6400.0, false);
+                locked_height(&m, &s, e) > 1e-4 && value(&m, &s, e, true) == 1.0
+            });
+            flat += usize::from(held);
+        }
+        check(
+            &m,
+            &format!("four legs, theta0 {theta0_deg}, {rate_mps} m/s"),
+        );
+    }
+    assert!(flat >= 4, "only {flat} flat landing-end runs");
+}

@@ -270,6 +270,12 @@ pub(crate) fn include_boundaries_and_minima(
         let same_kind = kind_of(m, g.mode, g.cycle, g.end as usize) == Some(kind);
         if let Some(at_end) = at_end.filter(|_| same_kind) {
             let b = at_ends[end_value_index(n_ends, g.cycle, g.mode, at_end, g.end as usize)];
+            // A flat run from the mode's end (its exact value and the first two check points
+            // equal, as a swing end held at the locked extension gives, ratio exactly 1):
+            // the grid's rule for flat runs, which hold nothing below them.
+            if b == g.value && g.d2 == 0.0 {
+                continue;
+            }
             let (f0, f1) = (g.value, g.value + 0.5 * g.d2);
             if end_bracket_may_be_monotone(b, f0, f1) {
                 let q = 0.25 / f64::from(pts);
