@@ -27,7 +27,7 @@ use crate::output::OutputSet;
 use crate::report::RunData;
 use crate::report::data::contact_end_force;
 use crate::report::style::{self, Colour, coord, esc, num};
-use crate::summary::{CycleRow, PeakRecord, PeaksRecord, SummaryRecord, Tool, status_name};
+use crate::summary::{CycleRow, PeakRecord, PeaksRecord, SummaryRecord, Tool};
 
 /// Arguments of `compare`.
 #[derive(Debug, Args)]
@@ -572,7 +572,7 @@ pub fn table_rows(runs: &[Run]) -> Vec<TableRow> {
     });
     row("outcome", "outcome", &|s| {
         (
-            status_name(s.outcome.status).to_string(),
+            s.outcome.status.name().to_string(),
             s.outcome.status != Status::Completed,
         )
     });

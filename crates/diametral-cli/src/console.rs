@@ -7,7 +7,7 @@ use std::path::Path;
 use diametral::design::suggest::{Change, Side, smallest_changes};
 use diametral::forces::ForceAnalysis;
 use diametral::simulation::Status;
-use diametral::{Check, ImpactModel, Model, Simulation};
+use diametral::{Check, Model, Simulation};
 
 use crate::config::{Config, Source};
 use crate::presets::PRESETS;
@@ -91,21 +91,6 @@ pub fn signed(x: f64) -> String {
     }
 }
 
-fn impact_name(m: ImpactModel) -> &'static str {
-    match m {
-        ImpactModel::Paper => "paper",
-        ImpactModel::RigidBody => "rigid_body",
-    }
-}
-
-fn status_name(s: Status) -> &'static str {
-    match s {
-        Status::Completed => "completed",
-        Status::Stalled => "stalled",
-        Status::NotStarted => "not_started",
-    }
-}
-
 /// One line describing the robot and gait of `config`.
 fn describe(config: &Config, model: &Model) -> String {
     let r = &config.robot;
@@ -118,7 +103,7 @@ fn describe(config: &Config, model: &Model) -> String {
         num(model.mass.inertia_kgm2),
         num(config.gait.theta0_deg),
         num(config.gait.r10_m),
-        impact_name(config.gait.impact_model),
+        config.gait.impact_model.name(),
     )
 }
 
@@ -161,7 +146,7 @@ pub fn simulation(
     let _ = writeln!(
         out,
         "outcome: {} ({} of {} cycles completed): {}",
-        status_name(o.status),
+        o.status.name(),
         o.cycles_completed,
         sim.params.cycles,
         o.reason
@@ -364,7 +349,7 @@ pub fn check(
     let _ = writeln!(
         out,
         "outcome: {} ({} of {} cycles completed): {}",
-        status_name(o.status),
+        o.status.name(),
         o.cycles_completed,
         sim.params.cycles,
         o.reason

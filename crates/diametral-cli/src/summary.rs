@@ -508,15 +508,6 @@ pub struct OutcomeRecord {
     pub cycles_completed: Option<u32>,
 }
 
-/// The snake-case name of a run's status (`completed`, `stalled`, `not_started`).
-pub fn status_name(s: Status) -> &'static str {
-    match s {
-        Status::Completed => "completed",
-        Status::Stalled => "stalled",
-        Status::NotStarted => "not_started",
-    }
-}
-
 /// One check of `checks` (the library's [`Check`] serialised). Its name is kept as written,
 /// so that a check this version does not know is still shown.
 #[derive(Debug, Clone, PartialEq, Deserialize)]

@@ -24,7 +24,6 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use diametral::Status;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -180,14 +179,6 @@ pub fn run_plan(plan: &Plan, mut progress: impl FnMut(u64)) -> Vec<Row> {
     rows
 }
 
-fn status_name(s: Status) -> &'static str {
-    match s {
-        Status::Completed => "completed",
-        Status::Stalled => "stalled",
-        Status::NotStarted => "not_started",
-    }
-}
-
 fn opt(v: Option<f64>) -> String {
     v.map(|x| format!("{x}")).unwrap_or_default()
 }
@@ -210,7 +201,7 @@ pub fn write_csv(axes: &[Axis], rows: &[Row], w: &mut dyn Write) -> Result<()> {
         match row {
             Row::Done(s) => {
                 out.write_field(if s.feasible { "true" } else { "false" })?;
-                out.write_field(status_name(s.status))?;
+                out.write_field(s.status.name())?;
                 out.write_field(s.first_failed_check.unwrap_or(""))?;
                 out.write_field(opt(s.first_failed_margin))?;
                 out.write_field(format!("{}", s.step_length_m))?;

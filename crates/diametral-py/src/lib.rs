@@ -646,14 +646,7 @@ fn sweep<'py>(
             feasible.push(r.feasible());
             match r {
                 Row::Done(s) => {
-                    status.push(
-                        match s.status {
-                            diametral::Status::Completed => "completed",
-                            diametral::Status::Stalled => "stalled",
-                            diametral::Status::NotStarted => "not_started",
-                        }
-                        .to_string(),
-                    );
+                    status.push(s.status.name().to_string());
                     first.push(s.first_failed_check.unwrap_or("").to_string());
                     reason.push(String::new());
                 }

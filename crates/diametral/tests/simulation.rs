@@ -345,3 +345,22 @@ fn verdict_does_not_depend_on_the_output_sample_rate() {
         assert!(a.iter().any(|c| c.name() == "normal_force"));
     }
 }
+
+/// The names the outputs print are the serialised names (serde's `snake_case` derive, an
+/// independent spelling), for every status and impact model.
+#[test]
+fn status_and_impact_model_names_are_their_serialised_names() {
+    use diametral::simulation::Status;
+    for s in [Status::Completed, Status::Stalled, Status::NotStarted] {
+        assert_eq!(
+            serde_json::to_string(&s).unwrap(),
+            format!("\"{}\"", s.name())
+        );
+    }
+    for m in [ImpactModel::Paper, ImpactModel::RigidBody] {
+        assert_eq!(
+            serde_json::to_string(&m).unwrap(),
+            format!("\"{}\"", m.name())
+        );
+    }
+}

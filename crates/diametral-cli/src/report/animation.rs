@@ -281,7 +281,7 @@ fn data_json(run: &RunData, st: &Stage) -> String {
         coord(st.left, 3),
         coord(st.world_width, 2),
         STAGE_WIDTH,
-        json_str(crate::summary::status_name(run.summary.outcome.status))
+        json_str(run.summary.outcome.status.name())
     );
     array(&mut s, "t", rows.iter().map(|&i| tr.t[i]), 7);
     array(&mut s, "z", rows.iter().map(|&i| tr.z[i]), 6);

@@ -11,7 +11,7 @@ use serde_json::{Map, Value};
 use super::data::RunData;
 use super::style::{self, esc, num, signed, unit_of};
 use super::{animation, gait, plots, preview};
-use crate::summary::{PeakRecord, status_name};
+use crate::summary::PeakRecord;
 
 const CSS: &str = include_str!("report.css");
 const PAGE_JS: &str = include_str!("page.js");
@@ -286,13 +286,13 @@ fn verdict(s: &mut String, run: &RunData) {
         "<div id=\"verdict\" class=\"verdict {cls}\" data-feasible=\"{}\" data-status=\"{}\">\
          <span class=\"big\">{word}</span> \u{2014} {}; outcome <b>{}</b>{cycles}.",
         sm.feasible,
-        status_name(sm.outcome.status),
+        sm.outcome.status.name(),
         if failed.is_empty() {
             format!("all {} checks pass", sm.checks.len())
         } else {
             format!("{} of {} checks failed", failed.len(), sm.checks.len())
         },
-        status_name(sm.outcome.status).replace('_', " "),
+        sm.outcome.status.name().replace('_', " "),
     );
     if !failed.is_empty() {
         s.push_str("<ul id=\"failed-checks\">\n");

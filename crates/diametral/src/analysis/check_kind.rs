@@ -275,10 +275,7 @@ impl CheckKind {
                 (
                     format!(
                         "simulated Phase II with leg mass ({} impacts): {} in cycle {} at beta = {:.4} deg, t = {:.6} s, a beta-dot^2 surplus of {:.6e} rad^2/s^2, {:.6} m/s as a speed of C before braking; must be > 0{}",
-                        match s.impact_model {
-                            ImpactModel::Paper => "paper",
-                            ImpactModel::RigidBody => "rigid_body",
-                        },
+                        s.impact_model.name(),
                         if a.stalled {
                             "stalls at its apex"
                         } else {
@@ -303,10 +300,7 @@ impl CheckKind {
                     "speed before braking {:.6} m/s must exceed {:.6} m/s for Phase II to pass its apex (Eq. 5 corrected, {} impacts)",
                     s.speed_before_braking_mps,
                     s.speed_needed_mps,
-                    match s.impact_model {
-                        ImpactModel::Paper => "paper",
-                        ImpactModel::RigidBody => "rigid_body",
-                    }
+                    s.impact_model.name()
                 ),
                 None,
             ),

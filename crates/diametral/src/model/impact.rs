@@ -18,6 +18,16 @@ pub enum ImpactModel {
     RigidBody,
 }
 
+impl ImpactModel {
+    /// Snake-case name, as serialised (`paper`, `rigid_body`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ImpactModel::Paper => "paper",
+            ImpactModel::RigidBody => "rigid_body",
+        }
+    }
+}
+
 /// Mass properties the impacts need.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MassProperties {

@@ -82,6 +82,17 @@ pub enum Status {
     NotStarted,
 }
 
+impl Status {
+    /// Snake-case name, as serialised (`completed`, `stalled`, `not_started`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Completed => "completed",
+            Status::Stalled => "stalled",
+            Status::NotStarted => "not_started",
+        }
+    }
+}
+
 /// Outcome of a run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Outcome {
