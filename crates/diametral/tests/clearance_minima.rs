@@ -360,3 +360,78 @@ fn a_swing_end_held_locked_is_flat_and_the_minima_stay_the_dense_ones() {
     }
     assert!(flat >= 4, "only {flat} flat landing-end runs");
 }
+
+/// The four-legs robot over its sweep's range: the lifting end just after lift-off and the
+/// landing end just before touchdown have a ratio h / locked of at least 1 (dense samples
+/// over the first and last twentieth of Phase II in time, where the locked end is above
+/// the ratio's floor: the end is below the core's centre, so a shortfall from the locked
+/// extension raises it), tending to 1 at the contact (0/0 there); the refinement no longer
+/// searches those brackets once 1 is known earlier (it only crawled to the contact, and
+/// stopped on the plateau of exactly 1 next to the floor). The checks' swing minimum is 1,
+/// at the first Phase II's start, and the minima still equal the dense optimum.
+#[test]
+fn a_swing_end_next_to_its_contact_is_no_lower_than_one() {
+    let robot = Robot {
+        core_radius_m: 0.15,
+        legs: 4,
+        leg_length_m: 0.6,
+        core_mass_kg: 5.0,
+        core_inertia_kgm2: Some(0.0562),
+        ..Robot::default()
+    };
+    let mut near_one = 0;
+    for (theta0_deg, rate_mps) in [(72.0, 0.1), (74.4, 0.5), (76.0, 0.9), (79.96, 1.09)] {
+        let gait = Gait {
+            theta0_deg,
+            r10_m: 0.15,
+            profile: Profile::ConstantRate { rate_mps },
+            ..Gait::default()
+        };
+        let model = Model::new(&robot, &gait).unwrap();
+        let params = SimulationParams {
+            cycles: 3,
+            sample_rate_hz: 0.0,
+            check_points_per_mode: 64,
+        };
+        let m = solve(&model, &params);
+        for (c, span) in m.spans.iter().enumerate() {
+            let dur = span.t2e - span.t1e;
+            for i in 1..=2_000 {
+                let f = 0.05 * i as f64 / 2_000.0;
+                // The lifting end after lift-off (and before a stalled robot falls back onto
+                // it), the landing end before touchdown.
+                let mut ends = vec![(c % 8, dur * f), (c % 8, dur * (1.0 - f))];
+                if span.completed {
+                    ends[1].0 = (c + 2) % 8;
+                }
+                for (e, tau) in ends {
+                    let s = state(&m, Mode::PhaseTwo, c, tau, false);
+                    if locked_height(&m, &s, e) < 1e-6 {
+                        continue;
+                    }
+                    let v = value(&m, &s, e, true);
+                    assert!(
+                        v >= 1.0 - 1e-15,
+                        "theta0 {theta0_deg}, {rate_mps} m/s, cycle {c}, end {e}, tau {tau}: {v}"
+                    );
+                    near_one += usize::from(v < 1.0 + 1e-9);
+                }
+            }
+        }
+        // With a completed first cycle, 1 at its Phase II's start: the landing end held at
+        // the locked extension (exactly 1) from the event instants. A stalled robot has no
+        // swing end held locked: its least ratio is the lifting end's, 1 on the plateau the
+        // shortfall's rounding gives after lift-off (see the report: its instant is where
+        // the search stopped on that plateau, not a minimum of the motion).
+        let got = dynamic_extrema(&m).swing.unwrap();
+        assert_eq!(got.0, 1.0, "{got:?}");
+        if m.spans[0].completed {
+            assert!((got.1 - m.spans[0].t1e).abs() <= 1e-12, "{got:?}");
+        }
+        check(
+            &m,
+            &format!("four legs, theta0 {theta0_deg}, {rate_mps} m/s"),
+        );
+    }
+    assert!(near_one > 100, "{near_one}");
+}

@@ -36,6 +36,7 @@ use crate::motion::phase_two::{PhaseTwoEnd, PhaseTwoState};
 use crate::motion::run::{
     EventKind, Mode, Motion, Sample, core_state, leg_protrusion, phase_two_sample,
 };
+use crate::motion::schedule::Segment;
 
 /// A local minimum of one end's values over the check grid of one mode: a grid instant no
 /// higher than its neighbours (a mode's first or last instant has one neighbour, the mode
@@ -296,6 +297,11 @@ pub(crate) fn include_boundaries_and_minima(
                 }
             }
         }
+        // A swing bracket whose ratio cannot fall below 1 (the lifting end just after
+        // lift-off, the landing end just before touchdown) when 1 is already known, earlier.
+        if kind == Kind::Swing && best.is_some_and(|b| swing_bracket_cannot_lower(m, g, b)) {
+            continue;
+        }
         last = Some(g);
         if let Some((v, t)) = refine(m, g, kind) {
             offer(best, v, t, g.end as usize);
@@ -364,14 +370,91 @@ fn pose_at_param(m: &Motion, mode: Mode, c: u32, s: f64) -> Sample {
     }
 }
 
+/// Whether no point inside the bracket of swing grid minimum `g` can replace `best` (value,
+/// time): true when `best` is below 1, or is 1 no later than the bracket's start, and every
+/// refined value in the bracket is at least 1 (or +inf). With massless legs, in Phase II:
+///
+/// * the end points below the core's centre (the sine `sin_a` of its direction negative):
+///   its direction turns with the pivot angle beta, linearly in the grid parameter, so
+///   negative (below -1e-9) at both ends of a bracket turning less than 90 degrees, it is
+///   negative throughout (its magnitude no less than at an end);
+/// * the locked end's height `y + (r + x) sin_a` is a sinusoid in beta; over less than 90
+///   degrees, positive at one end, it has no interior minimum (one, -A, would put both ends
+///   below -A cos 90 deg = 0), so it is at least its value at the ends: above
+///   -[`RATIO_FLOOR_M`] / 2, so every point is within the floor (+inf) or above it;
+/// * the end's leg is in one free segment (a hold or a rest-to-rest quintic, monotone) over
+///   the bracket, so its protrusion is at most the larger of the segment's two, which with
+///   eight ulps of the leg travel for the arithmetic is within [`shortfall`]'s rounding of
+///   the locked extension `x` or below it: the shortfall is not negative.
+///
+/// Then the ratio `1 - shortfall sin_a / locked` is at least 1, exactly so in floating point
+/// (1 plus a non-negative number): the searches this skips (about 80 evaluations a
+/// four-legs design) only crawled to the lifting end's lift-off or the landing end's
+/// touchdown, where the ratio tends to 1 (0/0 at the instant itself), and stopped on the
+/// plateau of exactly 1 the shortfall's rounding gives next to the floor, a value equal to
+/// the one already known and later.
+fn swing_bracket_cannot_lower(m: &Motion, g: &GridMinimum, best: (f64, f64, usize)) -> bool {
+    if best.0 > 1.0 || g.mode != Mode::PhaseTwo || m.leg_cycle(g.cycle).is_some() {
+        return false;
+    }
+    let (lo, hi) = bracket(m, g);
+    if hi <= lo {
+        return false;
+    }
+    let span = &m.spans[g.cycle as usize];
+    let stall = matches!(span.phase_two.end, PhaseTwoEnd::Stall { .. });
+    if stall && lo < 0.5 && hi > 0.5 {
+        return false;
+    }
+    let (a, b) = (
+        pose_at_param(m, g.mode, g.cycle, lo),
+        pose_at_param(m, g.mode, g.cycle, hi),
+    );
+    if best.0 == 1.0 && best.1 > a.t_s {
+        return false;
+    }
+    if (b.beta - a.beta).abs() >= std::f64::consts::FRAC_PI_2 {
+        return false;
+    }
+    let model = &m.model;
+    let e = g.end as usize;
+    let phi = model.geometry.phi_rad;
+    let sines = [a.core_angle_rad, b.core_angle_rad].map(|c| (c + e as f64 * phi).sin());
+    if !(sines[0] < -1e-9 && sines[1] < -1e-9) {
+        return false;
+    }
+    let (la, lb) = (end_height(m, &a, e).1, end_height(m, &b, e).1);
+    if !(la.min(lb) > -0.5 * RATIO_FLOOR_M && la.max(lb) > 0.0) {
+        return false;
+    }
+    let n = model.robot.legs as usize;
+    let (t1, q0, q1) = match *m.schedule.segment(e % n, a.t_s) {
+        Segment::Move { t1, p0, p1, .. } => (t1, p0, p1),
+        Segment::Hold { t1, p, .. } => (t1, p, p),
+        Segment::Contact { .. } => return false,
+    };
+    if t1 < b.t_s {
+        return false;
+    }
+    let travel = model.leg_travel_m();
+    let end_p = |q: f64| if e < n { q } else { travel - q };
+    let x = model.geometry.max_extension_m;
+    end_p(q0).max(end_p(q1)) - x + 8.0 * f64::EPSILON * travel.abs() <= 1e-14 * x.abs()
+}
+
+/// The bracket of grid minimum `g` in the grid parameter: from the check point before to
+/// the one after (the mode's end beyond its first and last).
+fn bracket(m: &Motion, g: &GridMinimum) -> (f64, f64) {
+    let pts = f64::from(m.params.check_points_per_mode);
+    let i = f64::from(g.index);
+    (((i - 0.5) / pts).max(0.0), ((i + 1.5) / pts).min(1.0))
+}
+
 /// The least value of end `g.end` in the bracket of the grid minimum `g`: over the grid
 /// parameter from the check point before to the one after (the mode's end beyond its first
 /// and last). Returns (value, time).
 fn refine(m: &Motion, g: &GridMinimum, kind: Kind) -> Option<(f64, f64)> {
-    let pts = f64::from(m.params.check_points_per_mode);
-    let i = f64::from(g.index);
-    let lo = ((i - 0.5) / pts).max(0.0);
-    let hi = ((i + 1.5) / pts).min(1.0);
+    let (lo, hi) = bracket(m, g);
     if hi <= lo {
         return None;
     }
