@@ -21,8 +21,11 @@
 //!   at most an eighth of the second difference: a 32-fold margin), brackets taken from the
 //!   lowest grid value up. A bracket that reaches a mode's end (the first or last check
 //!   point's) is skipped when the end's exact value there (from the event-instant pass)
-//!   shows that no point of the bracket can be lower than it ([`crate::math::minimize::end_bracket_is_monotone`]):
-//!   a search there would only crawl to the mode's end, whose value is already taken.
+//!   shows that no point of the bracket can be lower than it ([`crate::math::minimize::end_bracket_is_monotone`],
+//!   and where the curvature is too large at the grid's scale the same proof one scale
+//!   closer to the end, [`crate::math::minimize::end_half_step_is_monotone`], three more
+//!   evaluations): a search there would only crawl to the mode's end, whose value is
+//!   already taken.
 //!
 //! Heights are computed directly from the core's state and the leg schedule
 //! ([`crate::motion::run::core_state`], [`crate::motion::run::leg_protrusion`]), the same
@@ -31,6 +34,7 @@
 use crate::analysis::forces::refine::{phase_two_param, time_at_param};
 use crate::math::minimize::{
     Tolerance, brent_min, end_bracket_is_monotone, end_bracket_may_be_monotone,
+    end_half_step_is_monotone,
 };
 use crate::motion::phase_two::{PhaseTwoEnd, PhaseTwoState};
 use crate::motion::run::{
@@ -293,6 +297,20 @@ pub(crate) fn include_boundaries_and_minima(
                     kind,
                 );
                 if end_bracket_is_monotone(b, fq, f0, f1) {
+                    continue;
+                }
+                // One scale closer to the end (h/16, h/8, 3h/8 from it), as the force
+                // refinement's end brackets.
+                let (end, h) = if at_end {
+                    (1.0, -1.0 / f64::from(pts))
+                } else {
+                    (0.0, 1.0 / f64::from(pts))
+                };
+                let z = [0.0625, 0.125, 0.375].map(|u| {
+                    let pose = pose_at_param(m, g.mode, g.cycle, end + u * h);
+                    refined_value(m, &pose, g.end as usize, kind)
+                });
+                if end_half_step_is_monotone(b, fq, f0, f1, z) {
                     continue;
                 }
             }
