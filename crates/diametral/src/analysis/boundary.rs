@@ -412,7 +412,14 @@ fn pose_at_param(m: &Motion, mode: Mode, c: u32, s: f64) -> Sample {
 /// plateau of exactly 1 the shortfall's rounding gives next to the floor, a value equal to
 /// the one already known and later.
 fn swing_bracket_cannot_lower(m: &Motion, g: &GridMinimum, best: (f64, f64, usize)) -> bool {
-    if best.0 > 1.0 || g.mode != Mode::PhaseTwo || m.leg_cycle(g.cycle).is_some() {
+    // A grid value clearly below 1 (the grid's arithmetic differs from the refinement's
+    // by rounding) already refutes it, the common case of a swing minimum away from the
+    // contacts: no poses computed. Only a shortcut: a `false` here searches as before.
+    if best.0 > 1.0
+        || g.value < 1.0 - 1e-9
+        || g.mode != Mode::PhaseTwo
+        || m.leg_cycle(g.cycle).is_some()
+    {
         return false;
     }
     let (lo, hi) = bracket(m, g);
