@@ -21,8 +21,11 @@
 //!   at most an eighth of the second difference: a 32-fold margin), brackets taken from the
 //!   lowest grid value up. A bracket that reaches a mode's end (the first or last check
 //!   point's) is skipped when the end's exact value there (from the event-instant pass)
-//!   shows that no point of the bracket can be lower than it ([`crate::math::minimize::end_bracket_is_monotone`]):
-//!   a search there would only crawl to the mode's end, whose value is already taken.
+//!   shows that no point of the bracket can be lower than it ([`crate::math::minimize::end_bracket_is_monotone`],
+//!   and where the curvature is too large at the grid's scale the same proof one scale
+//!   closer to the end, [`crate::math::minimize::end_half_step_is_monotone`], three more
+//!   evaluations): a search there would only crawl to the mode's end, whose value is
+//!   already taken.
 //!
 //! Heights are computed directly from the core's state and the leg schedule
 //! ([`crate::motion::run::core_state`], [`crate::motion::run::leg_protrusion`]), the same
@@ -31,11 +34,13 @@
 use crate::analysis::forces::refine::{phase_two_param, time_at_param};
 use crate::math::minimize::{
     Tolerance, brent_min, end_bracket_is_monotone, end_bracket_may_be_monotone,
+    end_half_step_is_monotone,
 };
 use crate::motion::phase_two::{PhaseTwoEnd, PhaseTwoState};
 use crate::motion::run::{
     EventKind, Mode, Motion, Sample, core_state, leg_protrusion, phase_two_sample,
 };
+use crate::motion::schedule::Segment;
 
 /// A local minimum of one end's values over the check grid of one mode: a grid instant no
 /// higher than its neighbours (a mode's first or last instant has one neighbour, the mode
@@ -294,7 +299,26 @@ pub(crate) fn include_boundaries_and_minima(
                 if end_bracket_is_monotone(b, fq, f0, f1) {
                     continue;
                 }
+                // One scale closer to the end (h/16, h/8, 3h/8 from it), as the force
+                // refinement's end brackets.
+                let (end, h) = if at_end {
+                    (1.0, -1.0 / f64::from(pts))
+                } else {
+                    (0.0, 1.0 / f64::from(pts))
+                };
+                let z = [0.0625, 0.125, 0.375].map(|u| {
+                    let pose = pose_at_param(m, g.mode, g.cycle, end + u * h);
+                    refined_value(m, &pose, g.end as usize, kind)
+                });
+                if end_half_step_is_monotone(b, fq, f0, f1, z) {
+                    continue;
+                }
             }
+        }
+        // A swing bracket whose ratio cannot fall below 1 (the lifting end just after
+        // lift-off, the landing end just before touchdown) when 1 is already known, earlier.
+        if kind == Kind::Swing && best.is_some_and(|b| swing_bracket_cannot_lower(m, g, b)) {
+            continue;
         }
         last = Some(g);
         if let Some((v, t)) = refine(m, g, kind) {
@@ -364,14 +388,98 @@ fn pose_at_param(m: &Motion, mode: Mode, c: u32, s: f64) -> Sample {
     }
 }
 
+/// Whether no point inside the bracket of swing grid minimum `g` can replace `best` (value,
+/// time): true when `best` is below 1, or is 1 no later than the bracket's start, and every
+/// refined value in the bracket is at least 1 (or +inf). With massless legs, in Phase II:
+///
+/// * the end points below the core's centre (the sine `sin_a` of its direction negative):
+///   its direction turns with the pivot angle beta, linearly in the grid parameter, so
+///   negative (below -1e-9) at both ends of a bracket turning less than 90 degrees, it is
+///   negative throughout (its magnitude no less than at an end);
+/// * the locked end's height `y + (r + x) sin_a` is a sinusoid in beta; over less than 90
+///   degrees, positive at one end, it has no interior minimum (one, -A, would put both ends
+///   below -A cos 90 deg = 0), so it is at least its value at the ends: above
+///   -[`RATIO_FLOOR_M`] / 2, so every point is within the floor (+inf) or above it;
+/// * the end's leg is in one free segment (a hold or a rest-to-rest quintic, monotone) over
+///   the bracket, so its protrusion is at most the larger of the segment's two, which with
+///   eight ulps of the leg travel for the arithmetic is within [`shortfall`]'s rounding of
+///   the locked extension `x` or below it: the shortfall is not negative.
+///
+/// Then the ratio `1 - shortfall sin_a / locked` is at least 1, exactly so in floating point
+/// (1 plus a non-negative number): the searches this skips (about 80 evaluations a
+/// four-legs design) only crawled to the lifting end's lift-off or the landing end's
+/// touchdown, where the ratio tends to 1 (0/0 at the instant itself), and stopped on the
+/// plateau of exactly 1 the shortfall's rounding gives next to the floor, a value equal to
+/// the one already known and later.
+fn swing_bracket_cannot_lower(m: &Motion, g: &GridMinimum, best: (f64, f64, usize)) -> bool {
+    // A grid value clearly below 1 (the grid's arithmetic differs from the refinement's
+    // by rounding) already refutes it, the common case of a swing minimum away from the
+    // contacts: no poses computed. Only a shortcut: a `false` here searches as before.
+    if best.0 > 1.0
+        || g.value < 1.0 - 1e-9
+        || g.mode != Mode::PhaseTwo
+        || m.leg_cycle(g.cycle).is_some()
+    {
+        return false;
+    }
+    let (lo, hi) = bracket(m, g);
+    if hi <= lo {
+        return false;
+    }
+    let span = &m.spans[g.cycle as usize];
+    let stall = matches!(span.phase_two.end, PhaseTwoEnd::Stall { .. });
+    if stall && lo < 0.5 && hi > 0.5 {
+        return false;
+    }
+    let (a, b) = (
+        pose_at_param(m, g.mode, g.cycle, lo),
+        pose_at_param(m, g.mode, g.cycle, hi),
+    );
+    if best.0 == 1.0 && best.1 > a.t_s {
+        return false;
+    }
+    if (b.beta - a.beta).abs() >= std::f64::consts::FRAC_PI_2 {
+        return false;
+    }
+    let model = &m.model;
+    let e = g.end as usize;
+    let phi = model.geometry.phi_rad;
+    let sines = [a.core_angle_rad, b.core_angle_rad].map(|c| (c + e as f64 * phi).sin());
+    if !(sines[0] < -1e-9 && sines[1] < -1e-9) {
+        return false;
+    }
+    let (la, lb) = (end_height(m, &a, e).1, end_height(m, &b, e).1);
+    if !(la.min(lb) > -0.5 * RATIO_FLOOR_M && la.max(lb) > 0.0) {
+        return false;
+    }
+    let n = model.robot.legs as usize;
+    let (t1, q0, q1) = match *m.schedule.segment(e % n, a.t_s) {
+        Segment::Move { t1, p0, p1, .. } => (t1, p0, p1),
+        Segment::Hold { t1, p, .. } => (t1, p, p),
+        Segment::Contact { .. } => return false,
+    };
+    if t1 < b.t_s {
+        return false;
+    }
+    let travel = model.leg_travel_m();
+    let end_p = |q: f64| if e < n { q } else { travel - q };
+    let x = model.geometry.max_extension_m;
+    end_p(q0).max(end_p(q1)) - x + 8.0 * f64::EPSILON * travel.abs() <= 1e-14 * x.abs()
+}
+
+/// The bracket of grid minimum `g` in the grid parameter: from the check point before to
+/// the one after (the mode's end beyond its first and last).
+fn bracket(m: &Motion, g: &GridMinimum) -> (f64, f64) {
+    let pts = f64::from(m.params.check_points_per_mode);
+    let i = f64::from(g.index);
+    (((i - 0.5) / pts).max(0.0), ((i + 1.5) / pts).min(1.0))
+}
+
 /// The least value of end `g.end` in the bracket of the grid minimum `g`: over the grid
 /// parameter from the check point before to the one after (the mode's end beyond its first
 /// and last). Returns (value, time).
 fn refine(m: &Motion, g: &GridMinimum, kind: Kind) -> Option<(f64, f64)> {
-    let pts = f64::from(m.params.check_points_per_mode);
-    let i = f64::from(g.index);
-    let lo = ((i - 0.5) / pts).max(0.0);
-    let hi = ((i + 1.5) / pts).min(1.0);
+    let (lo, hi) = bracket(m, g);
     if hi <= lo {
         return None;
     }
