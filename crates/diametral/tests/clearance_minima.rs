@@ -309,13 +309,9 @@ fn clearance_minima_equal_the_dense_optimum() {
     // The designs exercise the defect of refining only the worst grid instant.
 }
 
-/// The four-legs robot (paper-sim1 with N = 4) over its sweep's range: the landing end,
-/// held at the locked extension through the start of Phase II, has a ratio of exactly 1
-/// there (dense samples), a flat run from the mode's start that the refinement no longer
-/// searches (it only crawled along the plateau); the checks' minima still equal the dense
-/// optimum.
-#[test]
-fn a_swing_end_held_locked_is_flat_and_the_minima_stay_the_dense_ones() {
+/// The motion of the four-legs robot (the `four-legs` preset: paper-sim1 with N = 4) at
+/// `theta0_deg` and a constant rate, 3 cycles, 64 check points per mode.
+fn four_legs(theta0_deg: f64, rate_mps: f64) -> Motion {
     let robot = Robot {
         core_radius_m: 0.15,
         legs: 4,
@@ -324,21 +320,31 @@ fn a_swing_end_held_locked_is_flat_and_the_minima_stay_the_dense_ones() {
         core_inertia_kgm2: Some(0.0562),
         ..Robot::default()
     };
+    let gait = Gait {
+        theta0_deg,
+        r10_m: 0.15,
+        profile: Profile::ConstantRate { rate_mps },
+        ..Gait::default()
+    };
+    let model = Model::new(&robot, &gait).unwrap();
+    let params = SimulationParams {
+        cycles: 3,
+        sample_rate_hz: 0.0,
+        check_points_per_mode: 64,
+    };
+    solve(&model, &params)
+}
+
+/// The four-legs robot (paper-sim1 with N = 4) over its sweep's range: the landing end,
+/// held at the locked extension through the start of Phase II, has a ratio of exactly 1
+/// there (dense samples), a flat run from the mode's start that the refinement no longer
+/// searches (it only crawled along the plateau); the checks' minima still equal the dense
+/// optimum.
+#[test]
+fn a_swing_end_held_locked_is_flat_and_the_minima_stay_the_dense_ones() {
     let mut flat = 0;
     for (theta0_deg, rate_mps) in [(72.0, 0.1), (75.0, 0.25), (77.6, 0.61), (79.96, 1.09)] {
-        let gait = Gait {
-            theta0_deg,
-            r10_m: 0.15,
-            profile: Profile::ConstantRate { rate_mps },
-            ..Gait::default()
-        };
-        let model = Model::new(&robot, &gait).unwrap();
-        let params = SimulationParams {
-            cycles: 3,
-            sample_rate_hz: 0.0,
-            check_points_per_mode: 64,
-        };
-        let m = solve(&model, &params);
+        let m = four_legs(theta0_deg, rate_mps);
         for (c, span) in m.spans.iter().enumerate() {
             if !span.completed {
                 continue;
@@ -371,29 +377,9 @@ fn a_swing_end_held_locked_is_flat_and_the_minima_stay_the_dense_ones() {
 /// at the first Phase II's start, and the minima still equal the dense optimum.
 #[test]
 fn a_swing_end_next_to_its_contact_is_no_lower_than_one() {
-    let robot = Robot {
-        core_radius_m: 0.15,
-        legs: 4,
-        leg_length_m: 0.6,
-        core_mass_kg: 5.0,
-        core_inertia_kgm2: Some(0.0562),
-        ..Robot::default()
-    };
     let mut near_one = 0;
     for (theta0_deg, rate_mps) in [(72.0, 0.1), (74.4, 0.5), (76.0, 0.9), (79.96, 1.09)] {
-        let gait = Gait {
-            theta0_deg,
-            r10_m: 0.15,
-            profile: Profile::ConstantRate { rate_mps },
-            ..Gait::default()
-        };
-        let model = Model::new(&robot, &gait).unwrap();
-        let params = SimulationParams {
-            cycles: 3,
-            sample_rate_hz: 0.0,
-            check_points_per_mode: 64,
-        };
-        let m = solve(&model, &params);
+        let m = four_legs(theta0_deg, rate_mps);
         for (c, span) in m.spans.iter().enumerate() {
             let dur = span.t2e - span.t1e;
             for i in 1..=2_000 {
