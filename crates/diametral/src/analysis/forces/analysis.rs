@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::config::{ForceConfig, ForceModel};
 use super::kinematics::{Kinematics, kinematics_at, sample_local_time};
-use super::peaks::{CyclePeaks, Extreme, ModelNeeds, PhasePeaks, RunPeaks};
+use super::peaks::{CyclePeaks, Extreme, ModelNeeds, PhasePeaks, RunPeaks, tied, worse_max};
 use super::refine::{ModeScan, Quantity, Refiner, fill_at_param_with, lean_badness, time_at_param};
 use super::series::{ForceSample, ForceSeries};
 use super::solver::{ForceSolver, InstantForces, LegForce};
@@ -443,6 +443,17 @@ enum At {
     RunTime { c: u32, mode: Mode, t: f64 },
 }
 
+impl At {
+    /// The run time [s] of the instant (`NaN` for `None`).
+    fn time(self, sim: &Motion) -> f64 {
+        match self {
+            At::None => f64::NAN,
+            At::Param { c, mode, s } => time_at_param(sim, c, mode, s),
+            At::RunTime { t, .. } => t,
+        }
+    }
+}
+
 impl Best {
     const NONE: Best = Best {
         v: f64::NEG_INFINITY,
@@ -450,9 +461,22 @@ impl Best {
         at: At::None,
     };
 
-    /// Takes `v` when strictly worse (or the first), as [`Extreme`] does.
-    fn offer(&mut self, v: f64, index: u32, at: At) -> bool {
-        let better = v > self.v || matches!(self.at, At::None);
+    /// Takes `v` when worse by the tie rule of [`Extreme`] ([`worse_max`]: tied values go
+    /// to the earlier instant, then the lower index), or the first. The instants' times
+    /// are only computed for tied values.
+    fn offer(&mut self, sim: &Motion, v: f64, index: u32, at: At) -> bool {
+        let better = match self.at {
+            At::None => true,
+            cur if tied(v, self.v) => worse_max(
+                v,
+                at.time(sim),
+                Some(index),
+                self.v,
+                cur.time(sim),
+                Some(self.index),
+            ),
+            _ => v > self.v,
+        };
         if better {
             *self = Best { v, index, at };
         }
@@ -471,8 +495,9 @@ impl Best {
                 e.index = None;
                 return (e, None);
             }
-            At::Param { c, mode, s } => (time_at_param(sim, c, mode, s), (mode, c)),
-            At::RunTime { c, mode, t } => (t, (mode, c)),
+            At::Param { c, mode, .. } | At::RunTime { c, mode, .. } => {
+                (self.at.time(sim), (mode, c))
+            }
         };
         (
             Extreme {
@@ -557,9 +582,9 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                     scan.record_lean(i, kin, &vals);
                     for (j, l) in loads.iter().enumerate() {
                         let Some(l) = l else { continue };
-                        best[0].offer(-l.normal_n, j as u32 + 1, at);
+                        best[0].offer(sim, -l.normal_n, j as u32 + 1, at);
                         if l.normal_n > 0.0 {
-                            best[1].offer(l.mu_required, j as u32 + 1, at);
+                            best[1].offer(sim, l.mu_required, j as u32 + 1, at);
                         } else {
                             // Every cycle the instant stands for has it.
                             lifted += times;
@@ -579,8 +604,8 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                         if leg != usize::MAX {
                             // A contact's leg is already 0-based in 0..N.
                             let index = leg as u32 + 1;
-                            best[2].offer(vals[4 + j], index, at);
-                            best[3].offer(vals[6 + j], index, at);
+                            best[2].offer(sim, vals[4 + j], index, at);
+                            best[3].offer(sim, vals[6 + j], index, at);
                         }
                     }
                     continue;
@@ -589,17 +614,17 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                 scan.record(i, kin, &f, legs);
                 for (j, ct) in f.contacts.iter().enumerate() {
                     let Some(ct) = ct else { continue };
-                    best[0].offer(-ct.normal_n, j as u32 + 1, at);
+                    best[0].offer(sim, -ct.normal_n, j as u32 + 1, at);
                     if ct.normal_n > 0.0 {
-                        best[1].offer(ct.mu_required, j as u32 + 1, at);
+                        best[1].offer(sim, ct.mu_required, j as u32 + 1, at);
                     } else {
                         // Every cycle the instant stands for has it.
                         lifted += times;
                     }
                 }
                 for (k, (l, m)) in legs.iter().zip(&kin.legs).enumerate() {
-                    best[2].offer(l.axial_n.abs(), leg_of(k), at);
-                    best[3].offer(m.rate_mps.abs(), leg_of(k), at);
+                    best[2].offer(sim, l.axial_n.abs(), leg_of(k), at);
+                    best[3].offer(sim, m.rate_mps.abs(), leg_of(k), at);
                 }
             }
             if !any {
@@ -624,10 +649,10 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                 |q, comp, v, s, _| {
                     let at = At::Param { c, mode, s };
                     match q {
-                        Quantity::Normal => best[0].offer(v, comp as u32 + 1, at),
-                        Quantity::Mu => best[1].offer(v, comp as u32 + 1, at),
-                        Quantity::Force => best[2].offer(v, leg_of(comp), at),
-                        Quantity::Speed => best[3].offer(v, leg_of(comp), at),
+                        Quantity::Normal => best[0].offer(sim, v, comp as u32 + 1, at),
+                        Quantity::Mu => best[1].offer(sim, v, comp as u32 + 1, at),
+                        Quantity::Force => best[2].offer(sim, v, leg_of(comp), at),
+                        Quantity::Speed => best[3].offer(sim, v, leg_of(comp), at),
                     };
                 },
             );
@@ -664,6 +689,7 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                 let at = At::RunTime { c, mode, t: mid };
                 let (_, blend_rate, _) = quintic_blend((mid - t0) / (t1 - t0));
                 best[3].offer(
+                    sim,
                     blend_rate * (p1 - p0).abs() / (t1 - t0),
                     (k % n) as u32 + 1,
                     at,

@@ -6,6 +6,41 @@ use super::config::ForceModel;
 use super::kinematics::Kinematics;
 use super::solver::{InstantForces, LegForce};
 
+/// The relative tolerance within which two candidates for an extreme count as equal, and two
+/// instants as the same: 1e-13. Exactly equal extremes are common (the `particle` model's
+/// friction ratio is constant through Phase I; a mode's end and the next mode's start are
+/// one instant), and the computed copies of one value differ by rounding, a few 1e-16
+/// relative per operation over the few dozen operations of an instant's kinematics and
+/// inverse dynamics (measured: at most ~1e-15 over the goldens' ties). 1e-13 is far above
+/// that and far below anything physical, and below the 1e-12 relative margin with which the
+/// verdict's refinement keeps every bracket that can reach the worst value
+/// ([`super::refine`]), so the verdict and the analysis of the outputs see the same
+/// candidates for a tie.
+pub const TIE_REL: f64 = 1e-13;
+
+/// Whether `a` and `b` agree within [`TIE_REL`] (relative to the larger magnitude; equal
+/// infinities agree).
+pub fn tied(a: f64, b: f64) -> bool {
+    a == b || (a - b).abs() <= TIE_REL * a.abs().max(b.abs())
+}
+
+/// The tie rule of every reported extreme of the force analysis: whether candidate `v` at
+/// time `t` [s] and index `i` (1-based contact or leg) is to be reported instead of the
+/// current `cv` at `ct`, `ci` for a maximum (a minimum compares the negated values). The
+/// larger value wins; values that are [`tied`] are one value, and of those the earliest
+/// instant is reported (instants that are [`tied`] are one instant), then the lowest index.
+/// Which of exactly equal extremes is reported is then a stated rule, not the rounding of
+/// the candidates (which flips under any refactoring of the arithmetic).
+pub fn worse_max(v: f64, t: f64, i: Option<u32>, cv: f64, ct: f64, ci: Option<u32>) -> bool {
+    if !tied(v, cv) {
+        return v > cv;
+    }
+    if !tied(t, ct) {
+        return t < ct;
+    }
+    i < ci
+}
+
 /// An extreme value over time: the value, when it occurs and where (a 1-based leg or
 /// contact index, by field). `time_s` is `None` when nothing qualified (value 0 then).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -34,8 +69,12 @@ impl Extreme {
             index: None,
         }
     }
+    /// Takes (`v`, `t`, `i`) when it is the larger by [`worse_max`] (or the first).
     pub(crate) fn up(&mut self, v: f64, t: f64, i: Option<u32>) -> bool {
-        let better = v > self.value || self.time_s.is_none();
+        let better = match self.time_s {
+            None => true,
+            Some(t0) => worse_max(v, t, i, self.value, t0, self.index),
+        };
         if better {
             *self = Self {
                 value: v,
@@ -45,8 +84,13 @@ impl Extreme {
         }
         better
     }
+    /// Takes (`v`, `t`, `i`) when it is the smaller by [`worse_max`] of the negated values
+    /// (or the first).
     pub(crate) fn down(&mut self, v: f64, t: f64, i: Option<u32>) -> bool {
-        let better = v < self.value || self.time_s.is_none();
+        let better = match self.time_s {
+            None => true,
+            Some(t0) => worse_max(-v, t, i, -self.value, t0, self.index),
+        };
         if better {
             *self = Self {
                 value: v,
