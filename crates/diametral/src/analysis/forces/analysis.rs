@@ -5,7 +5,9 @@ use serde::{Deserialize, Serialize};
 
 use super::config::{ForceConfig, ForceModel};
 use super::kinematics::{Kinematics, kinematics_at, sample_local_time};
-use super::peaks::{CyclePeaks, Extreme, ModelNeeds, PhasePeaks, RunPeaks, tied, worse_max};
+use super::peaks::{
+    CyclePeaks, Extreme, ModelNeeds, PhasePeaks, RunPeaks, TIE_REL, instant_order, worse_max_with,
+};
 use super::refine::{ModeScan, Quantity, Refiner, fill_at_param_with, lean_badness, time_at_param};
 use super::series::{ForceSample, ForceSeries};
 use super::solver::{ForceSolver, InstantForces, LegForce};
@@ -14,6 +16,7 @@ use crate::analysis::energy::{self, EnergyTable};
 use crate::error::ParamError;
 use crate::motion::run::{Mode, Motion};
 use crate::motion::schedule::quintic_blend;
+use std::cmp::Ordering;
 
 /// Everything the force analysis of one run produces.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -432,6 +435,8 @@ impl ForceWorkspace {
 #[derive(Debug, Clone, Copy)]
 struct Best {
     v: f64,
+    /// 2 [`TIE_REL`] |v|: see [`Best::offer`].
+    band: f64,
     index: u32,
     at: At,
 }
@@ -444,6 +449,24 @@ enum At {
 }
 
 impl At {
+    /// The order of two instants by [`instant_order`] of their run times; two instants of
+    /// one mode by their parameter, which orders them as their times (time increases with
+    /// it, and distinct scan or refined parameters are far more than 1e-13 of the run time
+    /// apart), without computing the times (a Phase II time needs its integral).
+    fn order(self, other: At, sim: &Motion) -> Ordering {
+        match (self, other) {
+            (
+                At::Param { c, mode, s },
+                At::Param {
+                    c: c2,
+                    mode: mode2,
+                    s: s2,
+                },
+            ) if c == c2 && mode == mode2 => s.partial_cmp(&s2).unwrap_or(Ordering::Greater),
+            _ => instant_order(self.time(sim), other.time(sim)),
+        }
+    }
+
     /// The run time [s] of the instant (`NaN` for `None`).
     fn time(self, sim: &Motion) -> f64 {
         match self {
@@ -457,30 +480,45 @@ impl At {
 impl Best {
     const NONE: Best = Best {
         v: f64::NEG_INFINITY,
+        band: 0.0,
         index: 0,
         at: At::None,
     };
 
-    /// Takes `v` when worse by the tie rule of [`Extreme`] ([`worse_max`]: tied values go
-    /// to the earlier instant, then the lower index), or the first. The instants' times
-    /// are only computed for tied values.
+    /// Takes `v` when worse by the tie rule of [`Extreme`] ([`super::peaks::worse_max`]:
+    /// tied values go to the earlier instant, then the lower index), or the first. Most
+    /// offers are decided by `band`: a value more than 2 [`TIE_REL`] |v| from the current
+    /// one is not [`super::peaks::tied`] to it (if |v'| <= 2 |v| the tolerance is at most
+    /// 2 TIE_REL |v|; otherwise |v' - v| > |v'| / 2).
     fn offer(&mut self, sim: &Motion, v: f64, index: u32, at: At) -> bool {
-        let better = match self.at {
-            At::None => true,
-            cur if tied(v, self.v) => worse_max(
-                v,
-                at.time(sim),
-                Some(index),
-                self.v,
-                cur.time(sim),
-                Some(self.index),
-            ),
-            _ => v > self.v,
+        let better = if v > self.v + self.band {
+            true
+        } else if v < self.v - self.band {
+            false
+        } else {
+            self.tie_rule(sim, v, index, at)
         };
         if better {
-            *self = Best { v, index, at };
+            *self = Best {
+                v,
+                band: 2.0 * TIE_REL * v.abs(),
+                index,
+                at,
+            };
         }
         better
+    }
+
+    /// [`Best::offer`] for a value within `band`: the full rule.
+    #[cold]
+    #[inline(never)]
+    fn tie_rule(&self, sim: &Motion, v: f64, index: u32, at: At) -> bool {
+        match self.at {
+            At::None => true,
+            cur => worse_max_with(v, Some(index), self.v, Some(self.index), || {
+                at.order(cur, sim)
+            }),
+        }
     }
 
     /// The extreme in run time (`sign` -1 for a minimum), and its mode and run cycle.

@@ -1,5 +1,7 @@
 //! Extremes of the forces over a phase, a cycle or the run, and what each model needs.
 
+use std::cmp::Ordering;
+
 use serde::{Deserialize, Serialize};
 
 use super::config::ForceModel;
@@ -32,13 +34,37 @@ pub fn tied(a: f64, b: f64) -> bool {
 /// Which of exactly equal extremes is reported is then a stated rule, not the rounding of
 /// the candidates (which flips under any refactoring of the arithmetic).
 pub fn worse_max(v: f64, t: f64, i: Option<u32>, cv: f64, ct: f64, ci: Option<u32>) -> bool {
+    worse_max_with(v, i, cv, ci, || instant_order(t, ct))
+}
+
+/// The order of instants `t` and `ct` [s] for [`worse_max`]: `Equal` when [`tied`].
+pub fn instant_order(t: f64, ct: f64) -> Ordering {
+    if tied(t, ct) {
+        Ordering::Equal
+    } else if t < ct {
+        Ordering::Less
+    } else {
+        Ordering::Greater
+    }
+}
+
+/// [`worse_max`] with the order of the two instants given by `order` (called only for tied
+/// values): for a caller that knows it without the times.
+pub(crate) fn worse_max_with(
+    v: f64,
+    i: Option<u32>,
+    cv: f64,
+    ci: Option<u32>,
+    order: impl FnOnce() -> Ordering,
+) -> bool {
     if !tied(v, cv) {
         return v > cv;
     }
-    if !tied(t, ct) {
-        return t < ct;
+    match order() {
+        Ordering::Less => true,
+        Ordering::Equal => i < ci,
+        Ordering::Greater => false,
     }
-    i < ci
 }
 
 /// An extreme value over time: the value, when it occurs and where (a 1-based leg or
