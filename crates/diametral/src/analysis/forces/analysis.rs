@@ -5,7 +5,9 @@ use serde::{Deserialize, Serialize};
 
 use super::config::{ForceConfig, ForceModel};
 use super::kinematics::{Kinematics, kinematics_at, sample_local_time};
-use super::peaks::{CyclePeaks, Extreme, ModelNeeds, PhasePeaks, RunPeaks};
+use super::peaks::{
+    CyclePeaks, Extreme, ModelNeeds, PhasePeaks, RunPeaks, TIE_REL, instant_order, worse_max_with,
+};
 use super::refine::{ModeScan, Quantity, Refiner, fill_at_param_with, lean_badness, time_at_param};
 use super::series::{ForceSample, ForceSeries};
 use super::solver::{ForceSolver, InstantForces, LegForce};
@@ -14,6 +16,7 @@ use crate::analysis::energy::{self, EnergyTable};
 use crate::error::ParamError;
 use crate::motion::run::{Mode, Motion};
 use crate::motion::schedule::quintic_blend;
+use std::cmp::Ordering;
 
 /// Everything the force analysis of one run produces.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -432,6 +435,8 @@ impl ForceWorkspace {
 #[derive(Debug, Clone, Copy)]
 struct Best {
     v: f64,
+    /// 2 [`TIE_REL`] |v|: see [`Best::offer`].
+    band: f64,
     index: u32,
     at: At,
 }
@@ -443,20 +448,77 @@ enum At {
     RunTime { c: u32, mode: Mode, t: f64 },
 }
 
+impl At {
+    /// The order of two instants by [`instant_order`] of their run times; two instants of
+    /// one mode by their parameter, which orders them as their times (time increases with
+    /// it, and distinct scan or refined parameters are far more than 1e-13 of the run time
+    /// apart), without computing the times (a Phase II time needs its integral).
+    fn order(self, other: At, sim: &Motion) -> Ordering {
+        match (self, other) {
+            (
+                At::Param { c, mode, s },
+                At::Param {
+                    c: c2,
+                    mode: mode2,
+                    s: s2,
+                },
+            ) if c == c2 && mode == mode2 => s.partial_cmp(&s2).unwrap_or(Ordering::Greater),
+            _ => instant_order(self.time(sim), other.time(sim)),
+        }
+    }
+
+    /// The run time [s] of the instant (`NaN` for `None`).
+    fn time(self, sim: &Motion) -> f64 {
+        match self {
+            At::None => f64::NAN,
+            At::Param { c, mode, s } => time_at_param(sim, c, mode, s),
+            At::RunTime { t, .. } => t,
+        }
+    }
+}
+
 impl Best {
     const NONE: Best = Best {
         v: f64::NEG_INFINITY,
+        band: 0.0,
         index: 0,
         at: At::None,
     };
 
-    /// Takes `v` when strictly worse (or the first), as [`Extreme`] does.
-    fn offer(&mut self, v: f64, index: u32, at: At) -> bool {
-        let better = v > self.v || matches!(self.at, At::None);
+    /// Takes `v` when worse by the tie rule of [`Extreme`] ([`super::peaks::worse_max`]:
+    /// tied values go to the earlier instant, then the lower index), or the first. Most
+    /// offers are decided by `band`: a value more than 2 [`TIE_REL`] |v| from the current
+    /// one is not [`super::peaks::tied`] to it (if |v'| <= 2 |v| the tolerance is at most
+    /// 2 TIE_REL |v|; otherwise |v' - v| > |v'| / 2).
+    fn offer(&mut self, sim: &Motion, v: f64, index: u32, at: At) -> bool {
+        let better = if v > self.v + self.band {
+            true
+        } else if v < self.v - self.band {
+            false
+        } else {
+            self.tie_rule(sim, v, index, at)
+        };
         if better {
-            *self = Best { v, index, at };
+            *self = Best {
+                v,
+                band: 2.0 * TIE_REL * v.abs(),
+                index,
+                at,
+            };
         }
         better
+    }
+
+    /// [`Best::offer`] for a value within `band`: the full rule.
+    #[cold]
+    #[inline(never)]
+    fn tie_rule(&self, sim: &Motion, v: f64, index: u32, at: At) -> bool {
+        match self.at {
+            At::None => true,
+            cur => worse_max_with(v, Some(index), self.v, Some(self.index), || {
+                at.order(cur, sim)
+            }),
+        }
     }
 
     /// The extreme in run time (`sign` -1 for a minimum), and its mode and run cycle.
@@ -471,8 +533,9 @@ impl Best {
                 e.index = None;
                 return (e, None);
             }
-            At::Param { c, mode, s } => (time_at_param(sim, c, mode, s), (mode, c)),
-            At::RunTime { c, mode, t } => (t, (mode, c)),
+            At::Param { c, mode, .. } | At::RunTime { c, mode, .. } => {
+                (self.at.time(sim), (mode, c))
+            }
         };
         (
             Extreme {
@@ -557,9 +620,9 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                     scan.record_lean(i, kin, &vals);
                     for (j, l) in loads.iter().enumerate() {
                         let Some(l) = l else { continue };
-                        best[0].offer(-l.normal_n, j as u32 + 1, at);
+                        best[0].offer(sim, -l.normal_n, j as u32 + 1, at);
                         if l.normal_n > 0.0 {
-                            best[1].offer(l.mu_required, j as u32 + 1, at);
+                            best[1].offer(sim, l.mu_required, j as u32 + 1, at);
                         } else {
                             // Every cycle the instant stands for has it.
                             lifted += times;
@@ -579,8 +642,8 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                         if leg != usize::MAX {
                             // A contact's leg is already 0-based in 0..N.
                             let index = leg as u32 + 1;
-                            best[2].offer(vals[4 + j], index, at);
-                            best[3].offer(vals[6 + j], index, at);
+                            best[2].offer(sim, vals[4 + j], index, at);
+                            best[3].offer(sim, vals[6 + j], index, at);
                         }
                     }
                     continue;
@@ -589,17 +652,17 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                 scan.record(i, kin, &f, legs);
                 for (j, ct) in f.contacts.iter().enumerate() {
                     let Some(ct) = ct else { continue };
-                    best[0].offer(-ct.normal_n, j as u32 + 1, at);
+                    best[0].offer(sim, -ct.normal_n, j as u32 + 1, at);
                     if ct.normal_n > 0.0 {
-                        best[1].offer(ct.mu_required, j as u32 + 1, at);
+                        best[1].offer(sim, ct.mu_required, j as u32 + 1, at);
                     } else {
                         // Every cycle the instant stands for has it.
                         lifted += times;
                     }
                 }
                 for (k, (l, m)) in legs.iter().zip(&kin.legs).enumerate() {
-                    best[2].offer(l.axial_n.abs(), leg_of(k), at);
-                    best[3].offer(m.rate_mps.abs(), leg_of(k), at);
+                    best[2].offer(sim, l.axial_n.abs(), leg_of(k), at);
+                    best[3].offer(sim, m.rate_mps.abs(), leg_of(k), at);
                 }
             }
             if !any {
@@ -624,10 +687,10 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                 |q, comp, v, s, _| {
                     let at = At::Param { c, mode, s };
                     match q {
-                        Quantity::Normal => best[0].offer(v, comp as u32 + 1, at),
-                        Quantity::Mu => best[1].offer(v, comp as u32 + 1, at),
-                        Quantity::Force => best[2].offer(v, leg_of(comp), at),
-                        Quantity::Speed => best[3].offer(v, leg_of(comp), at),
+                        Quantity::Normal => best[0].offer(sim, v, comp as u32 + 1, at),
+                        Quantity::Mu => best[1].offer(sim, v, comp as u32 + 1, at),
+                        Quantity::Force => best[2].offer(sim, v, leg_of(comp), at),
+                        Quantity::Speed => best[3].offer(sim, v, leg_of(comp), at),
                     };
                 },
             );
@@ -664,6 +727,7 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                 let at = At::RunTime { c, mode, t: mid };
                 let (_, blend_rate, _) = quintic_blend((mid - t0) / (t1 - t0));
                 best[3].offer(
+                    sim,
                     blend_rate * (p1 - p0).abs() / (t1 - t0),
                     (k % n) as u32 + 1,
                     at,
