@@ -560,6 +560,19 @@ impl Best {
 /// counted once per run cycle; the free legs' largest rate is the closed-form peak of their
 /// rest-to-rest quintics, 15/8 |p1 - p0| / (t1 - t0) at the middle of each move. With leg
 /// mass every solved cycle is scanned.
+///
+/// With massless legs Phase II is also symmetric about its middle, and only its first half
+/// is solved. The pivot is the only contact, so its ground force is the whole robot's
+/// M_d (C-ddot - g) under every force model, and the pivot leg is locked (p-dot = 0).
+/// Eq. (19)'s energy integral makes beta-dot^2 and beta-ddot functions of sin(beta) and
+/// cos(beta): over the top, beta and 180 deg - beta (= theta0 .. 180 deg - theta0, the scan's
+/// parameters s and 1 - s) are mirror images in the vertical through the pivot (normal force
+/// and |F_m| equal, tangential force negated, so the friction ratio equal); after a stall
+/// the fall back retraces the rise with beta-dot negated (every load equal). The later
+/// copy of a pair is counted (lifted instants) but not offered: the tie rule reports the
+/// earlier instant of equal values, and the refinement searches the first half's brackets
+/// only ([`ModeScan::mirror_lean`]; the premise is tested against the solved loads, and
+/// the verdict against the unmirrored output analysis).
 pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace) -> ForceMeasure {
     ws.prepare(&sim.model);
     let ForceWorkspace {
@@ -600,8 +613,22 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
         let leg_of = |k: usize| (k % n) as u32 + 1;
         for mode in [Mode::PhaseOne, Mode::PhaseTwo] {
             scan.begin(n, pts, lean);
+            // With massless legs Phase II is symmetric about its middle (see below).
+            let mirror = lean && mode == Mode::PhaseTwo;
             let mut any = false;
             for i in 0..pts + 2 {
+                if let Some(j) = scan.mirror_of(i).filter(|_| mirror && any) {
+                    // The mirror image of instant j: the same loads, later (so not offered:
+                    // a tie goes to the earlier instant).
+                    let vals = scan.mirror_lean(i, j);
+                    for v in &vals[..2] {
+                        // vals[k] = -normal of contact k (-inf where absent).
+                        if !(-v > 0.0) {
+                            lifted += times;
+                        }
+                    }
+                    continue;
+                }
                 if !fill_check_instant_with(sim, c, mode, i, kin, lean) {
                     break;
                 }

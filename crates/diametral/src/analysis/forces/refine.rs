@@ -163,6 +163,10 @@ pub struct ModeScan {
     vals: Vec<f64>,
     /// Lean layout: the leg of contact 0 and 1 in this mode (`usize::MAX` if absent).
     contact_legs: [usize; 2],
+    /// The second half of the instants (in parameter order) are copies of the first
+    /// half's mirror images ([`ModeScan::mirror_lean`]): only the first half's brackets
+    /// are searched.
+    mirrored: bool,
 }
 
 impl ModeScan {
@@ -174,6 +178,7 @@ impl ModeScan {
         self.pts = pts;
         self.width = pts + 2;
         self.contact_legs = [usize::MAX; 2];
+        self.mirrored = false;
         self.vals.clear();
         self.vals
             .resize(self.slots() * self.width, f64::NEG_INFINITY);
@@ -246,6 +251,36 @@ impl ModeScan {
                 self.vals[s * self.width + m] = badness(q, comp, kin, f, legs);
             }
         }
+    }
+
+    /// The scan instant whose mirror image instant `i` is in a mode symmetric about its
+    /// middle (parameter `s` <-> `1 - s`), if it comes earlier in the order of
+    /// [`super::analysis::fill_check_instant`]: interior point `pts - 1 - i` for the later
+    /// half of the interior points, the start for the end.
+    pub(crate) fn mirror_of(&self, i: usize) -> Option<usize> {
+        if i < self.pts {
+            let j = self.pts - 1 - i;
+            (j < i).then_some(j)
+        } else if i == self.pts + 1 {
+            Some(self.pts)
+        } else {
+            None
+        }
+    }
+
+    /// Records scan instant `i` in the lean layout as a copy of its mirror image `j`
+    /// ([`ModeScan::mirror_of`], recorded before), and marks the scan mirrored; returns
+    /// the copied values (the layout of [`lean_badness`]).
+    pub(crate) fn mirror_lean(&mut self, i: usize, j: usize) -> [f64; 8] {
+        debug_assert!(self.lean, "mirroring is for the lean layout");
+        self.mirrored = true;
+        let (mi, mj) = (self.position(i), self.position(j));
+        let mut vals = [0.0; 8];
+        for (slot, v) in vals.iter_mut().enumerate() {
+            *v = self.vals[slot * self.width + mj];
+            self.vals[slot * self.width + mi] = *v;
+        }
+        vals
     }
 
     /// Records scan instant `i` in the lean layout: `vals` from [`lean_badness`] at `kin`.
@@ -453,7 +488,10 @@ impl Refiner<'_> {
                 if row.iter().all(|&x| x == row[0]) {
                     continue;
                 }
-                for m in 0..w {
+                // A mirrored scan's later half repeats the earlier one's brackets (the
+                // middle bracket, around parameter 1/2, is the earlier half's last).
+                let searched = if scan.mirrored { w.div_ceil(2) } else { w };
+                for m in 0..searched {
                     let v = row[m];
                     // Most points: a point below a neighbour (the tests below, in a cheaper
                     // form: a missing neighbour of a mode end is -inf, below everything).
