@@ -487,6 +487,20 @@ pub fn dynamic_extrema(sim: &Motion) -> DynamicExtrema {
     dynamic_extrema_with(sim, &mut ClearanceScratch::default())
 }
 
+/// Whether the end at offset `j` from the rear end of solved cycle `c` moves, relative to its
+/// cycle, as the end at offset `j` of an earlier solved cycle of a run of massless legs
+/// with `n` legs whose every solved cycle completed. The core's motion is the same in every
+/// cycle; the end's leg follows the periodic schedule once it is past its first touchdown
+/// (leg l >= 2 holds its first touchdown protrusion through cycle l - 2, then lands; legs 0
+/// and 1 start in contact), and every such leg's contact and free motions are the same
+/// relative to the cycle with the roles rotated (docs/model.md, "Which cycles are distinct").
+/// So both ends are past their legs' first touchdowns: the same height at every instant of
+/// the mode.
+fn repeats_an_earlier_cycle(n: usize, c: usize, j: usize) -> bool {
+    let periodic_in = |c: usize| ((c + j) % (2 * n)) % n < c + 2;
+    periodic_in(c) && (0..c).any(periodic_in)
+}
+
 /// [`dynamic_extrema`] with caller-owned buffers: the grid's extremes ([`grid_extrema_with`])
 /// lowered by every end's value at the exact event instants and by the true minimum inside
 /// the bracket of every local minimum of the grid that can reach the extreme
@@ -553,6 +567,10 @@ pub fn grid_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> Dynami
     let mut free = (f64::INFINITY, 0.0, 0usize);
     let mut swing = (f64::INFINITY, 0.0, 0usize);
     let mut found = (false, false);
+    // Massless legs and every solved cycle completed: an end whose motion an earlier
+    // solved cycle already had is not scanned again (equal values go to the earlier
+    // instant: the first occurrence is the one reported).
+    let periodic = model.robot.leg_mass_kg == 0.0 && sim.spans.iter().all(|s| s.completed);
     for (ci, span) in sim.spans.iter().enumerate() {
         let c = ci as u32;
         let rear = ci % n_ends;
@@ -611,6 +629,9 @@ pub fn grid_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> Dynami
                     }
                 }
                 if j == contact[0] || j == contact[1] {
+                    continue;
+                }
+                if periodic && repeats_an_earlier_cycle(n, ci, j) {
                     continue;
                 }
                 let (leg, flip) = if e < n { (e, false) } else { (e - n, true) };
