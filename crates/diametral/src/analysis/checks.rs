@@ -923,6 +923,103 @@ mod tests {
         assert!(floors > 100 && checked > 100_000, "{floors} {checked}");
     }
 
+    /// The premise of the grid's skip of repeated ends ([`repeats_an_earlier_cycle`]): every
+    /// end it skips has, at every instant of the mode relative to the cycle, the height of
+    /// the same offset in an earlier solved cycle, from the full samples (core state and
+    /// schedule lookup), over random completed runs of massless legs (N = 3..9, up to N + 1
+    /// cycles); and the ends it keeps include ones that differ (the rule is not vacuous).
+    #[test]
+    fn a_skipped_end_repeats_an_earlier_cycle() {
+        let (mut skipped, mut differing) = (0usize, 0usize);
+        let mut seed = 11u64;
+        let mut next = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for k in 0..28 {
+            let legs = 3 + (k % 7) as u32;
+            let (lo, hi) = crate::theta0_range_deg(legs);
+            let robot = Robot {
+                legs,
+                leg_length_m: 1.0 + 0.8 * next(),
+                ..Robot::default()
+            };
+            let gait = Gait {
+                theta0_deg: lo + (hi - lo) * (0.05 + 0.9 * next()),
+                profile: Profile::ConstantRate {
+                    rate_mps: 0.6 + 1.5 * next(),
+                },
+                ..Gait::default()
+            };
+            let Ok(model) = Model::new(&robot, &gait) else {
+                continue;
+            };
+            let params = SimulationParams {
+                cycles: legs + 1,
+                sample_rate_hz: 0.0,
+                check_points_per_mode: 8,
+            };
+            let sim = crate::motion::run::solve_distinct(&model, &params);
+            if sim.spans.len() < 2 || !sim.spans.iter().all(|s| s.completed) {
+                continue;
+            }
+            let n = legs as usize;
+            let n_ends = 2 * n;
+            let (phi, r) = (model.geometry.phi_rad, robot.core_radius_m);
+            let height = |c: usize, mode: Mode, f: f64, j: usize| {
+                let span = &sim.spans[c];
+                let dur = match mode {
+                    Mode::PhaseOne => span.t1e - span.t1s,
+                    Mode::PhaseTwo => span.t2e - span.t1e,
+                };
+                let st = core_state(&sim, mode, c as u32, dur * f);
+                let e = (c + j) % n_ends;
+                let p_ref = leg_protrusion(&sim, e % n, &st).0;
+                let p = if e < n {
+                    p_ref
+                } else {
+                    model.leg_travel_m() - p_ref
+                };
+                st.center.y + (r + p) * (st.core_angle_rad + e as f64 * phi).sin()
+            };
+            let cycles = sim.spans.len();
+            let worst = |c: usize, c0: usize, mode: Mode, j: usize| {
+                (0..=40)
+                    .map(|i| {
+                        let f = f64::from(i) / 40.0;
+                        (height(c, mode, f, j) - height(c0, mode, f, j)).abs()
+                    })
+                    .fold(0.0, f64::max)
+            };
+            for c in 0..cycles {
+                for mode in [Mode::PhaseOne, Mode::PhaseTwo] {
+                    for j in 0..n_ends {
+                        if repeats_an_earlier_cycle(n, c, j) {
+                            // Equal to the earliest cycle where it is periodic.
+                            let c0 = (0..c)
+                                .find(|&c0| ((c0 + j) % n_ends) % n < c0 + 2)
+                                .expect("an earlier cycle");
+                            let w = worst(c, c0, mode, j);
+                            assert!(w < 1e-9, "design {k} cycle {c} {mode:?} offset {j}: {w}");
+                            skipped += 1;
+                        } else if let Some(c1) =
+                            (c + 1..cycles).find(|&c1| repeats_an_earlier_cycle(n, c1, j))
+                        {
+                            // Kept here, skipped later: a held leg's end differs from the
+                            // periodic one (else the rule would be leaving work undone).
+                            if ((c + j) % n_ends) % n >= c + 2 && worst(c1, c, mode, j) > 1e-6 {
+                                differing += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(skipped > 200 && differing > 20, "{skipped} {differing}");
+    }
+
     #[test]
     fn optimised_grid_matches_the_straightforward_one() {
         let mut n_cases = 0;
