@@ -53,6 +53,18 @@ pub struct ContactPoint {
     pub lever: Vec2,
 }
 
+impl ContactPoint {
+    /// The unit vector u of the contact's leg (along its reference end, the module docs'
+    /// (cos, sin)(psi + k phi)), from the lever: the contact end lies on the leg's axis, so
+    /// u = lever / |lever| for the reference end and its negative for the other end. One
+    /// square root and no trigonometry (tests/contact_axes.rs: equal to the trigonometric
+    /// axis to 1e-15).
+    pub fn leg_axis(&self) -> Vec2 {
+        let w = self.lever * (1.0 / self.lever.norm());
+        if self.reference_end { w } else { -w }
+    }
+}
+
 /// Full kinematic state of core and legs at one instant, with every acceleration the
 /// inverse dynamics needs (the closed forms of Eqs. 3, 18, 19, 21 and the leg schedule).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

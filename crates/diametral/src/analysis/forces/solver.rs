@@ -238,9 +238,11 @@ impl ForceSolver {
     }
 
     /// What the force checks read at an instant of massless legs, per contact (0 rear, 1
-    /// front / pivot; `None` where absent): the same numbers as [`ForceSolver::solve`]'s
-    /// `normal_n`, `mu_required` and the contact leg's |`axial_n`|, bit for bit, without the
-    /// free legs, the couples, the transverse forces and the powers. `kin` needs only its
+    /// front / pivot; `None` where absent): [`ForceSolver::solve`]'s `normal_n`,
+    /// `mu_required` and the contact leg's |`axial_n`|, without the free legs, the couples,
+    /// the transverse forces and the powers, and with the contact legs' axes from their
+    /// levers ([`ContactPoint::leg_axis`]: no trigonometry; equal to the trigonometric
+    /// axes of `solve` to ~1e-15, tests/contact_axes.rs). `kin` needs only its
     /// accelerations and contacts (the lean fills). Massless legs only (M_r = 0, not
     /// [`ForceSolver::with_leg_dynamics`]).
     pub fn contact_loads(
@@ -254,7 +256,7 @@ impl ForceSolver {
         self.m_b = self.ic * kin.spin_accel;
         self.m_contact = [Vec2::default(); 2];
         for c in kin.contacts.iter().flatten() {
-            self.scratch[c.leg].u = self.axis(kin, c.leg);
+            self.scratch[c.leg].u = c.leg_axis();
         }
         let b = match kin.contacts {
             [Some(p), Some(q)] => self.two_contacts(model, &p, &q),
