@@ -622,10 +622,13 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                     // a tie goes to the earlier instant).
                     let vals = scan.mirror_lean(i, j);
                     for v in &vals[..2] {
-                        // vals[k] = -normal of contact k (-inf where absent).
-                        if !(-v > 0.0) {
-                            lifted += times;
+                        // vals[k] = -normal of contact k (-inf where absent), counted as
+                        // the solved instant's loads are (not n > 0).
+                        let normal = -v;
+                        if normal > 0.0 {
+                            continue;
                         }
+                        lifted += times;
                     }
                     continue;
                 }
