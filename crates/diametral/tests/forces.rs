@@ -514,9 +514,12 @@ fn zero_leg_mass_equals_massless_bit_for_bit() {
 }
 
 /// The lean solve of the force checks (`contact_loads`) gives `solve`'s normal forces,
-/// friction ratios and contact legs' |F_m| bit for bit, under every model.
+/// friction ratios and contact legs' |F_m| under every model, to rounding: it takes the
+/// contact legs' axes from the levers, `solve` from the trigonometry of the pose (the two
+/// agree within a few 1e-15, tests/contact_axes.rs), and nothing else differs.
 #[test]
-fn contact_loads_equal_the_full_solve_bit_for_bit() {
+fn contact_loads_equal_the_full_solve_to_rounding() {
+    let (mut compared, mut differing) = (0usize, 0usize);
     for sim in [
         paper_fast(0.0, 500.0),
         design(4, 75.0, 0.1, 0.3, 0.03, 0.0, 500.0),
@@ -524,6 +527,7 @@ fn contact_loads_equal_the_full_solve_bit_for_bit() {
         design(6, 80.0, 0.12, 0.6, 0.08, 0.0, 500.0),
     ] {
         let n = sim.model.robot.legs as usize;
+        let weight = sim.model.mass.mass_kg * sim.model.robot.gravity_mps2;
         let mut full = ForceSolver::new(&sim.model);
         let mut lean = ForceSolver::new(&sim.model);
         let mut legs = vec![LegForce::default(); n];
@@ -537,13 +541,25 @@ fn contact_loads_equal_the_full_solve_bit_for_bit() {
                         continue;
                     };
                     let leg = kc.leg;
-                    assert_eq!(c.normal_n.to_bits(), l.normal_n.to_bits());
-                    assert_eq!(c.mu_required.to_bits(), l.mu_required.to_bits());
-                    assert_eq!(legs[leg].axial_n.abs().to_bits(), l.axial_abs_n.to_bits());
+                    let tol = 1e-12 * weight;
+                    assert!((c.normal_n - l.normal_n).abs() <= tol, "{c:?} {l:?}");
+                    let axial = legs[leg].axial_n.abs();
+                    assert!((axial - l.axial_abs_n).abs() <= tol, "{axial} {l:?}");
+                    if c.normal_n > 1e-3 * weight {
+                        let mu_tol = 1e-12 * (1.0 + c.mu_required) * weight / c.normal_n;
+                        assert!(
+                            (c.mu_required - l.mu_required).abs() <= mu_tol,
+                            "{c:?} {l:?}"
+                        );
+                    }
+                    compared += 1;
+                    differing += usize::from(c.normal_n != l.normal_n || axial != l.axial_abs_n);
                 }
             }
         });
     }
+    // Not vacuous: many instants, and the two computations are not the same arithmetic.
+    assert!(compared > 5_000 && differing > 0, "{compared} {differing}");
 }
 
 #[test]

@@ -8,7 +8,7 @@ use crate::model::Model;
 use crate::motion::phase_two::{PhaseTwo, PhaseTwoEnd};
 use crate::motion::phase_two_legs::LegPhaseTwo;
 use crate::motion::run::{Mode, Motion};
-use crate::motion::schedule::{Segment, quintic_blend};
+use crate::motion::schedule::{Segment, first_touchdown_cycle, quintic_blend};
 
 pub use crate::analysis::check_kind::{
     Check, CheckKind, CheckValue, DynamicExtrema, Measurements, StaticMeasure,
@@ -497,7 +497,8 @@ pub fn dynamic_extrema(sim: &Motion) -> DynamicExtrema {
 /// So both ends are past their legs' first touchdowns: the same height at every instant of
 /// the mode.
 fn repeats_an_earlier_cycle(n: usize, c: usize, j: usize) -> bool {
-    let periodic_in = |c: usize| ((c + j) % (2 * n)) % n < c + 2;
+    let periodic_in =
+        |c: usize| first_touchdown_cycle(((c + j) % (2 * n)) % n).is_none_or(|t| t < c);
     periodic_in(c) && (0..c).any(periodic_in)
 }
 
@@ -998,9 +999,9 @@ mod tests {
                     for j in 0..n_ends {
                         if repeats_an_earlier_cycle(n, c, j) {
                             // Equal to the earliest cycle where it is periodic.
-                            let c0 = (0..c)
-                                .find(|&c0| ((c0 + j) % n_ends) % n < c0 + 2)
-                                .expect("an earlier cycle");
+                            let c0 = (0..c).find(|&c0| ((c0 + j) % n_ends) % n < c0 + 2).expect(
+                                "an earlier cycle (legs 0 and 1, and leg l >= 2 after cycle l - 2)",
+                            );
                             let w = worst(c, c0, mode, j);
                             assert!(w < 1e-9, "design {k} cycle {c} {mode:?} offset {j}: {w}");
                             skipped += 1;

@@ -71,6 +71,14 @@ impl Segment {
     }
 }
 
+/// The cycle at whose end leg `leg` (0-based) first touches down, if it does: end `leg` is
+/// the front contact of cycle `leg - 1`, so it lands at the end of cycle `leg - 2`; legs 0
+/// and 1 start in contact (`None`). Until then the leg holds its first touchdown
+/// protrusion; after it, the leg follows the periodic schedule.
+pub fn first_touchdown_cycle(leg: usize) -> Option<usize> {
+    leg.checked_sub(2)
+}
+
 /// Rest-to-rest quintic blend: value, first and second derivative of s -> 10s^3-15s^4+6s^5.
 pub fn quintic_blend(s: f64) -> (f64, f64, f64) {
     let s2 = s * s;
@@ -103,5 +111,56 @@ impl LegSchedule {
         let segs = &self.legs[leg];
         let i = segs.partition_point(|s| s.span().0 < t);
         &segs[i.saturating_sub(1)]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Gait, Model, Profile, Robot, SimulationParams};
+
+    /// The rule against the schedule the run builds: a leg with a first touchdown holds
+    /// from the start until exactly the end of that cycle, then has its contact; legs 0 and
+    /// 1 start with a contact.
+    #[test]
+    fn first_touchdown_cycle_is_the_schedule_s() {
+        for legs in 2u32..=9 {
+            let (lo, hi) = crate::theta0_range_deg(legs);
+            let robot = Robot {
+                legs,
+                leg_length_m: 1.5,
+                ..Robot::default()
+            };
+            let gait = Gait {
+                theta0_deg: 0.5 * (lo + hi),
+                profile: Profile::ConstantRate { rate_mps: 1.0 },
+                ..Gait::default()
+            };
+            let model = Model::new(&robot, &gait).unwrap();
+            let params = SimulationParams {
+                cycles: legs + 1,
+                sample_rate_hz: 0.0,
+                ..SimulationParams::default()
+            };
+            let sim = crate::motion::run::solve(&model, &params);
+            assert_eq!(sim.spans.len(), legs as usize + 1, "N {legs} completes");
+            for (leg, segs) in sim.schedule.legs.iter().enumerate() {
+                match first_touchdown_cycle(leg) {
+                    None => assert!(
+                        matches!(segs[0], Segment::Contact { .. }),
+                        "N {legs} leg {leg}: {:?}",
+                        segs[0]
+                    ),
+                    Some(c) => {
+                        let Segment::Hold { t0, t1, .. } = segs[0] else {
+                            panic!("N {legs} leg {leg}: {:?}", segs[0]);
+                        };
+                        assert_eq!(t0, 0.0);
+                        assert_eq!(t1, sim.spans[c].t2e, "N {legs} leg {leg}");
+                        assert!(matches!(segs[1], Segment::Contact { .. }));
+                    }
+                }
+            }
+        }
     }
 }
