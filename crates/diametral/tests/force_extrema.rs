@@ -396,3 +396,87 @@ fn every_modes_refined_peaks_equal_a_dense_scan_of_the_mode() {
     }
     assert_eq!(cases, 8, "only {cases} runs started in {attempts} attempts");
 }
+
+/// The instant reported for a smooth refined peak is the true arg-max, to far better than a
+/// value search can locate it (~1e-8 of the mode, the square root of the rounding): the
+/// largest |F_m| of feasible-72 (docs/examples/feasible-72.toml, in Phase II of cycle 0)
+/// against an independent location, Richardson's extrapolation (h -> 0) of the vertices of
+/// parabolas through |F_m| at t - h, t, t + h (h = 4e-4, 2e-4 s) from the full inverse
+/// dynamics in time. The reported instant agrees within 1e-10 s, and so does the verdict's.
+#[test]
+fn a_refined_peak_is_reported_at_its_true_instant() {
+    let robot = Robot {
+        core_radius_m: 0.15,
+        legs: 3,
+        leg_length_m: 0.6,
+        core_mass_kg: 5.0,
+        core_inertia_kgm2: Some(0.0562),
+        friction_coefficient: 0.8,
+        ..Robot::default()
+    };
+    let gait = Gait {
+        theta0_deg: 72.0,
+        r10_m: 0.15,
+        profile: Profile::ConstantRate { rate_mps: 0.22 },
+        ..Gait::default()
+    };
+    let model = Model::new(&robot, &gait).unwrap();
+    let params = SimulationParams {
+        cycles: 1,
+        sample_rate_hz: 0.0,
+        check_points_per_mode: 64,
+    };
+    let config = ForceConfig {
+        model: ForceModel::MinNorm,
+        max_actuator_force_n: Some(1e6),
+        max_actuator_speed_mps: None,
+    };
+    let sim = solve(&model, &params);
+    let an = analyze_forces(&sim, &config).unwrap();
+    let peak = an.run.all.max_actuator_force_n;
+    let (t_peak, leg) = (peak.time_s.unwrap(), peak.index.unwrap() as usize - 1);
+    let span = sim.spans[0];
+    assert!(
+        t_peak > span.t1e && t_peak < span.t2e,
+        "a Phase II peak: {peak:?}"
+    );
+    let mut solver = ForceSolver::new(&sim.model);
+    let mut kin = Kinematics::new(3);
+    let mut legs = vec![LegForce::default(); 3];
+    let mut force = |t: f64| {
+        kinematics_at(&sim, Mode::PhaseTwo, 0, t - span.t1e, &mut kin);
+        solver.solve(&kin, config.model, &mut legs);
+        legs[leg].axial_n.abs()
+    };
+    let mut vertex = |t: f64, h: f64| {
+        let (l, m, r) = (force(t - h), force(t), force(t + h));
+        t + 0.5 * h * (l - r) / (l + r - 2.0 * m)
+    };
+    // Two rounds: the second centred on the first's estimate.
+    let mut t = t_peak;
+    for _ in 0..2 {
+        let (v1, v2) = (vertex(t, 4e-4), vertex(t, 2e-4));
+        t = (4.0 * v2 - v1) / 3.0;
+    }
+    assert!(
+        (t_peak - t).abs() <= 1e-10,
+        "reported {t_peak} vs {t}: {:e} s",
+        t_peak - t
+    );
+    let (verdict, _) = evaluate_run(
+        &model,
+        &params,
+        Some(&config),
+        &RunOptions::default(),
+        &mut Workspace::default(),
+    )
+    .unwrap();
+    let v = verdict.forces.unwrap().max_actuator_force_n;
+    assert_eq!(v.index, peak.index);
+    let tv = v.time_s.unwrap();
+    assert!(
+        (tv - t).abs() <= 1e-10,
+        "verdict {tv} vs {t}: {:e} s",
+        tv - t
+    );
+}

@@ -34,7 +34,7 @@
 use crate::analysis::forces::refine::{phase_two_param, time_at_param};
 use crate::math::minimize::{
     Tolerance, brent_min, end_bracket_is_monotone, end_bracket_may_be_monotone,
-    end_half_step_is_monotone,
+    end_half_step_is_monotone, vertex_min,
 };
 use crate::motion::phase_two::{PhaseTwoEnd, PhaseTwoState};
 use crate::motion::run::{
@@ -502,18 +502,27 @@ fn refine(m: &Motion, g: &GridMinimum, kind: Kind) -> Option<(f64, f64)> {
     Some((v, pose_at_param(m, g.mode, g.cycle, s).t_s))
 }
 
-/// The search's tolerance on its parameter (the grid's in [0, 1], or time [s] across a
-/// stall's apex): the value at a smooth minimum is then exact to rounding.
-const TOL: Tolerance = Tolerance {
-    rel: 1e-9,
-    abs: 1e-12,
-};
+/// The search's tolerance, as a fraction of its bracket (in the grid parameter, or in time
+/// across a stall's apex).
+const SEARCH_TOL: f64 = 1e-6;
 
-/// The least value of `f` inside (a, b) (Brent's method, [`brent_min`]); returns the
-/// argument and the value. The ends are not evaluated: they are check points or mode
-/// boundaries, which the grid and the event-instant pass cover (and where a lifting or
-/// landing end is on the ground by definition).
+/// The vertex step of the located minimum ([`vertex_min`]), as a fraction of the bracket:
+/// 40 times the search's tolerance.
+const VERTEX_STEP: f64 = 4e-5;
+
+/// The least value of `f` inside (a, b): Brent's method ([`brent_min`]) to [`SEARCH_TOL`] of
+/// the bracket, then the vertex of the parabola around its result ([`vertex_min`]), which
+/// locates a smooth minimum to ~1e-10 of the bracket (the same instant under any rounding
+/// of the arithmetic) with its value exact to rounding. Returns the argument and the
+/// value. The ends are not evaluated: they are check points or mode boundaries, which the
+/// grid and the event-instant pass cover (and where a lifting or landing end is on the
+/// ground by definition).
 fn least(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
-    let m = brent_min(f, a, b, None, TOL);
+    let w = (b - a).abs();
+    let tol = Tolerance {
+        rel: 0.0,
+        abs: SEARCH_TOL * w,
+    };
+    let m = vertex_min(&f, brent_min(&f, a, b, None, tol), VERTEX_STEP * w, a, b);
     (m.x, m.f)
 }

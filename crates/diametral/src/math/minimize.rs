@@ -156,6 +156,54 @@ pub fn brent_max(
     Minimum { f: -m.f, ..m }
 }
 
+/// Locates the smooth interior minimum that a search found (`m`, inside (a, b)) to far
+/// better than the search's tolerance, and reproducibly: the vertex of the parabola through
+/// x - h, x and x + h, where the value is then evaluated. Near a smooth minimum a value
+/// search locates its argument only to about the square root of the rounding (the values
+/// there differ by rounding alone), and where it stops depends on the rounding of every
+/// value it saw; the vertex depends on two differences of values 2h apart instead: with f
+/// = f* + c (x - x*)^2 + d (x - x*)^3 it is x* - (d / 2c) h^2 (a fixed offset for a given
+/// h; plus ~(d / c) |x - x*|^2 from where the search stopped) to within ~eps |f| / (c h)
+/// from rounding. So with a search tolerance well below `h`, and `h` well below the
+/// function's scale, the location is the same whatever the rounding (to ~1e-10 of the
+/// bracket) and closer to x* than the search's, and its value is the minimum to rounding.
+/// Returns `m` itself
+/// where the vertex cannot be trusted: x within h of an end, the curvature not positive,
+/// the vertex farther than h from x, or its value above `m.f` by more than rounding (the
+/// function is not a parabola at the scale h there).
+pub fn vertex_min(mut f: impl FnMut(f64) -> f64, m: Minimum, h: f64, a: f64, b: f64) -> Minimum {
+    let (x, fx) = (m.x, m.f);
+    if !(x - h > a.min(b) && x + h < a.max(b) && fx.is_finite()) {
+        return m;
+    }
+    let (fl, fr) = (f(x - h), f(x + h));
+    let d2 = fl + fr - 2.0 * fx;
+    if !(d2 > 0.0 && fl.is_finite() && fr.is_finite()) {
+        return m;
+    }
+    let shift = 0.5 * h * (fl - fr) / d2;
+    if !(shift.abs() <= h) {
+        return m;
+    }
+    let v = x + shift;
+    let fv = f(v);
+    if !(fv <= fx + 1e-13 * fx.abs()) {
+        return m;
+    }
+    Minimum {
+        x: v,
+        f: fv,
+        evaluations: m.evaluations + 3,
+    }
+}
+
+/// [`vertex_min`] for a maximum (`m` from [`brent_max`]).
+pub fn vertex_max(mut f: impl FnMut(f64) -> f64, m: Minimum, h: f64, a: f64, b: f64) -> Minimum {
+    let neg = Minimum { f: -m.f, ..m };
+    let v = vertex_min(|x| -f(x), neg, h, a, b);
+    Minimum { f: -v.f, ..v }
+}
+
 /// Whether a bracket reaching the end of a scanned interval (a mode's end) cannot hold a
 /// value below the end's, so that a search there would only crawl to the end (whose value
 /// the scan has): `b` the value at the end, and the values `fq`, `f0`, `f1` a quarter, a half and one and a
@@ -268,6 +316,78 @@ mod tests {
                 golden_count(0.0, 1.0, t)
             );
         }
+    }
+
+    #[test]
+    fn the_vertex_locates_a_smooth_minimum_reproducibly() {
+        // Closed-form minima, as in smooth_minima_against_closed_forms.
+        type Case = (fn(f64) -> f64, f64, f64, f64, f64);
+        let cases: [Case; 3] = [
+            (f64::cos, 2.0, 4.0, std::f64::consts::PI, -1.0),
+            (|x| x * x.ln(), 0.1, 1.0, (-1.0f64).exp(), -(-1.0f64).exp()),
+            (|x| x.powi(4) - 3.0 * x, 0.0, 2.0, 0.75f64.cbrt(), {
+                let x = 0.75f64.cbrt();
+                x.powi(4) - 3.0 * x
+            }),
+        ];
+        for (f, a, b, x_true, f_true) in cases {
+            let w = b - a;
+            let tol = Tolerance {
+                rel: 0.0,
+                abs: 1e-6 * w,
+            };
+            let m = brent_min(f, a, b, None, tol);
+            // The search alone: its tolerance, no better.
+            assert!((m.x - x_true).abs() <= 4e-6 * w, "{m:?} vs {x_true}");
+            let h = 4e-5 * w;
+            let v = vertex_min(f, m, h, a, b);
+            // Within the cubic term's bias, |f''' / f''| h^2 / 2 (at most 1.4 h^2 here; a
+            // fixed offset for a given h, not a function of the rounding).
+            assert!(
+                (v.x - x_true).abs() <= 1.4 * h * h + 1e-12 * w,
+                "{v:?} vs {x_true}"
+            );
+            assert!(
+                (v.f - f_true).abs() <= 4.0 * f64::EPSILON * f_true.abs(),
+                "{v:?}"
+            );
+            // Wherever the search stopped within its tolerance, and with every value
+            // perturbed by a few units of rounding, the same instant to 1e-10 of the bracket
+            // (a search's own argument moves by ~1e-8 under such perturbations).
+            for (k, dx) in [-3e-6, -1e-6, 0.0, 2e-6, 3.5e-6].into_iter().enumerate() {
+                let noisy =
+                    |x: f64| f(x) * (1.0 + 3.0 * f64::EPSILON * ((k as f64 + 7.0 * x).sin()));
+                let start = Minimum {
+                    x: x_true + dx * w,
+                    f: noisy(x_true + dx * w),
+                    evaluations: 0,
+                };
+                let u = vertex_min(noisy, start, 4e-5 * w, a, b);
+                assert!((u.x - v.x).abs() <= 1e-10 * w, "{dx}: {u:?} vs {v:?}");
+            }
+        }
+        // Where it cannot be trusted it returns the search's result: at an end of the
+        // interval (a monotone function) and on a maximum.
+        let m = brent_min(
+            |x| x,
+            0.0,
+            1.0,
+            None,
+            Tolerance {
+                rel: 0.0,
+                abs: 1e-6,
+            },
+        );
+        assert_eq!(vertex_min(|x| x, m, 4e-5, 0.0, 1.0), m);
+        let top = Minimum {
+            x: 0.5,
+            f: -0.25,
+            evaluations: 0,
+        };
+        assert_eq!(
+            vertex_min(|x| -(x - 0.5).powi(2) - 0.25, top, 1e-3, 0.0, 1.0),
+            top
+        );
     }
 
     #[test]

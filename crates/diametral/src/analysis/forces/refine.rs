@@ -14,8 +14,11 @@
 //! * every local extremum of the scan of a component (including a mode end that is more
 //!   extreme than its neighbouring scan point) is bracketed by the scan points either
 //!   side, and Brent's method (parabolic interpolation safeguarded by golden section;
-//!   Brent 1973, ch. 5) finds the extremum inside the bracket to 2e-8 of the mode's
-//!   parameter, so the value is exact to rounding;
+//!   Brent 1973, ch. 5) finds the extremum inside the bracket to 1e-6 of the bracket,
+//!   and the vertex of the parabola through three values 4e-5 of the bracket apart
+//!   around it locates it to ~1e-10 ([`vertex_max`]): the same instant whatever the
+//!   rounding of the arithmetic (a search alone stops anywhere within ~1e-8, the square
+//!   root of the rounding, of a smooth extremum), and its value exact to rounding;
 //! * a mode end's value is exact (it is a scan instant), so its bracket is skipped where
 //!   the values falling away from it (the end, a point a quarter of a scan spacing in, and
 //!   the two scan points next to it) prove by the mean value theorem, with the same 32-fold
@@ -51,18 +54,20 @@ use super::kinematics::{
 use super::solver::{ContactLoad, ForceSolver, InstantForces, LegForce};
 use crate::math::minimize::{
     Tolerance, brent_max, end_bracket_is_monotone, end_bracket_may_be_monotone,
-    end_half_step_is_monotone,
+    end_half_step_is_monotone, vertex_max,
 };
 use crate::motion::phase_two::PhaseTwoEnd;
 use crate::motion::phase_two::PhaseTwoState;
 use crate::motion::run::{Mode, Motion};
 
-/// The refinement's tolerance on the mode parameter (in [0, 1]): 2e-8 of it, so the value at
-/// a smooth extremum is exact to rounding.
-const BRENT_TOL: Tolerance = Tolerance {
-    rel: 2e-8,
-    abs: 1e-14,
-};
+/// The search's tolerance inside an interior bracket, as a fraction of the bracket; the
+/// extremum is then located by the vertex of the parabola around the search's result
+/// ([`vertex_max`], step [`VERTEX_STEP`] of the bracket): the same instant under any
+/// rounding of the arithmetic (to ~1e-10 of the bracket), its value exact to rounding.
+const SEARCH_TOL: f64 = 1e-6;
+
+/// The vertex step, as a fraction of the bracket: 40 times the search's tolerance.
+const VERTEX_STEP: f64 = 4e-5;
 
 /// The tolerance of a mode end's bracket that its monotone test did not skip: 1e-6 of the
 /// mode's parameter. There the search mostly converges onto the end, which is exact
@@ -570,9 +575,14 @@ impl Refiner<'_> {
                     let tol = if m == 0 || m + 1 == w {
                         END_TOL
                     } else {
-                        BRENT_TOL
+                        Tolerance {
+                            rel: 0.0,
+                            abs: SEARCH_TOL * (b - a),
+                        }
                     };
                     let best = brent_max(|s| self.eval(q, comp, s), a, b, Some((x0, f0)), tol);
+                    let best =
+                        vertex_max(|s| self.eval(q, comp, s), best, VERTEX_STEP * (b - a), a, b);
                     let (x, fx) = (best.x, best.f);
                     if !fx.is_finite() || fx <= v {
                         continue;
