@@ -421,3 +421,65 @@ fn a_swing_end_next_to_its_contact_is_no_lower_than_one() {
     }
     assert!(near_one > 100, "{near_one}");
 }
+
+/// The instant reported for a smooth clearance minimum is the true arg-min, to far better than
+/// a value search can locate it (~1e-8 of the mode): paper-sim1's lowest free end (in its
+/// stalled Phase II), against Richardson's extrapolation (h -> 0) of the vertices of
+/// parabolas through the end's height (from the definition) at t - h, t, t + h.
+#[test]
+fn a_clearance_minimum_is_reported_at_its_true_instant() {
+    let robot = Robot {
+        core_radius_m: 0.15,
+        legs: 3,
+        leg_length_m: 0.6,
+        core_mass_kg: 5.0,
+        core_inertia_kgm2: Some(0.0562),
+        ..Robot::default()
+    };
+    let gait = Gait {
+        theta0_deg: 70.0,
+        r10_m: 0.15,
+        profile: Profile::ConstantRate { rate_mps: 0.25 },
+        ..Gait::default()
+    };
+    let model = Model::new(&robot, &gait).unwrap();
+    let params = SimulationParams {
+        cycles: 3,
+        sample_rate_hz: 0.0,
+        check_points_per_mode: 64,
+    };
+    let m = solve(&model, &params);
+    let (v, t_min, e) = dynamic_extrema(&m).free.expect("a free end");
+    let c = m.spans.iter().position(|s| t_min <= s.t2e).unwrap();
+    let span = m.spans[c];
+    let (mode, t0) = if t_min < span.t1e {
+        (Mode::PhaseOne, span.t1s)
+    } else {
+        (Mode::PhaseTwo, span.t1e)
+    };
+    let height = |t: f64| value(&m, &core_state(&m, mode, c as u32, t - t0), e, false);
+    let vertex = |t: f64, h: f64| {
+        let (l, mid, r) = (height(t - h), height(t), height(t + h));
+        t + 0.5 * h * (l - r) / (l + r - 2.0 * mid)
+    };
+    let mut t = t_min;
+    for _ in 0..2 {
+        let (v1, v2) = (vertex(t, 4e-4), vertex(t, 2e-4));
+        t = (4.0 * v2 - v1) / 3.0;
+    }
+    let t1 = if mode == Mode::PhaseOne {
+        span.t1e
+    } else {
+        span.t2e
+    };
+    assert!(
+        t > t0 + 1e-3 && t < t1 - 1e-3,
+        "an interior minimum: {t} in [{t0}, {t1}]"
+    );
+    assert!(
+        (t_min - t).abs() <= 1e-10,
+        "reported {t_min} vs {t}: {:e} s",
+        t_min - t
+    );
+    assert!((v - height(t)).abs() <= 1e-12, "{v} vs {}", height(t));
+}
