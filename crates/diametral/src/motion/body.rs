@@ -60,7 +60,9 @@ impl ContactPoint {
     /// square root and no trigonometry (tests/contact_axes.rs: equal to the trigonometric
     /// axis to 1e-15).
     pub fn leg_axis(&self) -> Vec2 {
-        let w = self.lever * (1.0 / self.lever.norm());
+        // A lever is a leg's reach (~0.1 to 10 m): its squared length neither overflows nor
+        // underflows, so the plain square root (not hypot's scaling) is exact to rounding.
+        let w = self.lever * (1.0 / self.lever.norm2().sqrt());
         if self.reference_end { w } else { -w }
     }
 }
