@@ -33,7 +33,7 @@
 
 use crate::analysis::forces::refine::{phase_two_param, time_at_param};
 use crate::math::minimize::{
-    Tolerance, brent_min, end_bracket_is_monotone, end_bracket_may_be_monotone,
+    Tolerance, Untrusted, brent_min, end_bracket_is_monotone, end_bracket_may_be_monotone,
     end_half_step_is_monotone, vertex_min,
 };
 use crate::motion::phase_two::{PhaseTwoEnd, PhaseTwoState};
@@ -523,6 +523,21 @@ fn least(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
         rel: 0.0,
         abs: SEARCH_TOL * w,
     };
-    let m = vertex_min(&f, brent_min(&f, a, b, None, tol), VERTEX_STEP * w, a, b);
+    let m = brent_min(&f, a, b, None, tol);
+    // Where the vertex cannot be trusted: on a plateau the search's value stands (any
+    // instant of it is a minimum to rounding); where the function is curved but not a
+    // parabola at the vertex's scale (a kink), the search goes on to the tight tolerance.
+    let m = match vertex_min(&f, m, VERTEX_STEP * w, a, b) {
+        Ok(v) => v,
+        Err(Untrusted::NotParabolic) => brent_min(&f, a, b, Some((m.x, m.f)), TIGHT_TOL),
+        Err(_) => m,
+    };
     (m.x, m.f)
 }
+
+/// The tolerance where the vertex is not used: 1e-9 of the parameter, so that the value
+/// at a smooth minimum is exact to rounding.
+const TIGHT_TOL: Tolerance = Tolerance {
+    rel: 1e-9,
+    abs: 1e-12,
+};

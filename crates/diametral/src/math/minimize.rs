@@ -167,41 +167,67 @@ pub fn brent_max(
 /// from rounding. So with a search tolerance well below `h`, and `h` well below the
 /// function's scale, the location is the same whatever the rounding (to ~1e-10 of the
 /// bracket) and closer to x* than the search's, and its value is the minimum to rounding.
-/// Returns `m` itself
-/// where the vertex cannot be trusted: x within h of an end, the curvature not positive,
-/// the vertex farther than h from x, or its value above `m.f` by more than rounding (the
-/// function is not a parabola at the scale h there).
-pub fn vertex_min(mut f: impl FnMut(f64) -> f64, m: Minimum, h: f64, a: f64, b: f64) -> Minimum {
+/// Where the vertex
+/// cannot be trusted it says why ([`Untrusted`]), and the caller decides.
+pub fn vertex_min(
+    mut f: impl FnMut(f64) -> f64,
+    m: Minimum,
+    h: f64,
+    a: f64,
+    b: f64,
+) -> Result<Minimum, Untrusted> {
     let (x, fx) = (m.x, m.f);
     if !(x - h > a.min(b) && x + h < a.max(b) && fx.is_finite()) {
-        return m;
+        return Err(Untrusted::NotInterior);
     }
     let (fl, fr) = (f(x - h), f(x + h));
     let d2 = fl + fr - 2.0 * fx;
-    if !(d2 > 0.0 && fl.is_finite() && fr.is_finite()) {
-        return m;
+    if !(fl.is_finite() && fr.is_finite()) {
+        return Err(Untrusted::NotParabolic);
+    }
+    if !(d2 > 0.0) {
+        return Err(Untrusted::Flat);
     }
     let shift = 0.5 * h * (fl - fr) / d2;
     if !(shift.abs() <= h) {
-        return m;
+        return Err(Untrusted::NotParabolic);
     }
     let v = x + shift;
     let fv = f(v);
     if !(fv <= fx + 1e-13 * fx.abs()) {
-        return m;
+        return Err(Untrusted::NotParabolic);
     }
-    Minimum {
+    Ok(Minimum {
         x: v,
         f: fv,
         evaluations: m.evaluations + 3,
-    }
+    })
+}
+
+/// Why [`vertex_min`] did not locate a minimum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Untrusted {
+    /// The search's result lies within the step of an end of the interval (the minimum is
+    /// at the end, or the search is crawling towards it).
+    NotInterior,
+    /// The values either side are not above the middle one: a plateau, or a maximum (no
+    /// minimum to locate better at this scale; the search's value stands).
+    Flat,
+    /// Curved, but not a parabola at the scale of the step (the vertex falls outside it, or
+    /// is higher than the search's point): a tighter search is needed for the value.
+    NotParabolic,
 }
 
 /// [`vertex_min`] for a maximum (`m` from [`brent_max`]).
-pub fn vertex_max(mut f: impl FnMut(f64) -> f64, m: Minimum, h: f64, a: f64, b: f64) -> Minimum {
+pub fn vertex_max(
+    mut f: impl FnMut(f64) -> f64,
+    m: Minimum,
+    h: f64,
+    a: f64,
+    b: f64,
+) -> Result<Minimum, Untrusted> {
     let neg = Minimum { f: -m.f, ..m };
-    let v = vertex_min(|x| -f(x), neg, h, a, b);
-    Minimum { f: -v.f, ..v }
+    vertex_min(|x| -f(x), neg, h, a, b).map(|v| Minimum { f: -v.f, ..v })
 }
 
 /// Whether a bracket reaching the end of a scanned interval (a mode's end) cannot hold a
@@ -340,7 +366,7 @@ mod tests {
             // The search alone: its tolerance, no better.
             assert!((m.x - x_true).abs() <= 4e-6 * w, "{m:?} vs {x_true}");
             let h = 4e-5 * w;
-            let v = vertex_min(f, m, h, a, b);
+            let v = vertex_min(f, m, h, a, b).expect("a smooth interior minimum");
             // Within the cubic term's bias, |f''' / f''| h^2 / 2 (at most 1.4 h^2 here; a
             // fixed offset for a given h, not a function of the rounding).
             assert!(
@@ -362,12 +388,12 @@ mod tests {
                     f: noisy(x_true + dx * w),
                     evaluations: 0,
                 };
-                let u = vertex_min(noisy, start, 4e-5 * w, a, b);
+                let u = vertex_min(noisy, start, 4e-5 * w, a, b).expect("near the minimum");
                 assert!((u.x - v.x).abs() <= 1e-10 * w, "{dx}: {u:?} vs {v:?}");
             }
         }
-        // Where it cannot be trusted it returns the search's result: at an end of the
-        // interval (a monotone function) and on a maximum.
+        // Where it cannot be trusted it says so: at an end of the interval (a monotone
+        // function) and on a maximum.
         let m = brent_min(
             |x| x,
             0.0,
@@ -378,7 +404,10 @@ mod tests {
                 abs: 1e-6,
             },
         );
-        assert_eq!(vertex_min(|x| x, m, 4e-5, 0.0, 1.0), m);
+        assert_eq!(
+            vertex_min(|x| x, m, 4e-5, 0.0, 1.0),
+            Err(Untrusted::NotInterior)
+        );
         let top = Minimum {
             x: 0.5,
             f: -0.25,
@@ -386,7 +415,17 @@ mod tests {
         };
         assert_eq!(
             vertex_min(|x| -(x - 0.5).powi(2) - 0.25, top, 1e-3, 0.0, 1.0),
-            top
+            Err(Untrusted::Flat)
+        );
+        // Curved, but the vertex farther than its step from the search's point: not trusted.
+        let off = Minimum {
+            x: 0.5,
+            f: 1e-6,
+            evaluations: 0,
+        };
+        assert_eq!(
+            vertex_min(|x| (x - 0.501).powi(2), off, 1e-5, 0.0, 1.0),
+            Err(Untrusted::NotParabolic)
         );
     }
 

@@ -53,7 +53,7 @@ use super::kinematics::{
 };
 use super::solver::{ContactLoad, ForceSolver, InstantForces, LegForce};
 use crate::math::minimize::{
-    Tolerance, brent_max, end_bracket_is_monotone, end_bracket_may_be_monotone,
+    Tolerance, Untrusted, brent_max, end_bracket_is_monotone, end_bracket_may_be_monotone,
     end_half_step_is_monotone, vertex_max,
 };
 use crate::motion::phase_two::PhaseTwoEnd;
@@ -68,6 +68,13 @@ const SEARCH_TOL: f64 = 1e-6;
 
 /// The vertex step, as a fraction of the bracket: 40 times the search's tolerance.
 const VERTEX_STEP: f64 = 4e-5;
+
+/// The tolerance of an interior bracket where the vertex is not used: 2e-8 of the mode's
+/// parameter, so that the value at a smooth extremum is exact to rounding.
+const TIGHT_TOL: Tolerance = Tolerance {
+    rel: 2e-8,
+    abs: 1e-14,
+};
 
 /// The tolerance of a mode end's bracket that its monotone test did not skip: 1e-6 of the
 /// mode's parameter. There the search mostly converges onto the end, which is exact
@@ -580,9 +587,29 @@ impl Refiner<'_> {
                             abs: SEARCH_TOL * (b - a),
                         }
                     };
+                    let end = m == 0 || m + 1 == w;
                     let best = brent_max(|s| self.eval(q, comp, s), a, b, Some((x0, f0)), tol);
-                    let best =
-                        vertex_max(|s| self.eval(q, comp, s), best, VERTEX_STEP * (b - a), a, b);
+                    // Where the vertex cannot be trusted: curved but not a parabola at its scale,
+                    // an interior bracket's search goes on to the tight tolerance; otherwise
+                    // (a plateau, the extreme at the bracket's end, a mode end's bracket: see
+                    // END_TOL) the search's result stands.
+                    let best = match vertex_max(
+                        |s| self.eval(q, comp, s),
+                        best,
+                        VERTEX_STEP * (b - a),
+                        a,
+                        b,
+                    ) {
+                        Ok(v) => v,
+                        Err(Untrusted::NotParabolic) if !end => brent_max(
+                            |s| self.eval(q, comp, s),
+                            a,
+                            b,
+                            Some((best.x, best.f)),
+                            TIGHT_TOL,
+                        ),
+                        Err(_) => best,
+                    };
                     let (x, fx) = (best.x, best.f);
                     if !fx.is_finite() || fx <= v {
                         continue;
