@@ -185,16 +185,17 @@ pub fn vertex_min(
     if !(fl.is_finite() && fr.is_finite()) {
         return Err(Untrusted::NotParabolic);
     }
-    if !(d2 > 0.0) {
+    // fl, fr and fx are finite here, so d2 is.
+    if d2 <= 0.0 {
         return Err(Untrusted::Flat);
     }
     let shift = 0.5 * h * (fl - fr) / d2;
-    if !(shift.abs() <= h) {
+    if !shift.is_finite() || shift.abs() > h {
         return Err(Untrusted::NotParabolic);
     }
     let v = x + shift;
     let fv = f(v);
-    if !(fv <= fx + 1e-13 * fx.abs()) {
+    if fv.is_nan() || fv > fx + 1e-13 * fx.abs() {
         return Err(Untrusted::NotParabolic);
     }
     Ok(Minimum {
