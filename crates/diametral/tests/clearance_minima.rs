@@ -13,6 +13,9 @@ use diametral::checks::{dynamic_extrema, grid_extrema};
 use diametral::simulation::{EventKind, Mode, Motion, Sample, core_state, leg_protrusion, solve};
 use diametral::*;
 
+mod common;
+use common::Lcg;
+
 const DENSE: usize = 20_000;
 
 /// Whether end `e` is a swing end (`Some(true)`), a free end (`Some(false)`) or in contact
@@ -169,21 +172,6 @@ fn dense(m: &Motion) -> Dense {
         })
     });
     Dense { best }
-}
-
-/// A small deterministic generator (64-bit LCG, top bits).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
 }
 
 /// Checks the clearance extremes of `m` against its dense scan.
@@ -428,20 +416,7 @@ fn a_swing_end_next_to_its_contact_is_no_lower_than_one() {
 /// parabolas through the end's height (from the definition) at t - h, t, t + h.
 #[test]
 fn a_clearance_minimum_is_reported_at_its_true_instant() {
-    let robot = Robot {
-        core_radius_m: 0.15,
-        legs: 3,
-        leg_length_m: 0.6,
-        core_mass_kg: 5.0,
-        core_inertia_kgm2: Some(0.0562),
-        ..Robot::default()
-    };
-    let gait = Gait {
-        theta0_deg: 70.0,
-        r10_m: 0.15,
-        profile: Profile::ConstantRate { rate_mps: 0.25 },
-        ..Gait::default()
-    };
+    let (robot, gait) = (common::paper_robot(), common::gait(70.0, 0.25));
     let model = Model::new(&robot, &gait).unwrap();
     let params = SimulationParams {
         cycles: 3,

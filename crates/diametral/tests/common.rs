@@ -31,3 +31,21 @@ pub fn angle_at(a: Vec2, b: Vec2, c: Vec2) -> f64 {
     let v = c - b;
     (u.cross(v).abs()).atan2(u.dot(v))
 }
+
+/// A small deterministic generator (64-bit LCG, top 53 bits): the random designs of the
+/// tests, the same on every run.
+pub struct Lcg(pub u64);
+impl Lcg {
+    /// Uniform in [0, 1).
+    pub fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}

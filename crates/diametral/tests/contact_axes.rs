@@ -8,19 +8,8 @@ use diametral::forces::{Kinematics, kinematics_at};
 use diametral::simulation::{Mode, solve};
 use diametral::*;
 
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
+mod common;
+use common::Lcg;
 
 #[test]
 fn contact_axes_from_the_levers_equal_the_trigonometric_axes() {

@@ -9,6 +9,9 @@ use diametral::forces::{ForceSolver, Kinematics, LegForce, analyze_forces, kinem
 use diametral::simulation::{Mode, Motion, solve};
 use diametral::*;
 
+mod common;
+use common::Lcg;
+
 const DENSE: usize = 20_000;
 
 /// The four quantities of the force checks at one instant, as numbers to maximise: the
@@ -103,21 +106,6 @@ fn dense(m: &Motion, model: ForceModel) -> [(f64, f64); 4] {
         out[k] = (v, v.max(f1).max(f2));
     }
     out
-}
-
-/// A small deterministic generator (64-bit LCG, top bits).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
 }
 
 #[test]
@@ -406,20 +394,10 @@ fn every_modes_refined_peaks_equal_a_dense_scan_of_the_mode() {
 #[test]
 fn a_refined_peak_is_reported_at_its_true_instant() {
     let robot = Robot {
-        core_radius_m: 0.15,
-        legs: 3,
-        leg_length_m: 0.6,
-        core_mass_kg: 5.0,
-        core_inertia_kgm2: Some(0.0562),
         friction_coefficient: 0.8,
-        ..Robot::default()
+        ..common::paper_robot()
     };
-    let gait = Gait {
-        theta0_deg: 72.0,
-        r10_m: 0.15,
-        profile: Profile::ConstantRate { rate_mps: 0.22 },
-        ..Gait::default()
-    };
+    let gait = common::gait(72.0, 0.22);
     let model = Model::new(&robot, &gait).unwrap();
     let params = SimulationParams {
         cycles: 1,
