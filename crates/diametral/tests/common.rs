@@ -36,7 +36,8 @@ pub fn angle_at(a: Vec2, b: Vec2, c: Vec2) -> f64 {
 /// tests, the same on every run.
 pub struct Lcg(pub u64);
 impl Lcg {
-    /// Uniform in [0, 1).
+    /// Uniform in [0, 1) (not an `Iterator`: the generator never ends).
+    #[allow(clippy::should_implement_trait)]
     pub fn next(&mut self) -> f64 {
         self.0 = self
             .0
