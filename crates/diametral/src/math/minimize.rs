@@ -345,19 +345,24 @@ mod tests {
         }
     }
 
-    #[test]
-    fn the_vertex_locates_a_smooth_minimum_reproducibly() {
-        // Closed-form minima, as in smooth_minima_against_closed_forms.
-        type Case = (fn(f64) -> f64, f64, f64, f64, f64);
-        let cases: [Case; 3] = [
+    /// (function, a, b, argument of the minimum, least value): cos on (2, 4): pi. x ln x on
+    /// (0.1, 1): 1/e, value -1/e. x^4 - 3x on (0, 2): (3/4)^(1/3).
+    type Case = (fn(f64) -> f64, f64, f64, f64, f64);
+
+    fn closed_form_minima() -> [Case; 3] {
+        [
             (f64::cos, 2.0, 4.0, std::f64::consts::PI, -1.0),
             (|x| x * x.ln(), 0.1, 1.0, (-1.0f64).exp(), -(-1.0f64).exp()),
             (|x| x.powi(4) - 3.0 * x, 0.0, 2.0, 0.75f64.cbrt(), {
                 let x = 0.75f64.cbrt();
                 x.powi(4) - 3.0 * x
             }),
-        ];
-        for (f, a, b, x_true, f_true) in cases {
+        ]
+    }
+
+    #[test]
+    fn the_vertex_locates_a_smooth_minimum_reproducibly() {
+        for (f, a, b, x_true, f_true) in closed_form_minima() {
             let w = b - a;
             let tol = Tolerance {
                 rel: 0.0,
@@ -432,19 +437,7 @@ mod tests {
 
     #[test]
     fn smooth_minima_against_closed_forms() {
-        // cos on (2, 4): pi. x ln x on (0.1, 1): 1/e, value -1/e. x^4 - 3x on (0, 2):
-        // (3/4)^(1/3).
-        // (function, a, b, argument of the minimum, least value)
-        type Case = (fn(f64) -> f64, f64, f64, f64, f64);
-        let cases: [Case; 3] = [
-            (f64::cos, 2.0, 4.0, std::f64::consts::PI, -1.0),
-            (|x| x * x.ln(), 0.1, 1.0, (-1.0f64).exp(), -(-1.0f64).exp()),
-            (|x| x.powi(4) - 3.0 * x, 0.0, 2.0, 0.75f64.cbrt(), {
-                let x = 0.75f64.cbrt();
-                x.powi(4) - 3.0 * x
-            }),
-        ];
-        for (f, a, b, x_true, f_true) in cases {
+        for (f, a, b, x_true, f_true) in closed_form_minima() {
             for tol in [
                 TIGHT,
                 Tolerance {
