@@ -526,7 +526,8 @@ fn least(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
     let m = brent_min(&f, a, b, None, tol);
     // Where the vertex cannot be trusted: on a plateau the search's value stands (any
     // instant of it is a minimum to rounding); where the function is curved but not a
-    // parabola at the vertex's scale (a kink), the search goes on to the tight tolerance.
+    // parabola at the vertex's scale (the vertex beyond its step, or above the search's
+    // point), the search goes on to the tight tolerance.
     let m = match vertex_min(&f, m, VERTEX_STEP * w, a, b) {
         Ok(v) => v,
         Err(Untrusted::NotParabolic) => brent_min(&f, a, b, Some((m.x, m.f)), TIGHT_TOL),
