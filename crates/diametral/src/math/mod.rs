@@ -3,4 +3,5 @@
 
 pub mod elliptic;
 pub mod minimize;
+pub mod poly;
 pub mod vec2;

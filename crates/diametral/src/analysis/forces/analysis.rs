@@ -548,6 +548,120 @@ impl Best {
     }
 }
 
+/// Offers the loads `loads` (with their badness `vals`, [`lean_badness`]) of a massless-leg
+/// instant `kin` at `at` to the worst values so far, in the order of the quantities
+/// (normal force negated, friction ratio, |F_m|, |p-dot|); returns how many of its contacts
+/// have no positive normal force (lifted: their friction ratio is not offered).
+fn offer_lean(
+    best: &mut [Best; 4],
+    sim: &Motion,
+    kin: &Kinematics,
+    loads: &[Option<super::solver::ContactLoad>; 2],
+    vals: &[f64; 8],
+    at: At,
+) -> u32 {
+    let mut lifted = 0;
+    for (j, l) in loads.iter().enumerate() {
+        let Some(l) = l else { continue };
+        best[0].offer(sim, -l.normal_n, j as u32 + 1, at);
+        if l.normal_n > 0.0 {
+            best[1].offer(sim, l.mu_required, j as u32 + 1, at);
+        } else {
+            lifted += 1;
+        }
+    }
+    // The contact legs in leg order (ties go to the lower leg, as in the full layout).
+    let mut order = [(usize::MAX, 0usize); 2];
+    for (j, ct) in kin.contacts.iter().enumerate() {
+        if let Some(ct) = ct {
+            order[j] = (ct.leg, j);
+        }
+    }
+    if order[1].0 < order[0].0 {
+        order.swap(0, 1);
+    }
+    for (leg, j) in order {
+        if leg != usize::MAX {
+            // A contact's leg is already 0-based in 0..N.
+            let index = leg as u32 + 1;
+            best[2].offer(sim, vals[4 + j], index, at);
+            best[3].offer(sim, vals[6 + j], index, at);
+        }
+    }
+    lifted
+}
+
+/// The massless-leg Phase II of solved cycle `c`, from the closed-form instants of its
+/// pivot's extremes ([`super::pivot::extreme_params`]): each evaluated with `solver` as a
+/// scan instant would be (the start as the scan's start instant) and offered to `best`.
+/// Returns false, having offered nothing, where the closed form does not apply: a mode of
+/// no extent, or a normal force that is not positive by a margin at every candidate (the
+/// least normal force is one of them), where the scan decides (it counts the lifted
+/// instants and leaves an unloaded contact's friction ratio unrefined).
+fn pivot_extremes(
+    sim: &Motion,
+    c: u32,
+    solver: &mut ForceSolver,
+    kin: &mut Kinematics,
+    model: ForceModel,
+    best: &mut [Best; 4],
+) -> bool {
+    use super::pivot::{MAX_CANDIDATES, Rise};
+    let span = &sim.spans[c as usize];
+    if span.t2e <= span.t1e {
+        return false;
+    }
+    let gravity = sim.model.robot.gravity_mps2;
+    let Some(rise) = Rise::of(&span.phase_two, gravity) else {
+        return false;
+    };
+    // Rounding of a normal force is ~1e-15 of the weight: a least value above this margin
+    // keeps every instant of the mode loaded.
+    let margin = PIVOT_NORMAL_MARGIN * sim.model.mass.mass_kg * gravity;
+    let mut params = [0.0; 2 * MAX_CANDIDATES];
+    let mut evaluated = [([None, None], [0.0; 8]); 2 * MAX_CANDIDATES];
+    let mut eval = |s: f64, kin: &mut Kinematics| {
+        if s == 0.0 {
+            // The mode's start, exactly as the scan takes it.
+            kinematics_at(sim, Mode::PhaseTwo, c, 0.0, kin);
+        } else {
+            fill_at_param_with(sim, c, Mode::PhaseTwo, s, kin, true);
+        }
+        let loads = solver.contact_loads(kin, model);
+        (loads, lean_badness(kin, &loads))
+    };
+    // The normal force first: the least one decides whether the closed form applies.
+    let mut found = [0.0; MAX_CANDIDATES];
+    let m = rise.normal_params(&mut found);
+    for (k, &s) in found[..m].iter().enumerate() {
+        let (loads, vals) = eval(s, kin);
+        if !loads[1].is_some_and(|l| l.normal_n > margin) {
+            return false;
+        }
+        params[k] = s;
+        evaluated[k] = (loads, vals);
+    }
+    let f = rise.friction_params(&mut found);
+    for (k, &s) in found[..f].iter().enumerate() {
+        params[m + k] = s;
+        evaluated[m + k] = eval(s, kin);
+    }
+    // The contacts (the pivot alone) are those of every instant of the mode.
+    for (&s, (loads, vals)) in params[..m + f].iter().zip(&evaluated) {
+        let at = At::Param {
+            c,
+            mode: Mode::PhaseTwo,
+            s,
+        };
+        offer_lean(best, sim, kin, loads, vals, at);
+    }
+    true
+}
+
+/// The least normal force, relative to the weight, for which a massless-leg Phase II is
+/// taken from the closed form of its extremes ([`pivot_extremes`]).
+const PIVOT_NORMAL_MARGIN: f64 = 1e-9;
+
 /// The deciding model's force extremes of `sim`, in run times (see
 /// [`crate::motion::run::Repetition`]): what the force checks and the sweep row read. Only
 /// `config.model` is solved. Each mode is scanned at its check instants (the exact ends and
@@ -572,7 +686,9 @@ impl Best {
 /// copy of a pair is counted (lifted instants) but not offered: the tie rule reports the
 /// earlier instant of equal values, and the refinement searches the first half's brackets
 /// only ([`ModeScan::mirror_lean`]; the premise is tested against the solved loads, and
-/// the verdict against the unmirrored output analysis).
+/// the verdict against the unmirrored output analysis). Where the pivot stays loaded
+/// throughout, that first half is not scanned either: its extremes are at closed-form
+/// instants ([`super::pivot`], evaluated by [`pivot_extremes`]).
 pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace) -> ForceMeasure {
     ws.prepare(&sim.model);
     let ForceWorkspace {
@@ -615,6 +731,11 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
             scan.begin(n, pts, lean);
             // With massless legs Phase II is symmetric about its middle (see below).
             let mirror = lean && mode == Mode::PhaseTwo;
+            // Its pivot's loads take their extremes at known instants (`super::pivot`):
+            // those are evaluated instead of the scan where no contact unloads.
+            if mirror && pivot_extremes(sim, c, solver, kin, chosen, &mut best) {
+                continue;
+            }
             let mut any = false;
             for i in 0..pts + 2 {
                 if let Some(j) = scan.mirror_of(i).filter(|_| mirror && any) {
@@ -648,34 +769,8 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
                     let loads = solver.contact_loads(kin, chosen);
                     let vals = lean_badness(kin, &loads);
                     scan.record_lean(i, kin, &vals);
-                    for (j, l) in loads.iter().enumerate() {
-                        let Some(l) = l else { continue };
-                        best[0].offer(sim, -l.normal_n, j as u32 + 1, at);
-                        if l.normal_n > 0.0 {
-                            best[1].offer(sim, l.mu_required, j as u32 + 1, at);
-                        } else {
-                            // Every cycle the instant stands for has it.
-                            lifted += times;
-                        }
-                    }
-                    // The contact legs in leg order (ties go to the lower leg, as below).
-                    let mut order = [(usize::MAX, 0usize); 2];
-                    for (j, ct) in kin.contacts.iter().enumerate() {
-                        if let Some(ct) = ct {
-                            order[j] = (ct.leg, j);
-                        }
-                    }
-                    if order[1].0 < order[0].0 {
-                        order.swap(0, 1);
-                    }
-                    for (leg, j) in order {
-                        if leg != usize::MAX {
-                            // A contact's leg is already 0-based in 0..N.
-                            let index = leg as u32 + 1;
-                            best[2].offer(sim, vals[4 + j], index, at);
-                            best[3].offer(sim, vals[6 + j], index, at);
-                        }
-                    }
+                    // Every cycle the instant stands for has its lifted contacts.
+                    lifted += times * offer_lean(&mut best, sim, kin, &loads, &vals, at);
                     continue;
                 }
                 let f = solver.solve(kin, chosen, legs);

@@ -63,6 +63,7 @@ pub mod analysis;
 pub mod config;
 pub mod kinematics;
 pub mod peaks;
+pub mod pivot;
 pub mod refine;
 pub mod series;
 pub mod solver;
