@@ -107,15 +107,29 @@ fn min_sin(lo: f64, hi: f64) -> f64 {
 }
 
 /// A floor under the height of a free end over a mode [m], from the range [lo, hi] of its
-/// direction angle and the floor `y_lo` of the centre's height: y_C + (r + p) sin(alpha) >=
-/// y_lo + r sin(alpha) when sin(alpha) >= 0 (protrusion p >= 0), and no floor (-inf) for an
-/// end that can point below the horizontal. Shaved by 1e-12 m against rounding.
-fn free_end_height_floor(lo: f64, hi: f64, y_lo: f64, r: f64) -> f64 {
+/// direction angle, the floor `y_lo` of the centre's height and the range [p_lo, p_hi] of
+/// its protrusion (0 <= p_lo <= p_hi): y_C + (r + p) sin(alpha) >= y_lo + (r + p_lo) s when
+/// the least sine s over the range is >= 0, and >= y_lo + (r + p_hi) s when it is negative
+/// (r + p > 0). Shaved by 1e-12 m against rounding.
+fn free_end_height_floor(lo: f64, hi: f64, y_lo: f64, r: f64, (p_lo, p_hi): (f64, f64)) -> f64 {
     let s = min_sin(lo, hi);
-    if s < 0.0 {
-        f64::NEG_INFINITY
+    let p = if s < 0.0 { p_hi } else { p_lo };
+    y_lo + (r + p) * s - 1e-12 * (1.0 + y_lo.abs() + r + p)
+}
+
+/// The range [lo, hi] of the protrusion an end with leg plan `plan` has over a mode (`flip`:
+/// the leg's other end): a constant, a quintic move between its ends, else the leg's whole
+/// travel [0, `travel`] [m].
+fn protrusion_range(plan: Plan, flip: bool, travel: f64) -> (f64, f64) {
+    let (a, b) = match plan {
+        Plan::Fixed(p) => (p, p),
+        Plan::Move { p0, dp, .. } => (p0.min(p0 + dp), p0.max(p0 + dp)),
+        Plan::Contact { .. } | Plan::Lookup => return (0.0, travel),
+    };
+    if flip {
+        (travel - b, travel - a)
     } else {
-        y_lo + r * s - 1e-12 * (1.0 + y_lo.abs() + r)
+        (a, b)
     }
 }
 
@@ -647,6 +661,7 @@ pub fn grid_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> Dynami
                             hi + j as f64 * g.phi_rad,
                             y_lo,
                             r,
+                            protrusion_range(plans[leg], flip, travel),
                         ) > free.0
                     })
                 {
@@ -888,27 +903,40 @@ mod tests {
                         (a_min - a_lo).abs() < 1e-9 && (a_max - a_hi).abs() < 1e-9,
                         "{k} {ci} {mode:?}: [{a_lo}, {a_hi}] vs [{a_min}, {a_max}]"
                     );
+                    let travel = model.leg_travel_m();
                     for j in 0..n_ends {
+                        let e = (ci + j) % n_ends;
+                        // The protrusion range from the leg's plan over the mode, as the grid
+                        // takes it (its segment at the mode's first and last grid instants).
+                        let segs = &sim.schedule.legs[e % n];
+                        let grid_t = |i: f64| t0 + (t1 - t0) * (i + 0.5) / 16.0;
+                        let k0 = segment_index(segs, 0, grid_t(0.0));
+                        let k1 = segment_index(segs, k0, grid_t(15.0));
+                        let plan = if k0 == k1 {
+                            plan_of(&segs[k0], mode, c, &model.geometry, travel)
+                        } else {
+                            Plan::Lookup
+                        };
+                        let range = protrusion_range(plan, e >= n, travel);
                         let floor = free_end_height_floor(
                             a_lo + j as f64 * phi,
                             a_hi + j as f64 * phi,
                             y_lo,
                             r,
+                            range,
                         );
-                        if floor == f64::NEG_INFINITY {
-                            continue;
-                        }
                         floors += 1;
-                        let e = (ci + j) % n_ends;
                         for i in 0..=1000 {
                             let tau = (t1 - t0) * f64::from(i) / 1000.0;
                             let st = core_state(&sim, mode, c, tau);
                             let p_ref = leg_protrusion(&sim, e % n, &st).0;
-                            let p = if e < n {
-                                p_ref
-                            } else {
-                                model.leg_travel_m() - p_ref
-                            };
+                            let p = if e < n { p_ref } else { travel - p_ref };
+                            // The whole mode, its ends included: a leg's segments change
+                            // at the mode's events, where its protrusion is continuous.
+                            assert!(
+                                p >= range.0 - 1e-12 && p <= range.1 + 1e-12,
+                                "design {k} cycle {ci} {mode:?} end {e}: {p} not in {range:?}"
+                            );
                             let h =
                                 st.center.y + (r + p) * (st.core_angle_rad + e as f64 * phi).sin();
                             assert!(
