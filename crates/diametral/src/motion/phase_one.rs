@@ -80,13 +80,31 @@ impl PhaseOne {
         self.state_from_extension(e.r, e.rate, e.accel)
     }
 
+    /// [`PhaseOne::state`] without the angle itself (`theta` is NaN; its sine and cosine,
+    /// and so every position, velocity and acceleration, are computed without it): the
+    /// lean instants of the verdict's force scan, whose loads need no angle (one inverse
+    /// sine less per instant).
+    pub fn state_without_angle(&self, t: f64) -> PhaseOneState {
+        let e = self.profile.at(t);
+        self.state_inner(e.r, e.rate, e.accel, false)
+    }
+
     /// State for a given rear-leg protrusion and its rates (Eqs. 1, 3, 18).
     pub fn state_from_extension(&self, r1: f64, r1_rate: f64, r1_accel: f64) -> PhaseOneState {
+        self.state_inner(r1, r1_rate, r1_accel, true)
+    }
+
+    #[inline(always)]
+    fn state_inner(&self, r1: f64, r1_rate: f64, r1_accel: f64, angle: bool) -> PhaseOneState {
         let g = &self.geometry;
         let two_r = 2.0 * g.circle_radius_m;
         let rho = self.core_radius_m + r1;
         let u = (rho / two_r).clamp(-1.0, 1.0);
-        let theta = std::f64::consts::PI - g.phi_rad - u.asin();
+        let theta = if angle {
+            std::f64::consts::PI - g.phi_rad - u.asin()
+        } else {
+            f64::NAN
+        };
         // phi + theta = pi - asin(u): sin = u, cos = -w with w = sqrt(1 - u^2); and
         // theta = pi - (phi + asin u): sin(theta) = sin(phi) w + cos(phi) u,
         // cos(theta) = sin(phi) u - cos(phi) w (no further trigonometric calls).

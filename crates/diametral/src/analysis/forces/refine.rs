@@ -335,8 +335,8 @@ pub(crate) fn phase_two_param(p2: &crate::motion::phase_two::PhaseTwo, s: f64) -
 }
 
 /// [`fill_at_param`]; with `lean` only what the inverse dynamics of massless legs needs:
-/// the free legs are left out and a Phase II instant's time is not computed (`kin.t_s` is
-/// NaN; see [`time_at_param`]).
+/// the free legs are left out, a Phase I instant's core angle and a Phase II instant's time
+/// are not computed (`kin.angle_rad`, `kin.t_s` are NaN; see [`time_at_param`]).
 pub fn fill_at_param_with(
     sim: &Motion,
     c: u32,
@@ -350,7 +350,9 @@ pub fn fill_at_param_with(
         Mode::PhaseOne => {
             let tau = (span.t1e - span.t1s) * s;
             if lean {
-                let st = sim.model.phase_one.state(tau);
+                // The loads of massless legs need no angle (the contact axes come from the
+                // levers): `kin.angle_rad` is left NaN.
+                let st = sim.model.phase_one.state_without_angle(tau);
                 fill_phase_one_contacts(&sim.model, c, span.t1s, tau, &st, kin);
             } else {
                 kinematics_at(sim, mode, c, tau, kin);
