@@ -193,3 +193,85 @@ fn the_closed_form_instants_hold_every_extreme_of_the_pivots_loads() {
     assert!(checked.0 >= 15 && checked.1 >= 15, "{checked:?}");
     assert!(with_interior_mu >= 3, "{with_interior_mu}");
 }
+
+/// Where the pivot unloads (a hop in Phase II) the verdict keeps its scan's rules from the
+/// closed forms (`force_measure`: the scan instants with n <= 0 counted, the friction ratio
+/// the largest over the loaded scan instants): against the output analysis, which solves every
+/// scan instant of the mode in full (`analyze_forces`), for even and odd scan counts, three
+/// models, N = 2..8, one and two cycles. The count is exact; the extremes agree in value and
+/// instant.
+#[test]
+fn an_unloading_pivot_gets_the_verdict_of_its_full_scan() {
+    use diametral::forces::{ForceConfig, ForceWorkspace, analyze_forces, force_measure};
+    let mut rng = Lcg(0x0070_0fa5_7e57);
+    let mut hops = 0;
+    let mut ws = ForceWorkspace::default();
+    for case in 0..120u32 {
+        let legs = 2 + case % 7;
+        let (lo, hi) = theta0_range_deg(legs);
+        let model = [
+            ForceModel::Particle,
+            ForceModel::MinNorm,
+            ForceModel::MinFriction,
+        ][(case / 7) as usize % 3];
+        let robot = Robot {
+            legs,
+            leg_length_m: rng.range(0.8, 1.6),
+            ..Robot::default()
+        };
+        let gait = Gait {
+            theta0_deg: rng.range(lo, hi),
+            profile: Profile::ConstantRate {
+                rate_mps: rng.range(0.3, 2.5),
+            },
+            ..Gait::default()
+        };
+        let Ok(m) = Model::new(&robot, &gait) else {
+            continue;
+        };
+        let params = SimulationParams {
+            cycles: 1 + case % 2,
+            sample_rate_hz: 0.0,
+            check_points_per_mode: [8, 9, 16, 17, 31, 64][case as usize % 6],
+        };
+        let sim = solve(&m, &params);
+        let config = ForceConfig {
+            model,
+            ..ForceConfig::default()
+        };
+        let f = force_measure(&sim, &config, &mut ws);
+        let an = analyze_forces(&sim, &config).unwrap();
+        let need = an.models.iter().find(|m| m.chosen).unwrap();
+        assert_eq!(
+            f.nonpositive_normal_instants, need.nonpositive_normal_instants,
+            "case {case}"
+        );
+        let weight = sim.model.mass.mass_kg * robot.gravity_mps2;
+        let (a, b) = (f.min_normal_force_n.finalized(), need.min_normal_force_n);
+        assert!(
+            (a.value - b.value).abs() <= 1e-10 * weight,
+            "case {case}: {a:?} {b:?}"
+        );
+        let (a, b) = (f.max_mu_required.finalized(), need.max_mu_required);
+        assert!(
+            (a.value - b.value).abs() <= 1e-10 * b.value.abs().max(1.0),
+            "case {case}: {a:?} {b:?}"
+        );
+        assert!(
+            (a.time_s.unwrap_or(0.0) - b.time_s.unwrap_or(0.0)).abs() < 1e-9,
+            "case {case}: {a:?} {b:?}"
+        );
+        let (a, b) = (
+            f.max_actuator_force_n.finalized(),
+            an.run.all.max_actuator_force_n,
+        );
+        assert!(
+            (a.value - b.value).abs() <= 1e-10 * weight,
+            "case {case}: {a:?} {b:?}"
+        );
+        if f.nonpositive_normal_instants > 0 && sim.spans.iter().any(|s| s.t2e > s.t1e) {
+            hops += 1;
+        }
+    }
+    assert!(hops >= 30, "{hops}");
+}

@@ -406,6 +406,8 @@ pub struct ForceWorkspace {
     solver: Option<ForceSolver>,
     legs: Vec<LegForce>,
     scan: ModeScan,
+    /// A Phase II's scan instants from the closed forms ([`pivot_extremes`]).
+    pivot: Vec<(f64, u32, f64, f64)>,
 }
 
 impl ForceWorkspace {
@@ -592,12 +594,18 @@ fn offer_lean(
 }
 
 /// The massless-leg Phase II of solved cycle `c`, from the closed-form instants of its
-/// pivot's extremes ([`super::pivot::extreme_params`]): each evaluated with `solver` as a
-/// scan instant would be (the start as the scan's start instant) and offered to `best`.
-/// Returns false, having offered nothing, where the closed form does not apply: a mode of
-/// no extent, or a normal force that is not positive by a margin at every candidate (the
-/// least normal force is one of them), where the scan decides (it counts the lifted
-/// instants and leaves an unloaded contact's friction ratio unrefined).
+/// pivot's extremes ([`super::pivot`]): each evaluated with `solver` as a scan instant would
+/// be (the start as the scan's start instant) and offered to `best`, as the mirrored scan and
+/// its refinement would offer them. Where the pivot stays loaded (its least normal force, one
+/// of the candidates, above [`PIVOT_NORMAL_MARGIN`] of the weight) every quantity's extreme
+/// is a candidate. Where it unloads, the scan's rules: the least normal force and the largest
+/// |F_m| are still candidates (the scan refines them), but the friction ratio is the largest
+/// over the loaded scan instants (unrefined), and the scan instants with no positive normal
+/// force are counted, mirror copies included; both from the closed forms at the scan's
+/// angles (`buf` holds them), the solver deciding where rounding could. Returns that count
+/// (per cycle the mode stands for), or `None`, having offered nothing, for a mode of no extent
+/// or non-finite loads (the scan decides).
+#[allow(clippy::too_many_arguments)]
 fn pivot_extremes(
     sim: &Motion,
     c: u32,
@@ -605,16 +613,17 @@ fn pivot_extremes(
     kin: &mut Kinematics,
     model: ForceModel,
     best: &mut [Best; 4],
-) -> bool {
+    buf: &mut Vec<(f64, u32, f64, f64)>,
+) -> Option<u32> {
     use super::pivot::{MAX_CANDIDATES, Rise};
+    use super::refine::phase_two_param;
     let span = &sim.spans[c as usize];
     if span.t2e <= span.t1e {
-        return false;
+        return None;
     }
     let gravity = sim.model.robot.gravity_mps2;
-    let Some(rise) = Rise::of(&span.phase_two, gravity) else {
-        return false;
-    };
+    let p2 = &span.phase_two;
+    let rise = Rise::of(p2, gravity)?;
     // Rounding of a normal force is ~1e-15 of the weight: a least value above this margin
     // keeps every instant of the mode loaded.
     let margin = PIVOT_NORMAL_MARGIN * sim.model.mass.mass_kg * gravity;
@@ -630,32 +639,96 @@ fn pivot_extremes(
         let loads = solver.contact_loads(kin, model);
         (loads, lean_badness(kin, &loads))
     };
-    // The normal force first: the least one decides whether the closed form applies.
+    let at = |s: f64| At::Param {
+        c,
+        mode: Mode::PhaseTwo,
+        s,
+    };
+    // The normal force first: the least one decides which rules apply.
     let mut found = [0.0; MAX_CANDIDATES];
     let m = rise.normal_params(&mut found);
+    let mut unloads = false;
     for (k, &s) in found[..m].iter().enumerate() {
         let (loads, vals) = eval(s, kin);
-        if !loads[1].is_some_and(|l| l.normal_n > margin) {
-            return false;
+        let normal = loads[1]?.normal_n;
+        if !normal.is_finite() {
+            return None;
         }
+        unloads |= normal <= margin;
         params[k] = s;
         evaluated[k] = (loads, vals);
     }
-    let f = rise.friction_params(&mut found);
-    for (k, &s) in found[..f].iter().enumerate() {
-        params[m + k] = s;
-        evaluated[m + k] = eval(s, kin);
+    if !unloads {
+        let f = rise.friction_params(&mut found);
+        for (k, &s) in found[..f].iter().enumerate() {
+            params[m + k] = s;
+            evaluated[m + k] = eval(s, kin);
+        }
+        // The contacts (the pivot alone) are those of every instant of the mode.
+        for (&s, (loads, vals)) in params[..m + f].iter().zip(&evaluated) {
+            offer_lean(best, sim, kin, loads, vals, at(s));
+        }
+        return Some(0);
     }
-    // The contacts (the pivot alone) are those of every instant of the mode.
-    for (&s, (loads, vals)) in params[..m + f].iter().zip(&evaluated) {
-        let at = At::Param {
-            c,
-            mode: Mode::PhaseTwo,
-            s,
+    // It unloads. The least normal force and the largest |F_m| at the candidates, and the
+    // pivot leg's zero speed at the start (the earliest of equal values), as the scan and
+    // its refinement of those rows give them.
+    let leg = kin.contacts[1]?.leg as u32 + 1;
+    for (&s, (loads, vals)) in params[..m].iter().zip(&evaluated) {
+        let normal = loads[1]?.normal_n;
+        best[0].offer(sim, -normal, 2, at(s));
+        best[2].offer(sim, vals[5], leg, at(s));
+        best[3].offer(sim, vals[7], leg, at(s));
+    }
+    // The scan's instants of the first half (the second half holds their mirror images,
+    // counted and not offered): the start (its copy is the end), then the interior ones
+    // (the middle one of an odd count is its own image), with the number of scan instants
+    // each stands for, n / K and mu from the closed forms.
+    let pts = sim.params.check_points_per_mode as usize;
+    buf.clear();
+    buf.push((0.0, 2, f64::NAN, f64::NAN));
+    for i in 0..pts.div_ceil(2) {
+        let copies = if 2 * i + 1 == pts { 1 } else { 2 };
+        buf.push(((i as f64 + 0.5) / pts as f64, copies, f64::NAN, f64::NAN));
+    }
+    for (s, _, nk, mu) in buf.iter_mut() {
+        let beta = if *s == 0.0 {
+            p2.beta_start
+        } else {
+            phase_two_param(p2, *s).0
         };
-        offer_lean(best, sim, kin, loads, vals, at);
+        let (x, cb) = beta.sin_cos();
+        *nk = rise.normal_per_k(x);
+        *mu = (cb * rise.tangential_per_k(x)).abs() / *nk;
     }
-    true
+    // Within `tol` of zero the sign of n is rounding's (the solver decides); elsewhere mu
+    // is known to a relative `tol / n` (+ 1e-12).
+    let tol = 1e-12 * rise.normal_scale();
+    let rel = |nk: f64| tol / nk + 1e-12;
+    let largest = buf
+        .iter()
+        .filter(|b| b.2 > tol)
+        .map(|b| b.3 * (1.0 - rel(b.2)))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let mut lifted = 0;
+    for &(s, copies, nk, mu) in buf.iter() {
+        if nk < -tol {
+            lifted += copies;
+            continue;
+        }
+        if nk > tol && mu * (1.0 + rel(nk)) < largest {
+            // Loaded, and below the largest friction ratio beyond rounding.
+            continue;
+        }
+        let (loads, _) = eval(s, kin);
+        let l = loads[1]?;
+        if l.normal_n > 0.0 {
+            best[1].offer(sim, l.mu_required, 2, at(s));
+        } else {
+            lifted += copies;
+        }
+    }
+    Some(lifted)
 }
 
 /// The least normal force, relative to the weight, for which a massless-leg Phase II is
@@ -696,6 +769,7 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
         solver,
         legs,
         scan,
+        pivot,
     } = ws;
     let (Some(kin), Some(solver)) = (kin.as_mut(), solver.as_mut()) else {
         unreachable!("prepared above")
@@ -733,7 +807,9 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
             let mirror = lean && mode == Mode::PhaseTwo;
             // Its pivot's loads take their extremes at known instants (`super::pivot`):
             // those are evaluated instead of the scan where no contact unloads.
-            if mirror && pivot_extremes(sim, c, solver, kin, chosen, &mut best) {
+            if mirror && let Some(l) = pivot_extremes(sim, c, solver, kin, chosen, &mut best, pivot)
+            {
+                lifted += times * l;
                 continue;
             }
             let mut any = false;
@@ -876,5 +952,166 @@ pub fn force_measure(sim: &Motion, config: &ForceConfig, ws: &mut ForceWorkspace
         max_actuator_speed_mps: max_speed,
         force_limit_n: config.max_actuator_force_n,
         speed_limit_mps: config.max_actuator_speed_mps,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::motion::run::{SimulationParams, solve};
+    use crate::{Gait, Model, Profile, Robot};
+
+    /// [`pivot_extremes`] at one design against every scan instant of its whole Phase II
+    /// solved in full ([`fill_check_instant`], [`ForceSolver::solve`], both halves, no closed
+    /// form). Returns the count of scan instants with n <= 0 and their number, or `None`
+    /// without a Phase II.
+    fn check_against_full_scan(
+        legs: u32,
+        leg_length_m: f64,
+        theta0_frac: f64,
+        rate: f64,
+        model: ForceModel,
+        pts: u32,
+    ) -> Option<(u32, u32)> {
+        let (lo, hi) = crate::theta0_range_deg(legs);
+        let robot = Robot {
+            legs,
+            leg_length_m,
+            ..Robot::default()
+        };
+        let gait = Gait {
+            theta0_deg: lo + (hi - lo) * theta0_frac,
+            profile: Profile::ConstantRate { rate_mps: rate },
+            ..Gait::default()
+        };
+        let m = Model::new(&robot, &gait).ok()?;
+        let params = SimulationParams {
+            cycles: 1,
+            sample_rate_hz: 0.0,
+            check_points_per_mode: pts,
+        };
+        let sim = solve(&m, &params);
+        let span = sim.spans.first()?;
+        if span.t2e <= span.t1e {
+            return None;
+        }
+        let n = legs as usize;
+        let mut solver = ForceSolver::new(&sim.model);
+        let mut kin = Kinematics::new(n);
+        let mut legs_f = vec![LegForce::default(); n];
+        let (mut lifted, mut mu, mut mu_s) = (0u32, f64::NEG_INFINITY, f64::NAN);
+        let (mut n_min, mut f_max) = (f64::INFINITY, 0.0f64);
+        let pts = pts as usize;
+        // In time order: the start, the interior points, the end.
+        let order = std::iter::once(pts)
+            .chain(0..pts)
+            .chain(std::iter::once(pts + 1));
+        for i in order {
+            assert!(fill_check_instant(&sim, 0, Mode::PhaseTwo, i, &mut kin));
+            let f = solver.solve(&kin, model, &mut legs_f);
+            let p = f.contacts[1].expect("the pivot");
+            n_min = n_min.min(p.normal_n);
+            f_max = f_max.max(legs_f[p.leg as usize - 1].axial_n.abs());
+            if p.normal_n > 0.0 {
+                // Equal values (mirror images) go to the earlier instant.
+                if p.mu_required > mu * (1.0 + 1e-12) {
+                    mu = p.mu_required;
+                    mu_s = check_param(i, pts);
+                }
+            } else {
+                lifted += 1;
+            }
+        }
+        let mut best = [Best::NONE; 4];
+        let mut buf = Vec::new();
+        let mut lean = ForceSolver::new(&sim.model);
+        let what =
+            format!("N {legs} L {leg_length_m} theta0 {theta0_frac} rate {rate} {model:?} {pts}");
+        let got = pivot_extremes(&sim, 0, &mut lean, &mut kin, model, &mut best, &mut buf);
+        assert_eq!(got, Some(lifted), "{what}");
+        let weight = sim.model.mass.mass_kg * robot.gravity_mps2;
+        assert!(-best[0].v <= n_min + 1e-10 * weight, "{what}");
+        assert!(best[2].v >= f_max - 1e-10 * weight, "{what}");
+        if lifted == 0 {
+            // Loaded throughout: the closed form's refined largest friction ratio.
+            assert!(best[1].v >= mu * (1.0 - 1e-12), "{what}");
+        } else if mu.is_finite() {
+            assert!(
+                (best[1].v - mu).abs() <= 1e-12 * mu,
+                "{what}: {} vs {mu}",
+                best[1].v
+            );
+            let At::Param { s, .. } = best[1].at else {
+                panic!("{what}: no instant");
+            };
+            // The mirrored scan's parameter of the same instant (s and 1 - s are mirror
+            // images; the earlier is reported).
+            assert!(
+                (s - mu_s.min(1.0 - mu_s)).abs() < 1e-12,
+                "{what}: {s} {mu_s}"
+            );
+        } else {
+            assert!(best[1].v == f64::NEG_INFINITY, "{what}");
+        }
+        Some((lifted, pts as u32 + 2))
+    }
+
+    /// [`pivot_extremes`] against the full scan (see [`check_against_full_scan`]) where the
+    /// pivot stays loaded, where it unloads throughout, and, found by bisection on the rate,
+    /// where it unloads over part of Phase II only (there the count of instants with n <= 0
+    /// and the largest friction ratio over the loaded ones, unrefined, are the scan's
+    /// rules); N = 2..8, three models, even and odd scan counts.
+    #[test]
+    fn an_unloading_pivot_keeps_the_rules_of_the_full_scan() {
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut seen = [0u32; 3]; // loaded, partly, wholly unloaded
+        for case in 0..42u32 {
+            let legs = 2 + case % 7;
+            let model = [
+                ForceModel::Particle,
+                ForceModel::MinNorm,
+                ForceModel::MinFriction,
+            ][(case / 7) as usize % 3];
+            let pts = [8u32, 9, 16, 17, 31, 64][case as usize % 6];
+            let (len, frac) = (0.8 + 0.8 * next(), next());
+            let mut probe = |rate: f64| {
+                let r = check_against_full_scan(legs, len, frac, rate, model, pts);
+                if let Some((lifted, total)) = r {
+                    let kind = if lifted == 0 {
+                        0
+                    } else if lifted < total {
+                        1
+                    } else {
+                        2
+                    };
+                    seen[kind] += 1;
+                }
+                r
+            };
+            // Bisection on the rate between a loaded and an unloading Phase II.
+            let (mut lo, mut hi) = (0.05, 3.0);
+            let (Some((0, _)), Some((l, _))) = (probe(lo), probe(hi)) else {
+                continue;
+            };
+            if l == 0 {
+                continue;
+            }
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                match probe(mid) {
+                    Some((0, _)) => lo = mid,
+                    Some((l, t)) if l < t => break,
+                    Some(_) => hi = mid,
+                    None => break,
+                }
+            }
+        }
+        assert!(seen.iter().all(|&k| k >= 20), "{seen:?}");
     }
 }

@@ -35,11 +35,13 @@
 //!   So the largest mu is at an end or at a root of P inside.
 //!
 //! The candidates are these parameters; the verdict evaluates the loads there with the same
-//! solver as every other instant (so a value is the scan's value at that instant), and
-//! takes the closed form only where the normal force stays positive over the whole mode
-//! (its least value, a candidate, is positive by a margin): a contact that reaches zero
-//! load, where mu is unbounded and the verdict counts the lifted scan instants, is scanned as
-//! before.
+//! solver as every other instant (so a value is the scan's value at that instant). Where the
+//! normal force reaches zero (its least value, a candidate, is not positive by a margin) the
+//! verdict's rules are those of its scan: the scan instants with n <= 0 are counted, and the
+//! friction ratio is the largest over the loaded scan instants (not refined: it is unbounded
+//! towards the unloading); those instants' n and mu are taken from the closed forms above,
+//! and the few where rounding could decide (n within rounding of zero, mu within rounding of
+//! the largest) from the solver.
 
 use crate::math::poly::{self, MAX_DEGREE};
 use crate::motion::phase_two::{PhaseTwo, PhaseTwoEnd};
@@ -85,6 +87,22 @@ impl Rise {
                 c0,
             },
         )
+    }
+
+    /// The normal force in units of K = M_d rho k at x = sin(beta): c0 - 2 e x + 3 x^2.
+    pub fn normal_per_k(&self, x: f64) -> f64 {
+        self.c0 + x * (3.0 * x - 2.0 * self.e)
+    }
+
+    /// The tangential force in units of K cos(beta) at x = sin(beta): 2 e - 3 x.
+    pub fn tangential_per_k(&self, x: f64) -> f64 {
+        2.0 * self.e - 3.0 * x
+    }
+
+    /// The size of the terms of [`Rise::normal_per_k`] on the rise (|c0| + 2 |e| + 3): its
+    /// rounding, and the solver's, are a few ulps of it.
+    pub fn normal_scale(&self) -> f64 {
+        self.c0.abs() + 2.0 * self.e.abs() + 3.0
     }
 
     /// The scan parameter of x on the rise.
