@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::Lcg;
+use common::{Lcg, golden_max};
 use diametral::forces::pivot::{MAX_CANDIDATES, Rise};
 use diametral::forces::refine::fill_at_param_with;
 use diametral::forces::{ForceSolver, Kinematics, LegForce, kinematics_at};
@@ -17,29 +17,6 @@ use diametral::*;
 
 /// (normal force, friction ratio, |F_m| of the pivot leg) at an instant.
 type Loads = (f64, f64, f64);
-
-/// The largest of `f` over [a, b] near a local maximum of a dense series (golden section).
-fn polish(mut f: impl FnMut(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
-    let (mut fc, mut fd) = (f(c), f(d));
-    for _ in 0..80 {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - r * (b - a);
-            fc = f(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + r * (b - a);
-            fd = f(d);
-        }
-    }
-    fc.max(fd)
-}
 
 #[test]
 fn the_closed_form_instants_hold_every_extreme_of_the_pivots_loads() {
@@ -126,7 +103,7 @@ fn the_closed_form_instants_hold_every_extreme_of_the_pivots_loads() {
                 *b = b.max(vals[i]);
                 let (a, c) = (i.saturating_sub(1), (i + 1).min(vals.len() - 1));
                 if a < c {
-                    let v = polish(
+                    let v = golden_max(
                         |t| quantity(full(t), q),
                         dur * a as f64 / 2000.0,
                         dur * c as f64 / 2000.0,
