@@ -673,9 +673,11 @@ fn pivot_extremes(
     // It unloads. The least normal force and the largest |F_m| at the candidates, and the
     // pivot leg's zero speed at the start (the earliest of equal values), as the scan and
     // its refinement of those rows give them.
-    let leg = kin.contacts[1]?.leg as u32 + 1;
+    // (Every Phase II instant has the pivot: the candidates' loads were checked above.)
+    let pivot = |l: &[Option<super::solver::ContactLoad>; 2]| l[1].expect("the pivot");
+    let leg = kin.contacts[1].expect("the pivot").leg as u32 + 1;
     for (&s, (loads, vals)) in params[..m].iter().zip(&evaluated) {
-        let normal = loads[1]?.normal_n;
+        let normal = pivot(loads).normal_n;
         best[0].offer(sim, -normal, 2, at(s));
         best[2].offer(sim, vals[5], leg, at(s));
         best[3].offer(sim, vals[7], leg, at(s));
@@ -721,7 +723,7 @@ fn pivot_extremes(
             continue;
         }
         let (loads, _) = eval(s, kin);
-        let l = loads[1]?;
+        let l = pivot(&loads);
         if l.normal_n > 0.0 {
             best[1].offer(sim, l.mu_required, 2, at(s));
         } else {
