@@ -82,28 +82,9 @@ fn dense(m: &Motion, model: ForceModel) -> [(f64, f64); 4] {
             Mode::PhaseTwo => span.t2e - span.t1e,
         };
         // Golden section on the aggregate between the neighbouring dense samples.
-        let mut f = |x: f64| quantities(m, &mut solver, model, mode, c, x, &mut kin, &mut legs)[k];
-        let (mut a, mut b) = ((tau - h).max(0.0), (tau + h).min(dur));
-        let g = 0.5 * (5f64.sqrt() - 1.0);
-        let mut x1 = b - g * (b - a);
-        let mut x2 = a + g * (b - a);
-        let (mut f1, mut f2) = (f(x1), f(x2));
-        for _ in 0..80 {
-            if f1 >= f2 {
-                b = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = b - g * (b - a);
-                f1 = f(x1);
-            } else {
-                a = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = a + g * (b - a);
-                f2 = f(x2);
-            }
-        }
-        out[k] = (v, v.max(f1).max(f2));
+        let f = |x: f64| quantities(m, &mut solver, model, mode, c, x, &mut kin, &mut legs)[k];
+        let (a, b) = ((tau - h).max(0.0), (tau + h).min(dur));
+        out[k] = (v, v.max(golden_max(f, a, b)));
     }
     out
 }
