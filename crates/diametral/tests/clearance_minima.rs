@@ -14,7 +14,7 @@ use diametral::simulation::{EventKind, Mode, Motion, Sample, core_state, leg_pro
 use diametral::*;
 
 mod common;
-use common::Lcg;
+use common::{Lcg, golden_max};
 
 const DENSE: usize = 20_000;
 
@@ -148,27 +148,10 @@ fn dense(m: &Motion) -> Dense {
                     hi = dur - h;
                 }
             }
-            let (mut a, mut b_) = ((tau - h).max(lo), (tau + h).min(hi));
-            let g = 0.5 * (5f64.sqrt() - 1.0);
-            let mut x1 = b_ - g * (b_ - a);
-            let mut x2 = a + g * (b_ - a);
-            let (mut f1, mut f2) = (f(x1), f(x2));
-            for _ in 0..80 {
-                if f1 <= f2 {
-                    b_ = x2;
-                    x2 = x1;
-                    f2 = f1;
-                    x1 = b_ - g * (b_ - a);
-                    f1 = f(x1);
-                } else {
-                    a = x1;
-                    x1 = x2;
-                    f1 = f2;
-                    x2 = a + g * (b_ - a);
-                    f2 = f(x2);
-                }
-            }
-            (b, v.min(f1).min(f2))
+            let (a, b_) = ((tau - h).max(lo), (tau + h).min(hi));
+            // The least value: the largest of its negative.
+            let least = -golden_max(|x| -f(x), a, b_);
+            (b, v.min(least))
         })
     });
     Dense { best }
