@@ -49,7 +49,7 @@
 
 use differential_equations::control::ControlFlag;
 use differential_equations::interpolate::Interpolation;
-use differential_equations::methods::ExplicitRungeKutta;
+use differential_equations::methods::{Adaptive, ExplicitRungeKutta, Ordinary};
 use differential_equations::ode::{ODE, solve_ode};
 use differential_equations::solout::Solout;
 use differential_equations::solution::Solution;
@@ -80,6 +80,14 @@ const BREAK_MIN_S: f64 = 1e-12;
 /// Longest Phase II the integration follows [s] (a stall that balances almost exactly on
 /// the upright can take arbitrarily long).
 pub const MAX_DURATION_S: f64 = 60.0;
+
+/// Verner's 9(8) pair with its interpolant on the state (beta, beta-dot, W).
+type Verner98 = ExplicitRungeKutta<Ordinary, Adaptive, f64, [f64; 3], 9, 16, 21>;
+
+/// A fresh [`Verner98`] (tableau built once, step counter zero), copied for each
+/// integration: a constant, like the tableau it holds.
+static VERNER_98: std::sync::LazyLock<Verner98> =
+    std::sync::LazyLock::new(|| Verner98::rkv988e().max_steps(1_000_000));
 
 /// Mass and geometry of core and legs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -849,13 +857,11 @@ impl LegPhaseTwo {
                 let mut y = y0;
                 let mut h0: f64 = 0.0;
                 let ends = system.breakpoints();
-                // One method for all pieces (its `init` restarts it; building its tableau
-                // costs about 15 right-hand sides). Its step counter is not reset by `init`,
-                // so it is not reused across integrations.
-                let mut method = ExplicitRungeKutta::rkv988e()
-                    .rtol(rtol)
-                    .atol(atol)
-                    .max_steps(1_000_000);
+                // One method for all pieces (its `init` restarts it), a copy of the fresh
+                // prototype: its step counter is not reset by `init`, so a method is not
+                // reused across integrations, and building its tableau costs ~17k
+                // instructions where the copy costs ~1k (17 % of an integration).
+                let mut method = VERNER_98.clone().rtol(rtol).atol(atol);
                 for &te in ends.iter().chain(std::iter::once(&MAX_DURATION_S)) {
                     if te <= t0 + BREAK_MIN_S {
                         continue;
