@@ -39,10 +39,11 @@
 //! choice; its dense output in v0.7.0 evaluates the higher-order terms of Hairer's
 //! interpolant with the factors s and 1 - s swapped, an interior error of ~3e-8 where the
 //! steps are accurate to 1e-13, too coarse for event times within 1e-9 s.) Events are
-//! located on the dense output by bracketed Illinois false position to 1e-13 s: touchdown
-//! (beta = 180 deg - theta0, upward), the stall apex (beta-dot = 0, downward), the fall back
-//! after a stall (beta = theta0, downward) and the first ground contact of the core or of
-//! any non-pivot leg end (height below -1e-12 m). Every accepted step is kept as a
+//! located on the dense output to 1e-13 s: touchdown (beta = 180 deg - theta0, upward) and
+//! the fall back after a stall (beta = theta0, downward) by safeguarded Newton with the
+//! interpolated beta-dot as slope (bracket kept), the stall apex (beta-dot = 0, downward)
+//! and the first ground contact of the core or of any non-pivot leg end (height below
+//! -1e-12 m) by bracketed Illinois false position. Every accepted step is kept as a
 //! Hermite interpolant of degree 9 of beta, beta-dot and W (values and derivatives at the
 //! step's ends and three interior points of the dense output), for evaluation at any
 //! instant afterwards.
@@ -659,6 +660,55 @@ impl Recorder<'_> {
     }
 }
 
+/// Root of g on [a, b] with g(a) and g(b) of opposite signs (or g(b) = 0), where `g`
+/// returns g and an estimate of its slope: safeguarded Newton from the secant point, the
+/// bracket kept, a bisection wherever a Newton point would leave it or not halve it; done
+/// when a Newton step is below [`EVENT_TOL_S`] (the slope estimate is the interpolated
+/// beta-dot, within ~1e-10 relative of the interpolated beta's slope, so the point is within
+/// ~1e-20 s plus rounding of the root) or the bracket is narrower than that. Three or four
+/// evaluations where [`locate`] takes about nine.
+fn locate_newton(
+    mut a: f64,
+    mut b: f64,
+    mut fa: f64,
+    fb: f64,
+    g: &mut impl FnMut(f64) -> (f64, f64),
+) -> f64 {
+    if fb == 0.0 {
+        return b;
+    }
+    let mut t = (a * fb - b * fa) / (fb - fa);
+    if !(t > a.min(b) && t < a.max(b)) {
+        t = 0.5 * (a + b);
+    }
+    for _ in 0..200 {
+        let (f, slope) = g(t);
+        if f == 0.0 {
+            return t;
+        }
+        if (f > 0.0) == (fa > 0.0) {
+            a = t;
+            fa = f;
+        } else {
+            b = t;
+        }
+        if (b - a).abs() <= EVENT_TOL_S {
+            return b;
+        }
+        let step = -f / slope;
+        let next = t + step;
+        if next > a.min(b) && next < a.max(b) && step.abs() <= 0.5 * (b - a).abs() {
+            if step.abs() <= EVENT_TOL_S {
+                return next;
+            }
+            t = next;
+        } else {
+            t = 0.5 * (a + b);
+        }
+    }
+    b
+}
+
 /// Root of g on [a, b] with g(a) > 0 >= g(b) (or the reverse), by Illinois false position.
 fn locate(mut a: f64, mut b: f64, mut fa: f64, mut fb: f64, g: &mut impl FnMut(f64) -> f64) -> f64 {
     if fb == 0.0 {
@@ -748,8 +798,11 @@ impl Solout<f64, [f64; 3]> for Recorder<'_> {
         // Touchdown: beta rises through 180 - theta0.
         let (t_a, y_a) = from;
         if y_a[0] < self.beta_end && y_curr[0] >= self.beta_end {
-            let mut g = |t: f64| at(t)[0] - self.beta_end;
-            let td = locate(
+            let mut g = |t: f64| {
+                let y = at(t);
+                (y[0] - self.beta_end, y[1])
+            };
+            let td = locate_newton(
                 t_a,
                 t_curr,
                 y_a[0] - self.beta_end,
@@ -763,8 +816,11 @@ impl Solout<f64, [f64; 3]> for Recorder<'_> {
         }
         // Fall back after a stall: beta returns to theta0.
         if self.apex.is_some() && y_a[0] > self.beta_start && y_curr[0] <= self.beta_start {
-            let mut g = |t: f64| at(t)[0] - self.beta_start;
-            let tf = locate(
+            let mut g = |t: f64| {
+                let y = at(t);
+                (y[0] - self.beta_start, y[1])
+            };
+            let tf = locate_newton(
                 t_a,
                 t_curr,
                 y_a[0] - self.beta_start,
