@@ -1107,3 +1107,42 @@ pub struct LegCycle {
     /// The touchdown impact (`None` after a stall).
     pub touchdown: Option<crate::motion::impact_legs::LegImpact>,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both locators against roots known in closed form (t = asin(v), rising and falling
+    /// brackets), Newton with an exact, a slightly wrong (1e-10 relative, as the interpolated
+    /// beta-dot) and a useless slope (the bisection fallback), counting evaluations.
+    #[test]
+    fn the_locators_find_known_roots_within_the_event_tolerance() {
+        for &v in &[0.05, 0.3, 0.5, 0.77, 0.95] {
+            let root = f64::asin(v);
+            for &(a, b) in &[(0.0, 1.5), (1e-3, root + 1e-3), (root - 0.2, 1.4)] {
+                let (fa, fb) = (a.sin() - v, b.sin() - v);
+                let mut calls = 0;
+                let mut g = |t: f64| {
+                    calls += 1;
+                    t.sin() - v
+                };
+                let t = locate(a, b, fa, fb, &mut g);
+                assert!((t - root).abs() <= EVENT_TOL_S, "Illinois {t} vs {root}");
+                for (slope_error, most) in [(0.0, 8), (1e-10, 8), (f64::NAN, 200)] {
+                    let mut calls = 0;
+                    let mut g = |t: f64| {
+                        calls += 1;
+                        (t.sin() - v, t.cos() * (1.0 + slope_error))
+                    };
+                    let t = locate_newton(a, b, fa, fb, &mut g);
+                    assert!((t - root).abs() <= EVENT_TOL_S, "Newton {t} vs {root}");
+                    assert!(calls <= most, "{calls} evaluations");
+                    // Falling: the same root of the negated function.
+                    let mut h = |t: f64| (v - t.sin(), -t.cos() * (1.0 + slope_error));
+                    let t = locate_newton(a, b, -fa, -fb, &mut h);
+                    assert!((t - root).abs() <= EVENT_TOL_S, "falling {t} vs {root}");
+                }
+            }
+        }
+    }
+}
