@@ -149,19 +149,33 @@ fn solve_cycle_with(
     } else {
         LegPhaseTwo::solve_lean(setup)
     };
-    let touchdown = phase_two.completes().then(|| {
-        let mut at = Kinematics::new(n);
-        phase_two
-            .system()
-            .fill_kinematics(phase_two.duration_s, &phase_two.end_state, &mut at);
-        let unit = phase_one_unit(model, &at, c);
-        touchdown_with_legs(model, im, &at, &unit)
-    });
+    // A trial needs only the duration: its touchdown impact is left to the cycle kept.
+    let touchdown = if store {
+        touchdown_of(model, c, &phase_two)
+    } else {
+        None
+    };
     LegCycle {
         braking,
         phase_two,
         touchdown,
     }
+}
+
+/// The touchdown impact of cycle `c` at the end of `phase_two` (`None` if it stalls).
+fn touchdown_of(
+    model: &Model,
+    c: u32,
+    phase_two: &LegPhaseTwo,
+) -> Option<crate::motion::impact_legs::LegImpact> {
+    phase_two.completes().then(|| {
+        let mut at = Kinematics::new(model.robot.legs as usize);
+        phase_two
+            .system()
+            .fill_kinematics(phase_two.duration_s, &phase_two.end_state, &mut at);
+        let unit = phase_one_unit(model, &at, c);
+        touchdown_with_legs(model, model.gait.impact_model, &at, &unit)
+    })
 }
 
 /// How a cycle's own consistency search ended.
@@ -590,13 +604,22 @@ fn newton_fixed_point(
             return None;
         }
         if change <= FIXED_POINT_TOL_S {
-            // The same integrations, now with their steps where the trial kept none.
+            // The same integrations, now with their steps (and touchdowns) where the trial
+            // kept none.
             *spent += cycles.iter().filter(|c| !c.phase_two.has_steps()).count();
             let cycles: Vec<LegCycle> = cycles
                 .into_iter()
-                .map(|c| LegCycle {
-                    phase_two: c.phase_two.with_steps(),
-                    ..c
+                .enumerate()
+                .map(|(i, c)| {
+                    if c.phase_two.has_steps() {
+                        return c;
+                    }
+                    let phase_two = c.phase_two.with_steps();
+                    LegCycle {
+                        touchdown: touchdown_of(model, i as u32, &phase_two),
+                        phase_two,
+                        ..c
+                    }
                 })
                 .collect();
             let t2: Vec<f64> = cycles.iter().map(|c| c.phase_two.duration_s).collect();
