@@ -749,3 +749,60 @@ fn lean_trial_integrations_equal_the_stored_ones() {
     }
     assert_eq!(seen, (true, true), "a completion and a stall");
 }
+
+/// The fixed point's coarse trials (`solve_coarse`, used while the residual is above
+/// 1e-5 s) end where the integration at the full tolerance ends: the same outcome and
+/// durations within 1e-9 s (documented: within ~3e-10 s, far below the ~1e-8 s residual
+/// the next step leaves), over random robots, gaits and leg masses, completing and
+/// stalling; with fewer right-hand sides in all.
+#[test]
+fn coarse_trials_end_where_the_full_integration_ends() {
+    let mut rng = Lcg(20261221);
+    let (mut worst, mut evals, mut cases, mut stalls) = (0.0f64, (0usize, 0usize), 0, 0);
+    while cases < 60 {
+        let legs = 3 + (rng.next() * 4.0) as u32;
+        let (lo, hi) = theta0_range_deg(legs);
+        let robot = Robot {
+            legs,
+            leg_mass_kg: rng.range(0.1, 2.5),
+            leg_length_m: rng.range(0.8, 1.6),
+            ..paper_robot()
+        };
+        let g = gait(
+            rng.range(lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo)),
+            rng.range(0.15, 1.2),
+        );
+        let Ok(model) = Model::new(&robot, &g) else {
+            continue;
+        };
+        let params = SimulationParams {
+            cycles: 3,
+            sample_rate_hz: 0.0,
+            ..SimulationParams::default()
+        };
+        let run = diametral::motion::run_legs::solve_with_legs(&model, &params);
+        for cyc in &run.cycles {
+            let setup = cyc.phase_two.system().setup().clone();
+            // The lean trial: the stored integration's duration bit for bit (tested above).
+            let full = LegPhaseTwo::solve_lean(setup.clone());
+            let coarse = LegPhaseTwo::solve_coarse(setup);
+            assert_eq!(full.completes(), coarse.completes());
+            assert!(!coarse.has_steps());
+            let d = (full.duration_s - coarse.duration_s).abs();
+            assert!(
+                d <= 1e-9,
+                "{legs} legs: {} vs {}",
+                full.duration_s,
+                coarse.duration_s
+            );
+            worst = worst.max(d);
+            evals.0 += full.evaluations;
+            evals.1 += coarse.evaluations;
+            stalls += usize::from(!full.completes());
+            cases += 1;
+        }
+    }
+    assert!(stalls > 0 && stalls < cases, "{stalls} of {cases} stall");
+    assert!(evals.1 < evals.0, "{evals:?}");
+    eprintln!("coarse trials: worst {worst:.2e} s, evaluations {evals:?}");
+}

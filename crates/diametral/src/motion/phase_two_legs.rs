@@ -70,6 +70,12 @@ use crate::motion::schedule::{LegSchedule, Segment, quintic_blend};
 pub const RTOL: f64 = 3e-11;
 /// Absolute tolerance of the Phase II integration.
 pub const ATOL: f64 = 1e-12;
+/// Relative tolerance of a coarse trial ([`LegPhaseTwo::solve_coarse`]): durations within
+/// ~3e-10 s of [`RTOL`]'s (tests/legmass.rs, 60 random cycles: 3.0e-10 s at worst), with
+/// ~0.7 of the right-hand sides and ~0.6 of the time.
+pub const COARSE_RTOL: f64 = 1e-8;
+/// Absolute tolerance of a coarse trial (in [`ATOL`]'s ratio to [`RTOL`]).
+pub const COARSE_ATOL: f64 = 3e-10;
 /// Event times are located to this many seconds on the dense output.
 pub const EVENT_TOL_S: f64 = 1e-13;
 /// A ground contact is an end (or the core) below this height [m] (negative: rounding at
@@ -855,6 +861,13 @@ impl LegPhaseTwo {
     /// [`LegPhaseTwo::with_steps`] integrates it again with the steps.
     pub fn solve_lean(setup: LegPhaseTwoSetup) -> Self {
         Self::solve_inner(setup, RTOL, ATOL, false)
+    }
+
+    /// [`LegPhaseTwo::solve_lean`] at the coarse tolerance [`COARSE_RTOL`] (durations within
+    /// ~3e-10 s): the fixed point's trials far from it. Not for
+    /// [`LegPhaseTwo::with_steps`], which would keep that tolerance.
+    pub fn solve_coarse(setup: LegPhaseTwoSetup) -> Self {
+        Self::solve_inner(setup, COARSE_RTOL, COARSE_ATOL, false)
     }
 
     /// Whether the steps were kept (always, except after [`LegPhaseTwo::solve_lean`]).

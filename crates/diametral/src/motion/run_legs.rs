@@ -13,7 +13,10 @@
 //! the residual g(x) = F(x) - x with every cycle integrated on the schedule of x, a
 //! finite-difference Jacobian at the guess (banded: cycle c's plans involve only the
 //! durations within N - 2 cycles of it), then Broyden's updates; converged when
-//! max |g| <= [`FIXED_POINT_TOL_S`] (about 5 steps and 25 integrations for 3 cycles, and
+//! max |g| <= [`FIXED_POINT_TOL_S`] (the first guess, the Jacobian and the steps from a
+//! residual above 1e-5 s integrated coarsely, [`LegPhaseTwo::solve_coarse`]: ~3e-10 s in a
+//! duration, far below the residuals they lead to; the last steps at the full tolerance;
+//! about 4 steps and 22 integrations for 3 cycles, and
 //! it also converges next to the least rate, where the sweeps below contract by only ~0.6
 //! per sweep). It hands over to the Gauss-Seidel sweeps when a cycle stalls (at the guess
 //! or on every halving of a step) or it stops making progress (below the fold of the
@@ -123,17 +126,30 @@ fn schedule_of(motion: &mut Motion, spans: Vec<CycleSpan>) -> LegSchedule {
 
 /// Solves cycle `c` (Phase I from the profile, braking, Phase II, touchdown) on `schedule`.
 fn solve_cycle(model: &Model, schedule: &LegSchedule, c: u32, t1s: f64) -> LegCycle {
-    solve_cycle_with(model, schedule, c, t1s, true)
+    solve_cycle_with(model, schedule, c, t1s, Trial::Kept)
 }
 
-/// [`solve_cycle`]; without `store` the Phase II keeps no steps
-/// ([`LegPhaseTwo::solve_lean`]: a trial of the fixed point).
+/// How a cycle of the fixed point is integrated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Trial {
+    /// At [`crate::motion::phase_two_legs::COARSE_RTOL`], no steps kept ([`LegPhaseTwo::solve_coarse`]): far from the fixed
+    /// point, where the residual is much larger than this integration's error.
+    Coarse,
+    /// At the integration's tolerance, no steps kept ([`LegPhaseTwo::solve_lean`]).
+    Lean,
+    /// At the integration's tolerance, the steps and the touchdown impact kept: a cycle of
+    /// the run.
+    Kept,
+}
+
+/// [`solve_cycle`] integrated as `trial` says (the touchdown impact only for a kept cycle:
+/// the trials' residual needs only the duration).
 fn solve_cycle_with(
     model: &Model,
     schedule: &LegSchedule,
     c: u32,
     t1s: f64,
-    store: bool,
+    trial: Trial,
 ) -> LegCycle {
     let p1 = &model.phase_one;
     let t1 = p1.duration_s();
@@ -144,16 +160,14 @@ fn solve_cycle_with(
     // At the braking instant the lifted leg's plan starts; the other free legs are mid-move.
     let braking = braking_with_legs(model, im, &before);
     let setup = LegPhaseTwoSetup::for_cycle(model, schedule, c, t1s + t1, braking.rate_after);
-    let phase_two = if store {
-        LegPhaseTwo::solve(setup)
-    } else {
-        LegPhaseTwo::solve_lean(setup)
+    let phase_two = match trial {
+        Trial::Coarse => LegPhaseTwo::solve_coarse(setup),
+        Trial::Lean => LegPhaseTwo::solve_lean(setup),
+        Trial::Kept => LegPhaseTwo::solve(setup),
     };
-    // A trial needs only the duration: its touchdown impact is left to the cycle kept.
-    let touchdown = if store {
-        touchdown_of(model, c, &phase_two)
-    } else {
-        None
+    let touchdown = match trial {
+        Trial::Kept => touchdown_of(model, c, &phase_two),
+        Trial::Coarse | Trial::Lean => None,
     };
     LegCycle {
         braking,
@@ -449,7 +463,7 @@ fn evaluate_all(
     x: &[f64],
     only: Option<(usize, usize)>,
     base: Option<&[LegCycle]>,
-    store: bool,
+    trial: Trial,
 ) -> Option<Vec<LegCycle>> {
     if x.iter().any(|&d| !(d > 0.0 && d < MAX_DURATION_S)) {
         return None;
@@ -461,7 +475,7 @@ fn evaluate_all(
     for (c, &t1s) in starts.iter().enumerate() {
         let cyc = match (only, base) {
             (Some((lo, hi)), Some(b)) if c < lo || c > hi => b[c].clone(),
-            _ => solve_cycle_with(model, &schedule, c as u32, t1s, store),
+            _ => solve_cycle_with(model, &schedule, c as u32, t1s, trial),
         };
         if !cyc.phase_two.completes() {
             return None;
@@ -525,6 +539,11 @@ const NEWTON_MAX_EVALS: usize = 24;
 const NEWTON_STORE_S: f64 = 1e-8;
 /// Steps without a new least residual after which the quasi-Newton iteration gives up.
 const NEWTON_STUCK: usize = 3;
+/// A step from a residual above this [s] is integrated coarsely ([`Trial::Coarse`]), and
+/// so are the first guess and the Jacobian: the step contracts the residual by ~1e-3, so
+/// the next residual is above ~1e-8 s, some thirty times the coarse integration's error
+/// in a duration (within ~3e-10 s). The converged run's integrations are never coarse.
+const NEWTON_COARSE_S: f64 = 1e-5;
 
 /// The result of the quasi-Newton iteration on the schedule's fixed point.
 struct NewtonRun {
@@ -558,8 +577,11 @@ fn newton_fixed_point(
     let band = (model.robot.legs as usize).saturating_sub(2);
     let mut x = guess.to_vec();
     *spent += k;
-    // The trials keep no steps until the iteration is about to converge.
-    let mut cycles = evaluate_all(motion, model, &x, None, None, false)?;
+    // The trials keep no steps until the iteration is about to converge, and are coarse
+    // while the residual is large (the first guess, the massless timing, is 1e-3..1e-1 s
+    // off).
+    let mut trial = Trial::Coarse;
+    let mut cycles = evaluate_all(motion, model, &x, None, None, trial)?;
     let mut g = residual(&cycles, &x);
     let budget = NEWTON_MAX_EVALS * k;
     // The Jacobian of g at x, column by column.
@@ -567,6 +589,7 @@ fn newton_fixed_point(
                     x: &[f64],
                     g: &[f64],
                     cycles: &[LegCycle],
+                    trial: Trial,
                     spent: &mut usize|
      -> Option<Vec<Vec<f64>>> {
         let mut jac = vec![vec![0.0; k]; k];
@@ -576,7 +599,8 @@ fn newton_fixed_point(
             let h = JACOBIAN_STEP_S;
             xp[j] += h;
             *spent += hi - lo + 1;
-            let cp = evaluate_all(motion, model, &xp, Some((lo, hi)), Some(cycles), false)?;
+            // At the accuracy of the base point (a difference of like integrations).
+            let cp = evaluate_all(motion, model, &xp, Some((lo, hi)), Some(cycles), trial)?;
             let gp = residual(&cp, &xp);
             for i in 0..k {
                 jac[i][j] = (gp[i] - g[i]) / h;
@@ -585,7 +609,7 @@ fn newton_fixed_point(
         Some(jac)
     };
     let start = *spent;
-    let mut jac = jacobian(motion, &x, &g, &cycles, spent)?;
+    let mut jac = jacobian(motion, &x, &g, &cycles, trial, spent)?;
     let mut iterations = 0;
     let mut best = f64::INFINITY;
     let mut stuck = 0;
@@ -602,6 +626,15 @@ fn newton_fixed_point(
         }
         if stuck >= NEWTON_STUCK || *spent - start > budget {
             return None;
+        }
+        if change <= FIXED_POINT_TOL_S && trial == Trial::Coarse {
+            // Converged as far as a coarse integration can tell: the same point again at
+            // the integration's tolerance decides.
+            *spent += k;
+            trial = Trial::Lean;
+            cycles = evaluate_all(motion, model, &x, None, None, trial)?;
+            g = residual(&cycles, &x);
+            continue;
         }
         if change <= FIXED_POINT_TOL_S {
             // The same integrations, now with their steps (and touchdowns) where the trial
@@ -637,12 +670,18 @@ fn newton_fixed_point(
         let step = solve_linear(jac.clone(), g.iter().map(|v| -v).collect())?;
         // Halve the step while it leads to a stall.
         let mut scale = 1.0;
-        let (xn, cn) = loop {
+        let (xn, cn, next) = loop {
             let xn: Vec<f64> = x.iter().zip(&step).map(|(a, s)| a + scale * s).collect();
             *spent += k;
-            let store = change < NEWTON_STORE_S;
-            if let Some(cn) = evaluate_all(motion, model, &xn, None, None, store) {
-                break (xn, cn);
+            let next = if change > NEWTON_COARSE_S {
+                Trial::Coarse
+            } else if change < NEWTON_STORE_S {
+                Trial::Kept
+            } else {
+                Trial::Lean
+            };
+            if let Some(cn) = evaluate_all(motion, model, &xn, None, None, next) {
+                break (xn, cn, next);
             }
             scale *= 0.5;
             if scale < 0.1 {
@@ -651,10 +690,12 @@ fn newton_fixed_point(
         };
         iterations += 1;
         let gn = residual(&cn, &xn);
-        // Broyden's update: jac += (dg - jac s) s^T / (s^T s).
+        // Broyden's update: jac += (dg - jac s) s^T / (s^T s); not across a change of
+        // accuracy, whose difference of errors (~1e-10 s) is not the Jacobian's.
         let s: Vec<f64> = xn.iter().zip(&x).map(|(a, b)| a - b).collect();
         let ss: f64 = s.iter().map(|v| v * v).sum();
-        if ss > 0.0 {
+        let like = (next == Trial::Coarse) == (trial == Trial::Coarse);
+        if ss > 0.0 && like {
             for i in 0..k {
                 let js: f64 = (0..k).map(|j| jac[i][j] * s[j]).sum();
                 let r = (gn[i] - g[i] - js) / ss;
@@ -666,6 +707,7 @@ fn newton_fixed_point(
         x = xn;
         g = gn;
         cycles = cn;
+        trial = next;
     }
 }
 
