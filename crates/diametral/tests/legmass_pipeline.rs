@@ -371,13 +371,16 @@ fn design_limits_least_rate_with_leg_mass_agrees_with_simulate() {
 /// The actuator input from the energy identity (W_I = Delta E over Phase I for the rigid
 /// models, W_II the work integrated with the Phase II motion, the speed jump from the
 /// whole robot's touchdown) equals the energy table's adaptive quadrature of F_m p-dot,
-/// cycle by cycle, with leg mass (completing and stalled runs); `particle` keeps the
-/// quadrature.
+/// cycle by cycle, with leg mass (completing and stalled runs); for `particle` (no
+/// identity) the summary's quadrature of the Phase I work alone (one initial panel, the
+/// Phase II work from the motion) equals the table's (four initial panels, Phase II
+/// integrated too).
 #[test]
 fn actuator_input_with_leg_mass_from_the_energy_identity_is_the_quadratures() {
-    use diametral::energy::{cycle_input_exact, energy_table};
-    use diametral::forces::ForceModel;
+    use diametral::energy::{cycle_input_exact, cycle_input_quadrature, energy_table};
+    use diametral::forces::{ForceModel, ForceSolver, LegForce};
     let mut checked = 0;
+    let mut quadratures = 0;
     let mut worst: f64 = 0.0;
     for (mr, rate, im) in [
         (0.5, 0.3, ImpactModel::Paper),
@@ -394,6 +397,25 @@ fn actuator_input_with_leg_mass_from_the_energy_identity_is_the_quadratures() {
                 let exact = cycle_input_exact(&motion, c as u32, fm, &mut kin);
                 if !fm.is_rigid() {
                     assert!(exact.is_none());
+                    let mut solver = ForceSolver::new(&m);
+                    let mut legs = vec![LegForce::default(); m.robot.legs as usize];
+                    let (w, d) = cycle_input_quadrature(
+                        &motion,
+                        c as u32,
+                        fm,
+                        &mut kin,
+                        &mut solver,
+                        &mut legs,
+                    );
+                    let scale = row.phase1_work_j.abs() + row.phase2_work_j.abs() + 1.0;
+                    assert!(
+                        (w - row.input_j).abs() < 1e-9 * scale,
+                        "M_r {mr} {rate} {im:?} particle cycle {c}: {w} vs {}",
+                        row.input_j
+                    );
+                    assert_eq!(d, row.distance_m);
+                    worst = worst.max((w - row.input_j).abs() / scale);
+                    quadratures += 1;
                     continue;
                 }
                 let (w, d) = exact.expect("rigid model");
@@ -409,6 +431,12 @@ fn actuator_input_with_leg_mass_from_the_energy_identity_is_the_quadratures() {
             }
         }
     }
-    assert!(checked >= 10, "{checked}");
-    eprintln!("identity vs quadrature: {checked} cycles, worst {worst:.1e} relative");
+    assert!(
+        checked >= 10 && quadratures >= 10,
+        "{checked} {quadratures}"
+    );
+    eprintln!(
+        "identity / summary quadrature vs table: {checked} + {quadratures} cycles, worst \
+         {worst:.1e} relative"
+    );
 }

@@ -224,7 +224,8 @@ pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
 
 /// Gauss-Legendre points per panel.
 const GL_POINTS: usize = 20;
-/// Initial panels per smooth piece of a phase.
+/// Initial panels per smooth piece of a phase (the energy table's; the summary's Phase I
+/// work starts from one, [`phase_one_work`]).
 const GL_PANELS: usize = 4;
 /// Relative tolerance of the adaptive quadrature (against the integral of |integrand|).
 const GL_RTOL: f64 = 1e-12;
@@ -236,6 +237,9 @@ const GL_NOISE: f64 = 1e-11;
 const GL_MAX_DEPTH: u32 = 24;
 /// Most panels refined in one integral.
 const GL_MAX_PANELS: usize = 4_000;
+
+/// The Gauss-Legendre rule of [`GL_POINTS`] points (a constant table, built once).
+static GAUSS_LEGENDRE: std::sync::LazyLock<Quad> = std::sync::LazyLock::new(Quad::new);
 
 /// Adaptive composite Gauss-Legendre quadrature of a vector integrand.
 struct Quad {
@@ -259,13 +263,15 @@ impl Quad {
     /// `energy_scale_j` floors the tolerance at GL_RTOL of the robot's energy scale (its
     /// weight times the leg length): an integral far below it (the Phase II work of
     /// near-massless legs) is accepted at that absolute accuracy instead of being refined
-    /// through its own rounding noise up to the panel budget.
+    /// through its own rounding noise up to the panel budget. Each smooth piece starts as
+    /// `initial_panels` panels.
     #[allow(clippy::too_many_arguments)]
     fn integrate(
         &self,
         a: f64,
         b: f64,
         breaks: &[f64],
+        initial_panels: usize,
         dim: usize,
         controlled: usize,
         energy_scale_j: f64,
@@ -295,8 +301,8 @@ impl Quad {
         let mut stack: Vec<(f64, f64, Vec<f64>, u32)> = Vec::new();
         let mut scale = 0.0;
         for win in pts.windows(2) {
-            let h = (win[1] - win[0]) / GL_PANELS as f64;
-            for p in 0..GL_PANELS {
+            let h = (win[1] - win[0]) / initial_panels as f64;
+            for p in 0..initial_panels {
                 let (lo, hi) = (win[0] + h * p as f64, win[0] + h * (p + 1) as f64);
                 let mut est = vec![0.0; dim];
                 panel(lo, hi, &mut est, &mut scale);
@@ -358,7 +364,7 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
     if sim.spans.is_empty() {
         return table;
     }
-    let quad = Quad::new();
+    let quad = &*GAUSS_LEGENDRE;
     let mut kin = Kinematics::new(n);
     let mut solver = ForceSolver::new(model);
     let mut legs = vec![LegForce::default(); n];
@@ -397,15 +403,23 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
                 (w, *pos, *err)
             }
             _ => {
-                let (v, err) =
-                    quad.integrate(0.0, t1, &breaks, n + 1, n, energy_scale, &mut |tau, out| {
+                let (v, err) = quad.integrate(
+                    0.0,
+                    t1,
+                    &breaks,
+                    GL_PANELS,
+                    n + 1,
+                    n,
+                    energy_scale,
+                    &mut |tau, out| {
                         kinematics_at(sim, Mode::PhaseOne, c, tau, &mut kin);
                         solver.solve(&kin, force_model, &mut legs);
                         for (o, l) in out.iter_mut().zip(&legs) {
                             *o = l.power_w;
                         }
                         out[n] = legs.iter().map(|l| l.power_w.max(0.0)).sum();
-                    });
+                    },
+                );
                 let w = v[..n].to_vec();
                 if !has_leg_mass {
                     phase1_cache =
@@ -426,12 +440,21 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
                 PhaseTwoEnd::Stall { .. } => Vec::new(),
                 PhaseTwoEnd::Touchdown { .. } => Vec::new(),
             };
-            let (v, err) = quad.integrate(0.0, t2, &apex, 2, 2, energy_scale, &mut |tau, out| {
-                kinematics_at(sim, Mode::PhaseTwo, c, tau, &mut kin);
-                let f = solver.solve(&kin, force_model, &mut legs);
-                out[0] = legs.iter().map(|l| l.power_w).sum::<f64>();
-                out[1] = f.residual_moment_nm * kin.spin;
-            });
+            let (v, err) = quad.integrate(
+                0.0,
+                t2,
+                &apex,
+                GL_PANELS,
+                2,
+                2,
+                energy_scale,
+                &mut |tau, out| {
+                    kinematics_at(sim, Mode::PhaseTwo, c, tau, &mut kin);
+                    let f = solver.solve(&kin, force_model, &mut legs);
+                    out[0] = legs.iter().map(|l| l.power_w).sum::<f64>();
+                    out[1] = f.residual_moment_nm * kin.spin;
+                },
+            );
             w2 = v[0];
             wres = v[1];
             quad_err += err;
@@ -527,8 +550,8 @@ pub fn energy_table(sim: &Motion, force_model: ForceModel) -> EnergyTable {
 /// forces follow from each free leg's axial Newton equation whatever the force model.
 /// E_jump is the jump from the state the touchdown leaves (the whole robot's impact with
 /// leg mass) to the profile's start. Returns `None` for the `particle` model with leg mass
-/// (its shortfall has no such form; use the [`energy_table`] quadrature). The table's
-/// quadrature is the test oracle of this identity.
+/// (its shortfall has no such form: [`cycle_input_quadrature`] integrates its Phase I work).
+/// The table's quadrature is the test oracle of this identity.
 pub fn cycle_input_exact(
     sim: &Motion,
     c: u32,
@@ -538,11 +561,7 @@ pub fn cycle_input_exact(
     let model = &sim.model;
     let span = &sim.spans[c as usize];
     let leg_mass = model.robot.leg_mass_kg > 0.0;
-    if leg_mass && !force_model.is_rigid() {
-        return None;
-    }
-    let legs = sim.leg_cycle(c);
-    if leg_mass && legs.is_none() {
+    if leg_mass && (!force_model.is_rigid() || sim.leg_cycle(c).is_none()) {
         return None;
     }
     let t1 = span.t1e - span.t1s;
@@ -557,13 +576,74 @@ pub fn cycle_input_exact(
         let ic = model.mass.inertia_kgm2;
         work -= 0.5 * ic * spin_e * spin_e - 0.5 * ic * spin_s * spin_s;
     }
+    Some(cycle_input_from(sim, c, work, kin))
+}
+
+/// [`cycle_input_exact`] where it has no exact form (the `particle` model with leg mass):
+/// the Phase I work by quadrature ([`phase_one_work`]), the rest (W_II, E_jump) as there.
+/// `solver` and `legs` are scratch for `sim`'s model.
+pub fn cycle_input_quadrature(
+    sim: &Motion,
+    c: u32,
+    force_model: ForceModel,
+    kin: &mut Kinematics,
+    solver: &mut ForceSolver,
+    legs: &mut [LegForce],
+) -> (f64, f64) {
+    let work = phase_one_work(sim, c, force_model, kin, solver, legs);
+    cycle_input_from(sim, c, work, kin)
+}
+
+/// The actuator work over solved cycle `c`'s Phase I under `force_model` [J]: the adaptive
+/// Gauss-Legendre quadrature of sum_k F_m p-dot of the energy table, started from one panel
+/// per smooth piece of the profile instead of the table's four (a smooth Phase I is then
+/// accepted after 60 evaluations instead of 240; the same acceptance test and tolerance).
+pub fn phase_one_work(
+    sim: &Motion,
+    c: u32,
+    force_model: ForceModel,
+    kin: &mut Kinematics,
+    solver: &mut ForceSolver,
+    legs: &mut [LegForce],
+) -> f64 {
+    let model = &sim.model;
+    let robot = &model.robot;
+    let n = robot.legs as usize;
+    let span = &sim.spans[c as usize];
+    let t1 = span.t1e - span.t1s;
+    let weight = (model.mass.mass_kg + robot.leg_mass_kg * n as f64) * robot.gravity_mps2;
+    let breaks = profile_breaks(&model.gait.profile, model.phase_one.duration_s());
+    let (v, _) = GAUSS_LEGENDRE.integrate(
+        0.0,
+        t1,
+        &breaks,
+        1,
+        1,
+        1,
+        weight * robot.leg_length_m,
+        &mut |tau, out| {
+            kinematics_at(sim, Mode::PhaseOne, c, tau, kin);
+            solver.solve(kin, force_model, legs);
+            out[0] = legs.iter().map(|l| l.power_w).sum();
+        },
+    );
+    v[0]
+}
+
+/// Actuator input of solved cycle `c` and its travel from its Phase I work `work` [J]:
+/// plus the Phase II work the integration carries (leg mass) and the speed jump after the
+/// touchdown.
+fn cycle_input_from(sim: &Motion, c: u32, mut work: f64, kin: &mut Kinematics) -> (f64, f64) {
+    let model = &sim.model;
+    let span = &sim.spans[c as usize];
+    let legs = sim.leg_cycle(c);
     if let Some(lc) = legs
         && span.t2e > span.t1e
     {
         work += lc.phase_two.work_j;
     }
     let PhaseTwoEnd::Touchdown { beta_rate, .. } = sim.phase_two_end(c) else {
-        return Some((work, 0.0));
+        return (work, 0.0);
     };
     let p1 = &model.phase_one;
     let rate_after = match legs.and_then(|lc| lc.touchdown) {
@@ -580,8 +660,8 @@ pub fn cycle_input_exact(
     let start = p1.state(0.0);
     fill_phase_one(sim, c + 1, span.t2e, 0.0, &start, kin);
     let e_next = mechanical_energy(model, kin);
-    Some((
+    (
         work + (e_next.total_j - e_left.total_j),
         model.geometry.step_length_m,
-    ))
+    )
 }

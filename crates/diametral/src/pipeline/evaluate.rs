@@ -14,7 +14,7 @@ use crate::analysis::check_kind::{
     Check, CheckKind, CheckValue, DynamicExtrema, ForceMeasure, Measurements, StaticMeasure,
 };
 use crate::analysis::checks::{ClearanceScratch, dynamic_extrema_with, static_measure};
-use crate::analysis::energy::{cycle_input_exact, energy_table};
+use crate::analysis::energy::{cycle_input_exact, cycle_input_quadrature, energy_table};
 use crate::analysis::forces::analysis::{ForceWorkspace, force_measure};
 use crate::analysis::forces::config::ForceConfig;
 use crate::error::ParamError;
@@ -249,11 +249,16 @@ fn cost_of_transport(
         (model.mass.mass_kg + robot.leg_mass_kg * f64::from(robot.legs)) * robot.gravity_mps2;
     let rep = motion.repetition;
     let (mut input, mut distance) = (0.0, 0.0);
-    // The quadrature only where the identity has no exact form (`particle` with leg mass).
+    // The quadrature only where the identity has no exact form (`particle` with leg mass):
+    // of the Phase I work alone (the Phase II work comes with the motion).
     let mut table = None;
     for c in 0..motion.spans.len() as u32 {
         let (w, dist) = match cycle_input_exact(motion, c, config.model, ws.kinematics(model)) {
             Some(x) => x,
+            None if motion.leg_cycle(c).is_some() => {
+                let (kin, solver, legs) = ws.parts(model);
+                cycle_input_quadrature(motion, c, config.model, kin, solver, legs)
+            }
             None => {
                 let t = table.get_or_insert_with(|| energy_table(motion, config.model));
                 (

@@ -420,6 +420,18 @@ impl ForceWorkspace {
         self.kin.as_mut().expect("set above")
     }
 
+    /// The kinematics buffer, a solver and the per-leg forces, for `model`.
+    pub fn parts(
+        &mut self,
+        model: &crate::model::Model,
+    ) -> (&mut Kinematics, &mut ForceSolver, &mut [LegForce]) {
+        self.prepare(model);
+        let (Some(kin), Some(solver)) = (self.kin.as_mut(), self.solver.as_mut()) else {
+            unreachable!("prepared above")
+        };
+        (kin, solver, &mut self.legs[..])
+    }
+
     fn prepare(&mut self, model: &crate::model::Model) {
         let n = model.robot.legs as usize;
         if self.kin.as_ref().is_none_or(|k| k.legs.len() != n) {
