@@ -38,6 +38,11 @@ impl Vec2 {
         let (s, c) = a.sin_cos();
         Self::new(c, s)
     }
+    /// Rotated by the angle whose unit vector is `r` = (cos a, sin a) (a complex product:
+    /// `polar(x).rotated(polar(a))` is `polar(x + a)` to a few ulps, without trigonometry).
+    pub fn rotated(self, r: Self) -> Self {
+        Self::new(self.z * r.z - self.y * r.y, self.z * r.y + self.y * r.z)
+    }
     /// Rotated by +90 degrees.
     pub fn perp(self) -> Self {
         Self::new(-self.y, self.z)

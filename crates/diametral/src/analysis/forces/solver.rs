@@ -121,6 +121,8 @@ pub struct ForceSolver {
     offset: f64,
     gravity: Vec2,
     phi: f64,
+    /// (cos, sin)(k phi) for each leg k: leg k's axis is the first leg's rotated by it.
+    leg_turn: Vec<Vec2>,
     skip_massless: bool,
     scratch: Vec<LegScratch>,
     // prepared per instant
@@ -144,6 +146,9 @@ impl ForceSolver {
             offset: robot.core_radius_m - 0.5 * l,
             gravity: Vec2::new(0.0, -robot.gravity_mps2),
             phi: model.geometry.phi_rad,
+            leg_turn: (0..robot.legs)
+                .map(|k| Vec2::polar(f64::from(k) * model.geometry.phi_rad))
+                .collect(),
             skip_massless: mr == 0.0,
             scratch: vec![LegScratch::default(); robot.legs as usize],
             f_b: Vec2::default(),
@@ -190,8 +195,25 @@ impl ForceSolver {
                 self.scratch[c.leg].u = self.axis(kin, c.leg);
             }
         } else {
-            for (k, (s, lm)) in self.scratch.iter_mut().zip(&kin.legs).enumerate() {
-                s.u = Vec2::polar(kin.angle_rad + k as f64 * self.phi);
+            // With leg mass one sine and cosine per instant: leg k's axis is leg 0's turned
+            // by k phi. With M_r = 0 (`with_leg_dynamics`) the massless branch's axes, bit
+            // for bit (tests/forces.rs; the outputs' rounding-level transverse forces and
+            // couples, whose instants are arbitrary, stay as they were).
+            let u0 = Vec2::polar(kin.angle_rad);
+            let turned = self.mr > 0.0;
+            let phi = self.phi;
+            for (k, ((s, lm), &turn)) in self
+                .scratch
+                .iter_mut()
+                .zip(&kin.legs)
+                .zip(&self.leg_turn)
+                .enumerate()
+            {
+                s.u = if turned {
+                    u0.rotated(turn)
+                } else {
+                    Vec2::polar(kin.angle_rad + k as f64 * phi)
+                };
                 s.b = Vec2::default();
                 s.t = 0.0;
                 // Leg centre x = C + d u:
