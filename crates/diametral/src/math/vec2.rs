@@ -73,3 +73,31 @@ impl Neg for Vec2 {
         Self::new(-self.z, -self.y)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A unit vector turned by `rotated` is the unit vector of the summed angle (the sine
+    /// and cosine of the sum) to a few ulps, over angles of every quadrant; a general
+    /// vector keeps its length.
+    #[test]
+    fn rotated_adds_the_angles() {
+        let mut worst: f64 = 0.0;
+        for i in 0..200 {
+            let x = -7.0 + 0.0713 * f64::from(i);
+            for k in 0..13 {
+                let a = f64::from(k) * std::f64::consts::PI / 6.5;
+                let d = Vec2::polar(x).rotated(Vec2::polar(a)) - Vec2::polar(x + a);
+                worst = worst.max(d.norm());
+            }
+        }
+        assert!(worst < 1e-15 * (1.0 + 14.0), "{worst}");
+        let v = Vec2::new(3.0, -4.0).rotated(Vec2::polar(1.1));
+        assert!((v.norm() - 5.0).abs() < 1e-14);
+        assert_eq!(
+            Vec2::new(2.0, 1.0).rotated(Vec2::new(0.0, 1.0)),
+            Vec2::new(-1.0, 2.0)
+        );
+    }
+}
