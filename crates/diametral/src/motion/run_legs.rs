@@ -16,7 +16,7 @@
 //! max |g| <= [`FIXED_POINT_TOL_S`] (the first guess, the Jacobian and the steps from a
 //! residual above 1e-5 s integrated coarsely, [`LegPhaseTwo::solve_coarse`]: ~3e-10 s in a
 //! duration, far below the residuals they lead to; the last steps at the full tolerance;
-//! about 4 steps and 22 integrations for 3 cycles, and
+//! 4-5 steps and 22-25 integrations for 3 cycles of the paper robot, and
 //! it also converges next to the least rate, where the sweeps below contract by only ~0.6
 //! per sweep). It hands over to the Gauss-Seidel sweeps when a cycle stalls (at the guess
 //! or on every halving of a step) or it stops making progress (below the fold of the
