@@ -395,30 +395,16 @@ fn actuator_input_with_leg_mass_from_the_energy_identity_is_the_quadratures() {
             let mut kin = Kinematics::new(m.robot.legs as usize);
             for (c, row) in table.cycles.iter().enumerate() {
                 let exact = cycle_input_exact(&motion, c as u32, fm, &mut kin);
-                if !fm.is_rigid() {
+                let (w, d) = if fm.is_rigid() {
+                    checked += 1;
+                    exact.expect("rigid model")
+                } else {
                     assert!(exact.is_none());
+                    quadratures += 1;
                     let mut solver = ForceSolver::new(&m);
                     let mut legs = vec![LegForce::default(); m.robot.legs as usize];
-                    let (w, d) = cycle_input_quadrature(
-                        &motion,
-                        c as u32,
-                        fm,
-                        &mut kin,
-                        &mut solver,
-                        &mut legs,
-                    );
-                    let scale = row.phase1_work_j.abs() + row.phase2_work_j.abs() + 1.0;
-                    assert!(
-                        (w - row.input_j).abs() < 1e-9 * scale,
-                        "M_r {mr} {rate} {im:?} particle cycle {c}: {w} vs {}",
-                        row.input_j
-                    );
-                    assert_eq!(d, row.distance_m);
-                    worst = worst.max((w - row.input_j).abs() / scale);
-                    quadratures += 1;
-                    continue;
-                }
-                let (w, d) = exact.expect("rigid model");
+                    cycle_input_quadrature(&motion, c as u32, fm, &mut kin, &mut solver, &mut legs)
+                };
                 let scale = row.phase1_work_j.abs() + row.phase2_work_j.abs() + 1.0;
                 assert!(
                     (w - row.input_j).abs() < 1e-9 * scale,
@@ -427,7 +413,6 @@ fn actuator_input_with_leg_mass_from_the_energy_identity_is_the_quadratures() {
                 );
                 assert_eq!(d, row.distance_m);
                 worst = worst.max((w - row.input_j).abs() / scale);
-                checked += 1;
             }
         }
     }
