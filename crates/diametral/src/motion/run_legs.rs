@@ -132,8 +132,9 @@ fn solve_cycle(model: &Model, schedule: &LegSchedule, c: u32, t1s: f64) -> LegCy
 /// How a cycle of the fixed point is integrated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Trial {
-    /// At [`crate::motion::phase_two_legs::COARSE_RTOL`], no steps kept ([`LegPhaseTwo::solve_coarse`]): far from the fixed
-    /// point, where the residual is much larger than this integration's error.
+    /// At [`crate::motion::phase_two_legs::COARSE_RTOL`], no steps kept
+    /// ([`LegPhaseTwo::solve_coarse`]): far from the fixed point, where the residual is much
+    /// larger than this integration's error.
     Coarse,
     /// At the integration's tolerance, no steps kept ([`LegPhaseTwo::solve_lean`]).
     Lean,
