@@ -2,7 +2,8 @@
 //! Phase II integration with events and touchdown, solved as a fixed point over the leg
 //! schedule, on the paper's robot (N = 3, theta0 = 70 deg, 0.3 m/s, K = 3 cycles) at
 //! M_r = 0.5, 1 and 2 kg; the summary evaluation with every check (the `design` bench's
-//! evaluation, forces included) at 1 kg; and one Phase II integration alone.
+//! evaluation, forces included) at 1 kg, under the default force model and under
+//! `particle`; and one Phase II integration alone.
 use criterion::{Criterion, criterion_group, criterion_main};
 use diametral::motion::phase_two_legs::{LegPhaseTwo, LegPhaseTwoSetup};
 use diametral::motion::run::solve;
@@ -47,6 +48,24 @@ fn bench(c: &mut Criterion) {
                 black_box(&m.gait),
                 &params,
                 &forces,
+                &mut ws,
+            )
+            .unwrap()
+        })
+    });
+    // The paper presets' `particle` model, whose cost of transport has no energy identity
+    // with leg mass (its Phase I work is integrated).
+    let particle = forces::ForceConfig {
+        model: forces::ForceModel::Particle,
+        ..forces::ForceConfig::default()
+    };
+    c.bench_function("evaluate_design_with_legs_n3_3_cycles_mr1_particle", |b| {
+        b.iter(|| {
+            evaluate_design_with(
+                black_box(&m.robot),
+                black_box(&m.gait),
+                &params,
+                &particle,
                 &mut ws,
             )
             .unwrap()
