@@ -1,7 +1,8 @@
 //! A fixed number of summary evaluations with every check (the `design` benchmark's N = 3,
 //! K = 3 design), for instruction counting: `valgrind --tool=callgrind
-//! target/release/examples/eval_profile [ITERATIONS] [LEGS] [CYCLES] [LEG_MASS_KG]` (with a
-//! leg mass > 0: the motion of the whole robot, `motion::run_legs`).
+//! target/release/examples/eval_profile [ITERATIONS] [LEGS] [CYCLES] [LEG_MASS_KG]
+//! [FORCE_MODEL]` (with a leg mass > 0: the motion of the whole robot, `motion::run_legs`;
+//! the force model by name, default the library's).
 use diametral::forces::ForceConfig;
 use diametral::*;
 
@@ -11,6 +12,13 @@ fn main() {
     let legs: u32 = args.next().and_then(|a| a.parse().ok()).unwrap_or(3);
     let cycles: u32 = args.next().and_then(|a| a.parse().ok()).unwrap_or(3);
     let leg_mass_kg: f64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(0.0);
+    let forces = ForceConfig {
+        model: args
+            .next()
+            .map(|a| a.parse().expect("a force model: particle, min_norm or min_friction"))
+            .unwrap_or(ForceConfig::default().model),
+        ..ForceConfig::default()
+    };
     let robot = Robot {
         legs,
         leg_mass_kg,
@@ -37,7 +45,7 @@ fn main() {
     let mut feasible = 0;
     let start = std::time::Instant::now();
     for _ in 0..iterations {
-        let s = evaluate_design_with(&robot, &gait, &params, &ForceConfig::default(), &mut ws)
+        let s = evaluate_design_with(&robot, &gait, &params, &forces, &mut ws)
             .expect("valid design");
         feasible += usize::from(s.feasible);
     }
