@@ -15,7 +15,10 @@ fn main() {
     let forces = ForceConfig {
         model: args
             .next()
-            .map(|a| a.parse().expect("a force model: particle, min_norm or min_friction"))
+            .map(|a| {
+                a.parse()
+                    .expect("a force model: particle, min_norm or min_friction")
+            })
             .unwrap_or(ForceConfig::default().model),
         ..ForceConfig::default()
     };
@@ -45,8 +48,8 @@ fn main() {
     let mut feasible = 0;
     let start = std::time::Instant::now();
     for _ in 0..iterations {
-        let s = evaluate_design_with(&robot, &gait, &params, &forces, &mut ws)
-            .expect("valid design");
+        let s =
+            evaluate_design_with(&robot, &gait, &params, &forces, &mut ws).expect("valid design");
         feasible += usize::from(s.feasible);
     }
     let per = start.elapsed().as_secs_f64() / f64::from(iterations);
