@@ -39,38 +39,33 @@ fn bench(c: &mut Criterion) {
         });
     }
     let m = model(1.0);
-    let forces = forces::ForceConfig::default();
     let mut ws = Workspace::default();
-    c.bench_function("evaluate_design_with_legs_n3_3_cycles_mr1", |b| {
-        b.iter(|| {
-            evaluate_design_with(
-                black_box(&m.robot),
-                black_box(&m.gait),
-                &params,
-                &forces,
-                &mut ws,
-            )
-            .unwrap()
-        })
-    });
-    // The paper presets' `particle` model, whose cost of transport has no energy identity
-    // with leg mass (its Phase I work is integrated).
-    let particle = forces::ForceConfig {
-        model: forces::ForceModel::Particle,
-        ..forces::ForceConfig::default()
-    };
-    c.bench_function("evaluate_design_with_legs_n3_3_cycles_mr1_particle", |b| {
-        b.iter(|| {
-            evaluate_design_with(
-                black_box(&m.robot),
-                black_box(&m.gait),
-                &params,
-                &particle,
-                &mut ws,
-            )
-            .unwrap()
-        })
-    });
+    // The default model, and the paper presets' `particle`, whose cost of transport has no
+    // energy identity with leg mass (its Phase I work is integrated).
+    for (suffix, model) in [
+        ("", forces::ForceConfig::default().model),
+        ("_particle", forces::ForceModel::Particle),
+    ] {
+        let forces = forces::ForceConfig {
+            model,
+            ..forces::ForceConfig::default()
+        };
+        c.bench_function(
+            &format!("evaluate_design_with_legs_n3_3_cycles_mr1{suffix}"),
+            |b| {
+                b.iter(|| {
+                    evaluate_design_with(
+                        black_box(&m.robot),
+                        black_box(&m.gait),
+                        &params,
+                        &forces,
+                        &mut ws,
+                    )
+                    .unwrap()
+                })
+            },
+        );
+    }
     let massless = solve(&m, &params);
     let span = massless.spans[1];
     let setup = LegPhaseTwoSetup::for_cycle(
