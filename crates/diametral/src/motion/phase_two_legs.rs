@@ -1134,9 +1134,9 @@ mod tests {
             let root = f64::asin(v);
             for &(a, b) in &[(0.0, 1.5), (1e-3, root + 1e-3), (root - 0.2, 1.4)] {
                 let (fa, fb) = (a.sin() - v, b.sin() - v);
-                let mut calls = 0;
+                let mut illinois = 0;
                 let mut g = |t: f64| {
-                    calls += 1;
+                    illinois += 1;
                     t.sin() - v
                 };
                 let t = locate(a, b, fa, fb, &mut g);
@@ -1150,6 +1150,11 @@ mod tests {
                     let t = locate_newton(a, b, fa, fb, &mut g);
                     assert!((t - root).abs() <= EVENT_TOL_S, "Newton {t} vs {root}");
                     assert!(calls <= most, "{calls} evaluations");
+                    // With a usable slope, no more evaluations than false position takes.
+                    assert!(
+                        slope_error.is_nan() || calls <= illinois,
+                        "{calls} evaluations, Illinois {illinois}"
+                    );
                     // Falling: the same root of the negated function.
                     let mut h = |t: f64| (v - t.sin(), -t.cos() * (1.0 + slope_error));
                     let t = locate_newton(a, b, -fa, -fb, &mut h);
