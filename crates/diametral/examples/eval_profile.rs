@@ -12,14 +12,17 @@ fn main() {
     let legs: u32 = args.next().and_then(|a| a.parse().ok()).unwrap_or(3);
     let cycles: u32 = args.next().and_then(|a| a.parse().ok()).unwrap_or(3);
     let leg_mass_kg: f64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(0.0);
+    let model = match args.next() {
+        None => ForceConfig::default().model,
+        Some(name) => name.parse().unwrap_or_else(|_| {
+            eprintln!(
+                "eval_profile: FORCE_MODEL is {name:?}; allowed: particle, min_norm, min_friction"
+            );
+            std::process::exit(2)
+        }),
+    };
     let forces = ForceConfig {
-        model: args
-            .next()
-            .map(|a| {
-                a.parse()
-                    .expect("a force model: particle, min_norm or min_friction")
-            })
-            .unwrap_or(ForceConfig::default().model),
+        model,
         ..ForceConfig::default()
     };
     let robot = Robot {
