@@ -713,9 +713,10 @@ mod runs {
     }
 }
 
-/// The fixed point's trial integrations keep no steps: they give the same duration, end,
-/// end state and work, bit for bit, as the integration that keeps them (the same accepted
-/// steps and event search), over the top and in a stall; `with_steps` integrates again.
+/// The fixed point's trial integrations skip the ground-contact search: the same steps,
+/// duration, end, end state and work, bit for bit, as the integration that searches (the
+/// same series and event search), over the top and in a stall; `with_steps` adds the
+/// search without integrating again.
 #[test]
 fn lean_trial_integrations_equal_the_stored_ones() {
     let model = Model::new(&robot(1.0), &gait(70.0, 0.3)).unwrap();
@@ -729,7 +730,7 @@ fn lean_trial_integrations_equal_the_stored_ones() {
             seen.1 = true;
         }
         let lean = LegPhaseTwo::solve_lean(setup);
-        assert!(full.has_steps() && !lean.has_steps());
+        assert!(full.has_steps() && lean.has_steps());
         assert_eq!(
             full.duration_s.to_bits(),
             lean.duration_s.to_bits(),
@@ -739,6 +740,9 @@ fn lean_trial_integrations_equal_the_stored_ones() {
         assert_eq!(full.end_state, lean.end_state);
         assert_eq!(full.work_j.to_bits(), lean.work_j.to_bits());
         assert_eq!(full.accepted_steps, lean.accepted_steps);
+        for tau in [0.05, 0.15, 0.25] {
+            assert_eq!(lean.state(tau), full.state(tau));
+        }
         let again = lean.with_steps();
         assert!(again.has_steps());
         assert_eq!(again.duration_s.to_bits(), full.duration_s.to_bits());
@@ -805,4 +809,118 @@ fn coarse_trials_end_where_the_full_integration_ends() {
     assert!(stalls > 0 && stalls < cases, "{stalls} of {cases} stall");
     assert!(evals.1 < evals.0, "{evals:?}");
     eprintln!("coarse trials: worst {worst:.2e} s, evaluations {evals:?}");
+}
+
+/// The Taylor-series integration against an independent one: Verner's 9(8) pair of the
+/// `differential-equations` crate on the point-wise right-hand side
+/// (`LegSystem::accel_power`, not the series' polynomials), at rtol 1e-13, in pieces between
+/// the plans' breakpoints, over random robots, gaits and leg masses (completions and
+/// stalls): beta, beta-dot and the work at 12 instants and at the end agree within 1e-11
+/// rad, 1e-10 rad/s and 1e-10 of the energy scale, so the event times (beta at its target
+/// at the series' end instant) are within ~1e-11 s.
+#[test]
+fn taylor_series_agree_with_a_verner_integration_of_the_pointwise_equation() {
+    use differential_equations::methods::ExplicitRungeKutta;
+    use differential_equations::ode::{ODE, solve_ode};
+    use differential_equations::solout::DefaultSolout;
+
+    struct Pointwise<'a>(&'a LegSystem);
+    impl ODE<f64, [f64; 3]> for Pointwise<'_> {
+        fn diff(&self, t: f64, y: &[f64; 3], dydt: &mut [f64; 3]) {
+            let (acc, p) = self.0.accel_power(t, y[0], y[1]);
+            *dydt = [y[1], acc, p];
+        }
+    }
+
+    let mut rng = Lcg(20261222);
+    let (mut worst, mut cases, mut stalls) = ([0.0f64; 3], 0, 0);
+    while cases < 40 {
+        let legs = 3 + (rng.next() * 4.0) as u32;
+        let (lo, hi) = theta0_range_deg(legs);
+        let robot = Robot {
+            legs,
+            leg_mass_kg: rng.range(0.1, 2.5),
+            leg_length_m: rng.range(0.8, 1.6),
+            ..paper_robot()
+        };
+        let g = gait(
+            rng.range(lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo)),
+            rng.range(0.15, 1.2),
+        );
+        let Ok(model) = Model::new(&robot, &g) else {
+            continue;
+        };
+        let params = SimulationParams {
+            cycles: 3,
+            sample_rate_hz: 0.0,
+            ..SimulationParams::default()
+        };
+        let run = diametral::motion::run_legs::solve_with_legs(&model, &params);
+        for cyc in &run.cycles {
+            let ode = &cyc.phase_two;
+            let sys = ode.system();
+            let t_end = ode.duration_s;
+            if t_end <= 0.0 {
+                continue;
+            }
+            let scale = {
+                let (k, p) = sys.energy(0.0, sys.setup().theta0_rad, sys.setup().beta_rate_start);
+                k.abs() + p.abs()
+            };
+            // The instants compared, with the breakpoints the pieces end at.
+            let mut stops: Vec<(f64, bool)> = (1..=12)
+                .map(|i| (t_end * f64::from(i) / 12.0, true))
+                .chain(
+                    sys.breakpoints()
+                        .into_iter()
+                        .filter(|&b| b < t_end)
+                        .map(|b| (b, false)),
+                )
+                .collect();
+            stops.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let (mut t, mut y) = (
+                0.0,
+                [sys.setup().theta0_rad, sys.setup().beta_rate_start, 0.0],
+            );
+            for (stop, compare) in stops {
+                if stop > t {
+                    let mut method = ExplicitRungeKutta::rkv988e().rtol(1e-13).atol(1e-15);
+                    let sol = solve_ode(
+                        &mut method,
+                        &Pointwise(sys),
+                        t,
+                        stop,
+                        &y,
+                        &mut DefaultSolout::new(),
+                    )
+                    .expect("Verner integration");
+                    (t, y) = (stop, *sol.y.last().unwrap());
+                }
+                if compare {
+                    let st = ode.state(stop);
+                    let w = ode.work_until(stop);
+                    let d = [
+                        (st.beta - y[0]).abs(),
+                        (st.beta_rate - y[1]).abs(),
+                        (w - y[2]).abs() / scale,
+                    ];
+                    for i in 0..3 {
+                        worst[i] = worst[i].max(d[i]);
+                    }
+                    assert!(
+                        d[0] <= 1e-11 && d[1] <= 1e-10 && d[2] <= 1e-10,
+                        "{legs} legs, M_r {}: at {stop} of {t_end} s: {d:?}",
+                        robot.leg_mass_kg
+                    );
+                }
+            }
+            stalls += usize::from(!ode.completes());
+            cases += 1;
+        }
+    }
+    assert!(stalls > 0 && stalls < cases, "{stalls} of {cases} stall");
+    eprintln!(
+        "Taylor vs Verner: worst beta {:.1e} rad, beta-dot {:.1e} rad/s, work {:.1e}",
+        worst[0], worst[1], worst[2]
+    );
 }

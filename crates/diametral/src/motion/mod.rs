@@ -7,6 +7,7 @@ pub mod impact_legs;
 pub mod phase_one;
 pub mod phase_two;
 pub mod phase_two_legs;
+pub mod phase_two_taylor;
 pub mod run;
 pub mod run_legs;
 pub mod schedule;

@@ -31,51 +31,43 @@
 //!
 //! # Integration and events
 //!
-//! The state (beta, beta-dot, W) is integrated by Verner's 9(8) pair with its interpolant
-//! (`rkv988e` of the `differential-equations` crate: adaptive, with events and dense output
-//! through its `Solout` hook), at relative tolerance [`RTOL`], in pieces between the
-//! plans' breakpoints ([`LegSystem::breakpoints`]: the right-hand side is only continuous
-//! where a quintic starts or ends). (Its DOP853 was the first
-//! choice; its dense output in v0.7.0 evaluates the higher-order terms of Hairer's
-//! interpolant with the factors s and 1 - s swapped, an interior error of ~3e-8 where the
-//! steps are accurate to 1e-13, too coarse for event times within 1e-9 s.) Events are
-//! located on the dense output to 1e-13 s: touchdown (beta = 180 deg - theta0, upward) and
-//! the fall back after a stall (beta = theta0, downward) by safeguarded Newton with the
-//! interpolated beta-dot as slope (bracket kept), the stall apex (beta-dot = 0, downward)
-//! and the first ground contact of the core or of any non-pivot leg end (height below
-//! -1e-12 m) by bracketed Illinois false position. Every accepted step is kept as a
-//! Hermite interpolant of degree 9 of beta, beta-dot and W (values and derivatives at the
-//! step's ends and three interior points of the dense output), for evaluation at any
-//! instant afterwards.
+//! The state (beta, beta-dot, W) is integrated by Taylor series
+//! ([`crate::motion::phase_two_taylor`]: between two breakpoints of the plans the equation
+//! has polynomial coefficients in time, so the series follow order by order from
+//! recurrences), order 24, each step as long as its truncated terms stay below [`TOL`], in
+//! pieces between the plans' breakpoints ([`LegSystem::breakpoints`]: where a quintic starts
+//! or ends the right-hand side is only C2). Two or three steps cover a Phase II. A step's
+//! series is its exact dense output and is kept for evaluation at any instant afterwards.
+//! Events are sought on four sub-intervals of every step and located on the series to
+//! 1e-13 s: touchdown (beta = 180 deg - theta0, upward) and the fall back after a stall
+//! (beta = theta0, downward) by safeguarded Newton with the series' beta-dot as slope
+//! (bracket kept), the stall apex (beta-dot = 0, downward) and the first ground contact of
+//! the core or of any non-pivot leg end (height below -1e-12 m) by bracketed Illinois false
+//! position. (Until session 11 the integrator was Verner's 9(8) pair of the
+//! `differential-equations` crate on the point-wise right-hand side; it is now the tests'
+//! independent oracle, tests/legmass.rs.)
 
-use differential_equations::control::ControlFlag;
-use differential_equations::interpolate::Interpolation;
-use differential_equations::methods::{Adaptive, ExplicitRungeKutta, Ordinary};
-use differential_equations::ode::{ODE, solve_ode};
-use differential_equations::solout::Solout;
-use differential_equations::solution::Solution;
 use serde::{Deserialize, Serialize};
 
 use crate::math::vec2::Vec2;
 use crate::model::Model;
 use crate::motion::body::{ContactPoint, Kinematics, LegMotion, Mode, free_leg_motion};
 use crate::motion::phase_two::{PhaseTwoEnd, PhaseTwoState};
+use crate::motion::phase_two_taylor::{
+    LegPoly, MotionPolys, NT, ORDER, Series, expand, quintic_blend_series,
+};
 use crate::motion::schedule::{LegSchedule, Segment, quintic_blend};
 
-/// Relative tolerance of the Phase II integration (absolute: [`ATOL`]): event times to
-/// ~1e-11 s (with M_r = 0 against the closed form: end times within 1.1e-11 s, beta within
-/// 2e-11 rad) and the energy balance to ~1e-10 relative (tested against 1e-10, 1e-9 s and
-/// 1e-8). 1e-11 took ~11 % more work; 1e-10 left beta within only 1.5x of the closed-form
-/// test's 1e-10.
-pub const RTOL: f64 = 3e-11;
-/// Absolute tolerance of the Phase II integration.
-pub const ATOL: f64 = 1e-12;
-/// Relative tolerance of a coarse trial ([`LegPhaseTwo::solve_coarse`]): durations within
-/// ~3e-10 s of [`RTOL`]'s (tests/legmass.rs, 60 random cycles: 3.0e-10 s at worst), with
-/// ~0.7 of the right-hand sides and ~0.6 of the time.
-pub const COARSE_RTOL: f64 = 1e-8;
-/// Absolute tolerance of a coarse trial (in [`ATOL`]'s ratio to [`RTOL`]).
-pub const COARSE_ATOL: f64 = 3e-10;
+/// Local tolerance of the Phase II integration: each step's last two Taylor terms of beta,
+/// beta-dot and W below this times max(1, |value|), i.e. truncation at rounding level.
+/// Against a Verner 9(8) integration of the point-wise equation at rtol 1e-13
+/// (tests/legmass.rs, 40 random cycles): beta within 1.2e-12 rad, beta-dot within 2.1e-14
+/// rad/s, the work within 6e-17 of the energy scale; with M_r = 0 against the closed form
+/// within the test's 1e-10. 1e-13 saved only ~3 % of the leg-mass evaluation.
+pub const TOL: f64 = 1e-15;
+/// Tolerance of a coarse trial ([`LegPhaseTwo::solve_coarse`]): durations within 5.8e-12 s
+/// of [`TOL`]'s (tests/legmass.rs, 60 random cycles), ~0.75 of its expansions.
+pub const COARSE_TOL: f64 = 1e-8;
 /// Event times are located to this many seconds on the dense output.
 pub const EVENT_TOL_S: f64 = 1e-13;
 /// A ground contact is an end (or the core) below this height [m] (negative: rounding at
@@ -87,14 +79,6 @@ const BREAK_MIN_S: f64 = 1e-12;
 /// Longest Phase II the integration follows [s] (a stall that balances almost exactly on
 /// the upright can take arbitrarily long).
 pub const MAX_DURATION_S: f64 = 60.0;
-
-/// Verner's 9(8) pair with its interpolant on the state (beta, beta-dot, W).
-type Verner98 = ExplicitRungeKutta<Ordinary, Adaptive, f64, [f64; 3], 9, 16, 21>;
-
-/// A fresh [`Verner98`] (tableau built once, step counter zero), copied for each
-/// integration: a constant, like the tableau it holds.
-static VERNER_98: std::sync::LazyLock<Verner98> =
-    std::sync::LazyLock::new(|| Verner98::rkv988e().max_steps(1_000_000));
 
 /// Mass and geometry of core and legs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -381,6 +365,60 @@ impl LegSystem {
         self.plans[k].at(self.setup.t_start_s + tau, self.travel)
     }
 
+    /// The polynomials of the equation of motion and the power about local time `tau`, in
+    /// sigma = t - tau, on the piece between two breakpoints that holds local time `mid`
+    /// (which decides whether a move is on its quintic or held at an end: no step crosses a
+    /// breakpoint).
+    pub fn polys(&self, tau: f64, mid: f64) -> MotionPolys {
+        let b = &self.setup.body;
+        let rho = self.setup.pivot_radius_m;
+        let (mr, g) = (b.leg_mass_kg, b.gravity_mps2);
+        let t = self.setup.t_start_s + tau;
+        let t_mid = self.setup.t_start_s + mid;
+        let mut m = MotionPolys::constant(
+            self.j0 + mr * self.held.0,
+            g * (-b.core_mass_kg * rho + mr * self.held.1),
+            g * mr * self.held.2,
+        );
+        if mr == 0.0 {
+            return m;
+        }
+        for &k in &self.moving {
+            let c = &self.consts[k];
+            let mut d = [0.0; 6];
+            match self.plans[k] {
+                Plan::Move { t0, dt, p0, p1 } if t_mid > t0 && t_mid < t0 + dt => {
+                    let bs = quintic_blend_series((t - t0) / dt);
+                    let mut scale = p1 - p0;
+                    for (di, bi) in d.iter_mut().zip(bs) {
+                        *di = scale * bi;
+                        scale /= dt;
+                    }
+                    d[0] += p0;
+                }
+                Plan::Move { t0, p0, p1, .. } => d[0] = if t_mid <= t0 { p0 } else { p1 },
+                Plan::Hold(p) => d[0] = p,
+                Plan::Other(_) => {
+                    // A segment the schedule does not give a free leg in Phase II: its
+                    // point-wise motion to second order.
+                    let lm = self.plans[k].at(t, self.travel);
+                    d[0] = lm.protrusion_m;
+                    d[1] = lm.rate_mps;
+                    d[2] = 0.5 * lm.accel_mps2;
+                }
+            }
+            d[0] += self.offset;
+            let leg = LegPoly {
+                d,
+                v: c.v,
+                a_dot_v: c.a_dot_v,
+                a_cross_v: c.a_cross_v,
+            };
+            m.add_leg(&leg, mr, rho, g);
+        }
+        m
+    }
+
     /// beta-ddot and the actuator power at local time `tau` and state (beta, beta-dot).
     pub fn accel_power(&self, tau: f64, beta: f64, rate: f64) -> (f64, f64) {
         let b = &self.setup.body;
@@ -513,68 +551,52 @@ impl LegSystem {
     }
 }
 
-/// The ODE in the crate's form: y = (beta, beta-dot, W).
-struct Rhs<'a>(&'a LegSystem);
+/// Sub-intervals of a step on which the events are sought (the step's series is evaluated
+/// at their ends; a sign change of beta - target, beta-dot or the lowest height between two
+/// of them is located on the series).
+const EVENT_SAMPLES: usize = 4;
+/// Sample points of a step, s = (t - t0)/h, for the least beta-dot.
+const S_NODES: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
+/// Most steps of one integration.
+const MAX_STEPS: usize = 1_000_000;
 
-impl ODE<f64, [f64; 3]> for Rhs<'_> {
-    fn diff(&self, t: f64, y: &[f64; 3], dydt: &mut [f64; 3]) {
-        let (acc, p) = self.0.accel_power(t, y[0], y[1]);
-        *dydt = [y[1], acc, p];
-    }
-}
-
-/// Interior nodes per step of the stored interpolant (plus both ends).
-const INNER: usize = 3;
-/// Nodes of a step, s = (t - t0)/h.
-const S_NODES: [f64; INNER + 2] = [0.0, 0.25, 0.5, 0.75, 1.0];
-/// Hermite coefficients per component (values and derivatives at every node).
-const NC: usize = 2 * (INNER + 2);
-
-/// One accepted step as a Hermite interpolant of degree 9 (Newton form in s = (t - t0)/h,
-/// each node doubled: value and derivative) of beta, beta-dot and W, through the step's
-/// ends and three interior points of the solver's dense output.
+/// One accepted step: the Taylor series of beta and W about its start, in s = (t - t0)/h
+/// (coefficient i times h^i, so that s runs over [0, 1]); it is the step's exact dense
+/// output.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Step {
     t0: f64,
     h: f64,
-    coef: [[f64; NC]; 3],
+    beta: [f64; NT],
+    work: [f64; NT],
 }
 
 impl Step {
-    fn new(t0: f64, t1: f64, y: &[[f64; 3]; INNER + 2], f: &[[f64; 3]; INNER + 2]) -> Self {
-        let h = t1 - t0;
-        let z: [f64; NC] = std::array::from_fn(|i| S_NODES[i / 2]);
-        let mut coef = [[0.0; NC]; 3];
-        for (c, out) in coef.iter_mut().enumerate() {
-            // Divided differences with repeated nodes (derivatives scaled by h).
-            let mut q: [f64; NC] = std::array::from_fn(|i| y[i / 2][c]);
-            out[0] = q[0];
-            for i in 0..NC - 1 {
-                q[i] = if z[i + 1] == z[i] {
-                    f[i / 2][c] * h
-                } else {
-                    (q[i + 1] - q[i]) / (z[i + 1] - z[i])
-                };
-            }
-            out[1] = q[0];
-            for order in 2..NC {
-                for i in 0..NC - order {
-                    q[i] = (q[i + 1] - q[i]) / (z[i + order] - z[i]);
-                }
-                out[order] = q[0];
-            }
+    fn new(t0: f64, h: f64, sr: &Series) -> Self {
+        let (mut beta, mut work) = (sr.beta, sr.work);
+        let mut hp = 1.0;
+        for (b, w) in beta.iter_mut().zip(work.iter_mut()) {
+            *b *= hp;
+            *w *= hp;
+            hp *= h;
         }
-        Self { t0, h, coef }
+        Self { t0, h, beta, work }
+    }
+
+    /// (beta, beta-dot, W) at local time `t` (Horner, with the derivative).
+    fn at(&self, t: f64) -> [f64; 3] {
+        let s = (t - self.t0) / self.h;
+        let (mut b, mut db, mut w) = (self.beta[ORDER], 0.0, self.work[ORDER]);
+        for i in (0..ORDER).rev() {
+            db = db * s + b;
+            b = b * s + self.beta[i];
+            w = w * s + self.work[i];
+        }
+        [b, db / self.h, w]
     }
 
     fn eval(&self, t: f64, c: usize) -> f64 {
-        let s = (t - self.t0) / self.h;
-        let k = &self.coef[c];
-        let mut v = k[NC - 1];
-        for i in (0..NC - 1).rev() {
-            v = k[i] + (s - S_NODES[i / 2]) * v;
-        }
-        v
+        self.at(t)[c]
     }
 }
 
@@ -596,10 +618,11 @@ pub struct LegPhaseTwo {
     pub work_j: f64,
     /// Accepted integration steps.
     pub accepted_steps: usize,
-    /// Right-hand side evaluations.
+    /// Series expansions of the motion (one per step).
     pub evaluations: usize,
     stored: bool,
-    tolerance: (f64, f64),
+    ground_searched: bool,
+    tolerance: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -608,71 +631,20 @@ enum Found {
     FallBack,
 }
 
-struct Recorder<'a> {
-    sys: &'a LegSystem,
+/// The event search over the steps, sub-interval by sub-interval, in time order.
+struct Events {
     beta_end: f64,
     beta_start: f64,
-    steps: Vec<Step>,
     apex: Option<(f64, [f64; 3])>,
-    ground: Option<GroundContact>,
     done: Option<(Found, f64, [f64; 3])>,
-    evals: usize,
-    last_f: Option<(f64, [f64; 3])>,
-    /// The last accepted step's end.
-    last: Option<(f64, [f64; 3])>,
-    /// The largest of the last two accepted steps (the last may be cut to a breakpoint).
-    step_h: f64,
-    /// The last accepted step's length.
-    last_h: f64,
-    /// Whether the steps are kept (and the ground contact sought); without, only the
-    /// events and the end state are found.
-    store: bool,
-}
-
-impl Recorder<'_> {
-    /// Keeps the step [t_prev, t_curr] as a Hermite interpolant through its ends and
-    /// three interior points of the dense output.
-    fn keep_step<I>(
-        &mut self,
-        t_prev: f64,
-        t_curr: f64,
-        y_prev: &[f64; 3],
-        y_curr: &[f64; 3],
-        interp: &mut I,
-    ) where
-        I: Interpolation<f64, [f64; 3]> + ?Sized,
-    {
-        let h = t_curr - t_prev;
-        let mut ys = [*y_prev; INNER + 2];
-        let mut fs = [[0.0; 3]; INNER + 2];
-        fs[0] = match self.last_f {
-            Some((t, f)) if t == t_prev => f,
-            _ => self.deriv(t_prev, y_prev),
-        };
-        for i in 1..=INNER {
-            let t = t_prev + S_NODES[i] * h;
-            ys[i] = interp.interpolate(t).unwrap_or(*y_curr);
-            fs[i] = self.deriv(t, &ys[i]);
-        }
-        ys[INNER + 1] = *y_curr;
-        fs[INNER + 1] = self.deriv(t_curr, y_curr);
-        self.last_f = Some((t_curr, fs[INNER + 1]));
-        self.steps.push(Step::new(t_prev, t_curr, &ys, &fs));
-    }
-    fn deriv(&mut self, t: f64, y: &[f64; 3]) -> [f64; 3] {
-        self.evals += 1;
-        let (a, p) = self.sys.accel_power(t, y[0], y[1]);
-        [y[1], a, p]
-    }
 }
 
 /// Root of g on [a, b] with g(a) and g(b) of opposite signs (or g(b) = 0), where `g`
 /// returns g and an estimate of its slope: safeguarded Newton from the secant point, the
 /// bracket kept, a bisection wherever a Newton point would leave it or not halve it; done
-/// when a Newton step is below [`EVENT_TOL_S`] (the slope estimate is the interpolated
-/// beta-dot, within ~1e-10 relative of the interpolated beta's slope, so the point is within
-/// ~1e-20 s plus rounding of the root) or the bracket is narrower than that. Three or four
-/// evaluations where [`locate`] takes about nine.
+/// when a Newton step is below [`EVENT_TOL_S`] (the slope is the series' beta-dot, the
+/// derivative of its beta) or the bracket is narrower than that. Three or four evaluations
+/// where [`locate`] takes about nine.
 fn locate_newton(
     mut a: f64,
     mut b: f64,
@@ -752,93 +724,53 @@ fn locate(mut a: f64, mut b: f64, mut fa: f64, mut fb: f64, g: &mut impl FnMut(f
     b
 }
 
-impl Solout<f64, [f64; 3]> for Recorder<'_> {
-    fn solout<I>(
+impl Events {
+    /// The events on [t_prev, t_curr] within `step` (states `y_prev`, `y_curr` there):
+    /// the stall apex (recorded), then touchdown or the fall back after the apex; true when
+    /// the phase ends.
+    fn scan(
         &mut self,
-        t_curr: f64,
+        step: &Step,
         t_prev: f64,
-        y_curr: &[f64; 3],
+        t_curr: f64,
         y_prev: &[f64; 3],
-        interp: &mut I,
-        _solution: &mut Solution<f64, [f64; 3]>,
-    ) -> ControlFlag<f64, [f64; 3]>
-    where
-        I: Interpolation<f64, [f64; 3]> + ?Sized,
-    {
-        if t_curr <= t_prev {
-            return ControlFlag::Continue;
-        }
-        let h = t_curr - t_prev;
-        self.step_h = h.max(self.last_h);
-        self.last_h = h;
-        self.last = Some((t_curr, *y_curr));
-        if self.store {
-            self.keep_step(t_prev, t_curr, y_prev, y_curr, interp);
-        }
-        let mut at = |t: f64| interp.interpolate(t).unwrap_or(*y_curr);
-        // Ground contact (recorded, not terminal).
-        if self.store && self.ground.is_none() {
-            let sys = self.sys;
-            let low = |t: f64, y: &[f64; 3]| sys.lowest_point(t, y[0]);
-            let (g0, _) = low(t_prev, y_prev);
-            let (g1, _) = low(t_curr, y_curr);
-            if g0 - GROUND_TOL_M > 0.0 && g1 - GROUND_TOL_M <= 0.0 {
-                let mut g = |t: f64| low(t, &at(t)).0 - GROUND_TOL_M;
-                let tg = locate(t_prev, t_curr, g0 - GROUND_TOL_M, g1 - GROUND_TOL_M, &mut g);
-                let end = low(tg, &at(tg)).1;
-                self.ground = Some(GroundContact { time_s: tg, end });
-            }
-        }
+        y_curr: &[f64; 3],
+    ) -> bool {
+        let at = |t: f64| step.at(t);
         // Stall apex: beta-dot falls through zero before touchdown.
         let mut from = (t_prev, *y_prev);
         if self.apex.is_none() && y_prev[1] > 0.0 && y_curr[1] <= 0.0 {
             let mut g = |t: f64| at(t)[1];
             let ta = locate(t_prev, t_curr, y_prev[1], y_curr[1], &mut g);
             let ya = at(ta);
-            // Unless touchdown comes first in this step.
+            // Unless touchdown comes first in this interval.
             if ya[0] < self.beta_end {
                 self.apex = Some((ta, ya));
                 from = (ta, ya);
             }
         }
-        // Touchdown: beta rises through 180 - theta0.
+        // Touchdown: beta rises through 180 - theta0; the fall back after a stall: beta
+        // returns to theta0.
         let (t_a, y_a) = from;
-        if y_a[0] < self.beta_end && y_curr[0] >= self.beta_end {
-            let mut g = |t: f64| {
-                let y = at(t);
-                (y[0] - self.beta_end, y[1])
-            };
-            let td = locate_newton(
-                t_a,
-                t_curr,
-                y_a[0] - self.beta_end,
-                y_curr[0] - self.beta_end,
-                &mut g,
-            );
-            let mut y = at(td);
-            y[0] = self.beta_end;
-            self.done = Some((Found::Touchdown, td, y));
-            return ControlFlag::Terminate;
-        }
-        // Fall back after a stall: beta returns to theta0.
-        if self.apex.is_some() && y_a[0] > self.beta_start && y_curr[0] <= self.beta_start {
-            let mut g = |t: f64| {
-                let y = at(t);
-                (y[0] - self.beta_start, y[1])
-            };
-            let tf = locate_newton(
-                t_a,
-                t_curr,
-                y_a[0] - self.beta_start,
-                y_curr[0] - self.beta_start,
-                &mut g,
-            );
-            let mut y = at(tf);
-            y[0] = self.beta_start;
-            self.done = Some((Found::FallBack, tf, y));
-            return ControlFlag::Terminate;
-        }
-        ControlFlag::Continue
+        let crossing = if y_a[0] < self.beta_end && y_curr[0] >= self.beta_end {
+            Some((Found::Touchdown, self.beta_end))
+        } else if self.apex.is_some() && y_a[0] > self.beta_start && y_curr[0] <= self.beta_start {
+            Some((Found::FallBack, self.beta_start))
+        } else {
+            None
+        };
+        let Some((found, target)) = crossing else {
+            return false;
+        };
+        let mut g = |t: f64| {
+            let y = at(t);
+            (y[0] - target, y[1])
+        };
+        let te = locate_newton(t_a, t_curr, y_a[0] - target, y_curr[0] - target, &mut g);
+        let mut y = at(te);
+        y[0] = target;
+        self.done = Some((found, te, y));
+        true
     }
 }
 
@@ -846,123 +778,136 @@ impl LegPhaseTwo {
     /// Integrates Phase II of `setup` to its touchdown, or through its stall apex to the fall
     /// back.
     pub fn solve(setup: LegPhaseTwoSetup) -> Self {
-        Self::solve_with_tolerance(setup, RTOL, ATOL)
+        Self::solve_with_tolerance(setup, TOL)
     }
 
-    /// [`LegPhaseTwo::solve`] at relative tolerance `rtol` and absolute tolerance `atol`.
-    pub fn solve_with_tolerance(setup: LegPhaseTwoSetup, rtol: f64, atol: f64) -> Self {
-        Self::solve_inner(setup, rtol, atol, true)
+    /// [`LegPhaseTwo::solve`] at local tolerance `tol` (relative to max(1, |value|) of
+    /// beta, beta-dot and W).
+    pub fn solve_with_tolerance(setup: LegPhaseTwoSetup, tol: f64) -> Self {
+        Self::solve_inner(setup, tol, (true, true, true))
     }
 
-    /// [`LegPhaseTwo::solve`] without keeping the steps: the same duration, end, end state,
-    /// work and apex (the same accepted steps and the same event search on the solver's
-    /// dense output, bit for bit), but no interpolant and no ground contact; for the
-    /// schedule's fixed point, whose trial integrations need only those.
-    /// [`LegPhaseTwo::with_steps`] integrates it again with the steps.
+    /// [`LegPhaseTwo::solve`] without the ground contact search: the same steps, duration,
+    /// end, end state, work and apex, bit for bit; for the schedule's fixed point, whose
+    /// trial integrations need only the duration. [`LegPhaseTwo::with_steps`] adds the
+    /// search (keeping the steps costs a copy of each step's series, nothing next to
+    /// computing it, so a trial that turns out to be the run's cycle is not integrated
+    /// again).
     pub fn solve_lean(setup: LegPhaseTwoSetup) -> Self {
-        Self::solve_inner(setup, RTOL, ATOL, false)
+        Self::solve_inner(setup, TOL, (true, false, true))
     }
 
-    /// [`LegPhaseTwo::solve_lean`] at the coarse tolerance [`COARSE_RTOL`] (durations within
-    /// ~3e-10 s): the fixed point's trials far from it. Not for
+    /// [`LegPhaseTwo::solve_lean`] at the coarse tolerance [`COARSE_TOL`] and without the
+    /// actuator work (`work_j` is 0): the fixed point's trials far from it. Not for
     /// [`LegPhaseTwo::with_steps`], which would keep that tolerance.
     pub fn solve_coarse(setup: LegPhaseTwoSetup) -> Self {
-        Self::solve_inner(setup, COARSE_RTOL, COARSE_ATOL, false)
+        Self::solve_inner(setup, COARSE_TOL, (false, false, false))
     }
 
-    /// Whether the steps were kept (always, except after [`LegPhaseTwo::solve_lean`]).
+    /// Whether the steps were kept (always, except after [`LegPhaseTwo::solve_coarse`]).
     pub fn has_steps(&self) -> bool {
         self.stored
     }
 
-    /// This phase with its steps (integrated again if they were not kept).
-    pub fn with_steps(self) -> Self {
-        if self.stored {
-            self
+    /// This phase with its steps and its ground contact (integrated again if the steps
+    /// were not kept).
+    pub fn with_steps(mut self) -> Self {
+        if !self.stored {
+            Self::solve_inner(self.system.setup, self.tolerance, (true, true, true))
         } else {
-            let (rtol, atol) = self.tolerance;
-            Self::solve_inner(self.system.setup, rtol, atol, true)
+            if !self.ground_searched {
+                self.search_ground();
+            }
+            self
         }
     }
 
-    fn solve_inner(setup: LegPhaseTwoSetup, rtol: f64, atol: f64, store: bool) -> Self {
+    fn solve_inner(
+        setup: LegPhaseTwoSetup,
+        tol: f64,
+        (store, ground, work): (bool, bool, bool),
+    ) -> Self {
         let system = LegSystem::new(setup);
         let s = system.setup();
         let beta_start = s.theta0_rad;
         let beta_end = std::f64::consts::PI - s.theta0_rad;
         let w0 = s.beta_rate_start;
         let y0 = [beta_start, w0, 0.0];
-        let mut rec = Recorder {
-            sys: &system,
+        let mut ev = Events {
             beta_end,
             beta_start,
-            steps: Vec::with_capacity(64),
             apex: None,
-            ground: None,
             done: None,
-            evals: 0,
-            last_f: None,
-            last: None,
-            step_h: 0.0,
-            last_h: 0.0,
-            store,
         };
-        let mut evaluations = 0;
+        let mut steps = Vec::new();
         let mut accepted = 0;
+        let mut last = (0.0, y0);
         if beta_end > beta_start {
             let (acc0, _) = system.accel_power(0.0, beta_start, w0);
             if w0 < 0.0 || (w0 == 0.0 && acc0 <= 0.0) {
                 // At rest and pulled back (or already falling): the start is the apex and
                 // the robot falls back at once.
-                rec.apex = Some((0.0, y0));
-                rec.done = Some((Found::FallBack, 0.0, y0));
+                ev.apex = Some((0.0, y0));
+                ev.done = Some((Found::FallBack, 0.0, y0));
             } else {
-                // Piecewise between the plans' breakpoints: the right-hand side is only C0
-                // where a quintic starts or ends (its third derivative jumps), and a step
-                // across such an instant is rejected until the steps shrink onto it (the
-                // landing leg's move ends at the schedule's touchdown, next to the event).
-                let rhs = Rhs(&system);
-                let mut t0: f64 = 0.0;
-                let mut y = y0;
-                let mut h0: f64 = 0.0;
+                // Piecewise between the plans' breakpoints, where every protrusion is one
+                // polynomial (a quintic starts or ends at a breakpoint, and its third
+                // derivative jumps there): no step crosses one.
+                let (mut t0, mut y) = (0.0f64, y0);
                 let ends = system.breakpoints();
-                // One method for all pieces (its `init` restarts it), a copy of the fresh
-                // prototype: its step counter is not reset by `init`, so a method is not
-                // reused across integrations, and building its tableau costs ~17k
-                // instructions where the copy costs ~1k (17 % of an integration).
-                let mut method = VERNER_98.clone().rtol(rtol).atol(atol);
-                for &te in ends.iter().chain(std::iter::once(&MAX_DURATION_S)) {
+                'pieces: for &te in ends.iter().chain(std::iter::once(&MAX_DURATION_S)) {
                     if te <= t0 + BREAK_MIN_S {
                         continue;
                     }
-                    if h0 > 0.0 {
-                        method = method.h0(h0.min(te - t0));
-                    }
-                    match solve_ode(&mut method, &rhs, t0, te, &y, &mut rec) {
-                        Ok(sol) => {
-                            evaluations += sol.evals.function;
-                            accepted += sol.steps.accepted;
+                    let mid = 0.5 * (t0 + te);
+                    while t0 < te {
+                        let polys = system.polys(t0, mid);
+                        let sr = expand(&polys, (y[0], y[1], y[2]), work, tol, te - t0);
+                        let mut h = sr.step_s;
+                        if h.is_nan() || h <= 0.0 || accepted >= MAX_STEPS {
+                            break 'pieces;
                         }
-                        Err(_) => break,
+                        if t0 + h >= te - BREAK_MIN_S {
+                            h = te - t0;
+                        }
+                        let t1 = if h == te - t0 { te } else { t0 + h };
+                        let step = Step::new(t0, h, &sr);
+                        accepted += 1;
+                        let (mut tp, mut yp) = (t0, y);
+                        let mut ended = false;
+                        for i in 1..=EVENT_SAMPLES {
+                            let tc = if i == EVENT_SAMPLES {
+                                t1
+                            } else {
+                                t0 + h * (i as f64 / EVENT_SAMPLES as f64)
+                            };
+                            let yc = step.at(tc);
+                            if !yc.iter().all(|v| v.is_finite()) {
+                                break 'pieces;
+                            }
+                            if ev.scan(&step, tp, tc, &yp, &yc) {
+                                ended = true;
+                                break;
+                            }
+                            (tp, yp) = (tc, yc);
+                        }
+                        if store {
+                            steps.push(step);
+                        }
+                        if ended {
+                            break 'pieces;
+                        }
+                        last = (t1, yp);
+                        (t0, y) = (t1, yp);
                     }
-                    if rec.done.is_some() {
-                        break;
-                    }
-                    let Some((t, yl)) = rec.last else { break };
-                    (t0, y) = (t, yl);
-                    h0 = rec.step_h;
                 }
             }
         } else {
-            rec.done = Some((Found::Touchdown, 0.0, y0));
+            ev.done = Some((Found::Touchdown, 0.0, y0));
         }
-        evaluations += rec.evals;
-        let (found, t_end, y_end) = rec.done.unwrap_or_else(|| {
-            let last = rec.last.unwrap_or((0.0, y0));
-            (Found::FallBack, last.0, last.1)
-        });
+        let (found, t_end, y_end) = ev.done.unwrap_or((Found::FallBack, last.0, last.1));
         let (acc_end, _) = system.accel_power(t_end, y_end[0], y_end[1]);
-        let end = match (found, rec.apex) {
+        let end = match (found, ev.apex) {
             (Found::Touchdown, _) => PhaseTwoEnd::Touchdown {
                 duration_s: t_end,
                 beta_rate: y_end[1],
@@ -976,9 +921,7 @@ impl LegPhaseTwo {
                 apex_time_s: f64::INFINITY,
             },
         };
-        let ground = rec.ground.filter(|g| g.time_s < t_end);
-        let steps = rec.steps;
-        Self {
+        let mut out = Self {
             steps,
             end,
             duration_s: t_end,
@@ -987,13 +930,53 @@ impl LegPhaseTwo {
                 beta_rate: y_end[1],
                 beta_accel: acc_end,
             },
-            ground_contact: ground,
+            ground_contact: None,
             work_j: y_end[2],
             accepted_steps: accepted,
-            evaluations,
+            evaluations: accepted,
             system,
             stored: store,
-            tolerance: (rtol, atol),
+            ground_searched: false,
+            tolerance: tol,
+        };
+        if ground {
+            out.search_ground();
+        }
+        out
+    }
+
+    /// Finds the first ground contact of the core or a non-pivot end before the end of the
+    /// phase on the kept steps: the lowest height at the ends of every step's
+    /// [`EVENT_SAMPLES`] sub-intervals, a fall through [`GROUND_TOL_M`] located on the
+    /// series.
+    fn search_ground(&mut self) {
+        self.ground_searched = true;
+        let sys = &self.system;
+        let low = |t: f64, y: f64| sys.lowest_point(t, y).0 - GROUND_TOL_M;
+        let (mut tp, mut gp) = (0.0, low(0.0, sys.setup().theta0_rad));
+        for step in &self.steps {
+            for i in 1..=EVENT_SAMPLES {
+                let tc = if i == EVENT_SAMPLES {
+                    step.t0 + step.h
+                } else {
+                    step.t0 + step.h * (i as f64 / EVENT_SAMPLES as f64)
+                };
+                let tc = tc.min(self.duration_s);
+                let gc = low(tc, step.at(tc)[0]);
+                if gp > 0.0 && gc <= 0.0 {
+                    let mut g = |t: f64| low(t, step.at(t)[0]);
+                    let tg = locate(tp, tc, gp, gc, &mut g);
+                    if tg < self.duration_s {
+                        let end = sys.lowest_point(tg, step.at(tg)[0]).1;
+                        self.ground_contact = Some(GroundContact { time_s: tg, end });
+                    }
+                    return;
+                }
+                if tc >= self.duration_s {
+                    return;
+                }
+                (tp, gp) = (tc, gc);
+            }
         }
     }
 
@@ -1023,7 +1006,10 @@ impl LegPhaseTwo {
         }
         let tau = tau.max(0.0);
         let (beta, rate) = match self.step_at(tau) {
-            Some(st) if tau > 0.0 => (st.eval(tau, 0), st.eval(tau, 1)),
+            Some(st) if tau > 0.0 => {
+                let y = st.at(tau);
+                (y[0], y[1])
+            }
             _ => (s.theta0_rad, s.beta_rate_start),
         };
         let (acc, _) = self.system.accel_power(tau, beta, rate);

@@ -14,7 +14,7 @@
 //! finite-difference Jacobian at the guess (banded: cycle c's plans involve only the
 //! durations within N - 2 cycles of it), then Broyden's updates; converged when
 //! max |g| <= [`FIXED_POINT_TOL_S`] (the first guess, the Jacobian and the steps from a
-//! residual above 1e-5 s integrated coarsely, [`LegPhaseTwo::solve_coarse`]: ~3e-10 s in a
+//! residual above 1e-5 s integrated coarsely, [`LegPhaseTwo::solve_coarse`]: ~6e-12 s in a
 //! duration, far below the residuals they lead to; the last steps at the full tolerance;
 //! 4-5 steps and 22-25 integrations for 3 cycles of the paper robot, and
 //! it also converges next to the least rate, where the sweeps below contract by only ~0.6
@@ -132,11 +132,12 @@ fn solve_cycle(model: &Model, schedule: &LegSchedule, c: u32, t1s: f64) -> LegCy
 /// How a cycle of the fixed point is integrated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Trial {
-    /// At [`crate::motion::phase_two_legs::COARSE_RTOL`], no steps kept
+    /// At [`crate::motion::phase_two_legs::COARSE_TOL`], no steps kept, no actuator work
     /// ([`LegPhaseTwo::solve_coarse`]): far from the fixed point, where the residual is much
     /// larger than this integration's error.
     Coarse,
-    /// At the integration's tolerance, no steps kept ([`LegPhaseTwo::solve_lean`]).
+    /// At the integration's tolerance, the steps kept but no ground contact sought and no
+    /// touchdown impact ([`LegPhaseTwo::solve_lean`]).
     Lean,
     /// At the integration's tolerance, the steps and the touchdown impact kept: a cycle of
     /// the run.
@@ -543,7 +544,8 @@ const NEWTON_STUCK: usize = 3;
 /// A step from a residual above this [s] is integrated coarsely ([`Trial::Coarse`]), and
 /// so are the first guess and the Jacobian: the step contracts the residual by ~1e-3, so
 /// the next residual is above ~1e-8 s, some thirty times the coarse integration's error
-/// in a duration (within ~3e-10 s). The converged run's integrations are never coarse.
+/// in a duration (within ~3e-10 s with the Verner integrator this threshold was set for;
+/// ~6e-12 s with the Taylor series). The converged run's integrations are never coarse.
 const NEWTON_COARSE_S: f64 = 1e-5;
 
 /// The result of the quasi-Newton iteration on the schedule's fixed point.
@@ -578,7 +580,8 @@ fn newton_fixed_point(
     let band = (model.robot.legs as usize).saturating_sub(2);
     let mut x = guess.to_vec();
     *spent += k;
-    // The trials keep no steps until the iteration is about to converge, and are coarse
+    // The trials skip the ground contact and the touchdown until the iteration is about to
+    // converge, and are coarse
     // while the residual is large (the first guess, the massless timing, is 1e-3..1e-1 s
     // off).
     let mut trial = Trial::Coarse;
@@ -638,19 +641,18 @@ fn newton_fixed_point(
             continue;
         }
         if change <= FIXED_POINT_TOL_S {
-            // The same integrations, now with their steps (and touchdowns) where the trial
-            // kept none.
+            // The same integrations, now with their ground contacts and touchdowns where the
+            // trial had none (a lean trial kept its steps; a coarse one is never the last).
             *spent += cycles.iter().filter(|c| !c.phase_two.has_steps()).count();
             let cycles: Vec<LegCycle> = cycles
                 .into_iter()
                 .enumerate()
                 .map(|(i, c)| {
-                    if c.phase_two.has_steps() {
-                        return c;
-                    }
                     let phase_two = c.phase_two.with_steps();
                     LegCycle {
-                        touchdown: touchdown_of(model, i as u32, &phase_two),
+                        touchdown: c
+                            .touchdown
+                            .or_else(|| touchdown_of(model, i as u32, &phase_two)),
                         phase_two,
                         ..c
                     }
