@@ -755,10 +755,10 @@ fn lean_trial_integrations_equal_the_stored_ones() {
 }
 
 /// The fixed point's coarse trials (`solve_coarse`, used while the residual is above
-/// 1e-5 s) end where the integration at the full tolerance ends: the same outcome and
-/// durations within 1e-9 s (documented: within ~3e-10 s, far below the ~1e-8 s residual
-/// the next step leaves), over random robots, gaits and leg masses, completing and
-/// stalling; with fewer right-hand sides in all.
+/// 2e-7 s) end where the integration at the full tolerance ends: the same outcome and
+/// durations within 2e-11 s (documented: within 5.8e-12 s, a thirtieth of the ~2e-10 s
+/// residual the next step leaves), over random robots, gaits and leg masses, completing and
+/// stalling; with fewer series expansions in all.
 #[test]
 fn coarse_trials_end_where_the_full_integration_ends() {
     let mut rng = Lcg(20261221);
@@ -794,7 +794,7 @@ fn coarse_trials_end_where_the_full_integration_ends() {
             assert!(!coarse.has_steps());
             let d = (full.duration_s - coarse.duration_s).abs();
             assert!(
-                d <= 1e-9,
+                d <= 2e-11,
                 "{legs} legs: {} vs {}",
                 full.duration_s,
                 coarse.duration_s

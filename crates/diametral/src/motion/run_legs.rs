@@ -14,7 +14,7 @@
 //! finite-difference Jacobian at the guess (banded: cycle c's plans involve only the
 //! durations within N - 2 cycles of it), then Broyden's updates; converged when
 //! max |g| <= [`FIXED_POINT_TOL_S`] (the first guess, the Jacobian and the steps from a
-//! residual above 1e-5 s integrated coarsely, [`LegPhaseTwo::solve_coarse`]: ~6e-12 s in a
+//! residual above 2e-7 s integrated coarsely, [`LegPhaseTwo::solve_coarse`]: ~6e-12 s in a
 //! duration, far below the residuals they lead to; the last steps at the full tolerance;
 //! 4-5 steps and 22-25 integrations for 3 cycles of the paper robot, and
 //! it also converges next to the least rate, where the sweeps below contract by only ~0.6
@@ -542,11 +542,12 @@ const NEWTON_STORE_S: f64 = 1e-8;
 /// Steps without a new least residual after which the quasi-Newton iteration gives up.
 const NEWTON_STUCK: usize = 3;
 /// A step from a residual above this [s] is integrated coarsely ([`Trial::Coarse`]), and
-/// so are the first guess and the Jacobian: the step contracts the residual by ~1e-3, so
-/// the next residual is above ~1e-8 s, some thirty times the coarse integration's error
-/// in a duration (within ~3e-10 s with the Verner integrator this threshold was set for;
-/// ~6e-12 s with the Taylor series). The converged run's integrations are never coarse.
-const NEWTON_COARSE_S: f64 = 1e-5;
+/// so are the first guess and the Jacobian: the step contracts the residual by ~1e-3 (less
+/// next to the least rate), so the next residual is above ~2e-10 s, some thirty times the
+/// coarse integration's error in a duration (within 5.8e-12 s, tested; the same ratio as
+/// 1e-5 s had to the Verner integrator's ~3e-10 s until session 10). The converged run's
+/// integrations are never coarse.
+const NEWTON_COARSE_S: f64 = 2e-7;
 
 /// The result of the quasi-Newton iteration on the schedule's fixed point.
 struct NewtonRun {
