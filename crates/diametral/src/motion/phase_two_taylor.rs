@@ -16,10 +16,12 @@
 //! point-wise form in [`crate::motion::phase_two_legs::LegSystem::accel_power`], with
 //! C-ddot . u_k and u_k . y written out). The Taylor coefficients of beta(t) and W(t) about
 //! an instant then follow order by order from the usual recurrences (sine and cosine of a
-//! series, products with the polynomials, the division by J): ~3,000 floating-point
-//! operations for order 24, about what six evaluations of the point-wise right-hand side cost
-//! inside a Runge-Kutta stage loop, for a step several times longer than an 8th-order
-//! method's at the same accuracy; the series is also the step's exact dense output.
+//! series, products with the polynomials, the division by J): ~2,000 multiply-adds (~9,000
+//! instructions) for order 24, about what one step of Verner's 9(8) pair cost with its 16
+//! point-wise right-hand sides, for a step ~3x longer at a tighter tolerance (0.09-0.15 s:
+//! two to four per Phase II); the series is also the step's exact dense output. A series
+//! whose last two terms are already below the tolerance at the end of its piece stops there
+//! (the short remainders after a breakpoint).
 //!
 //! Hand-written rather than an ODE crate's: the polynomial structure is what makes the
 //! series cheap, and no general integrator can use it. The Verner 9(8) pair of the
@@ -170,8 +172,8 @@ pub struct Series {
     pub beta: [f64; NT],
     /// W_i [J / s^i].
     pub work: [f64; NT],
-    /// The step it supports [s]: the reach if the series ended early, else
-    /// [`step_size`]'s.
+    /// The step it supports [s]: the reach if the series ended early, else the estimate
+    /// from its last two terms (module docs).
     pub step_s: f64,
 }
 
@@ -316,4 +318,47 @@ fn step_size(sr: &Series, tol: f64) -> f64 {
         bound(x[1], (m + 1) as f64 * x[m + 1], m);
     }
     SAFETY * h
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::motion::schedule::quintic_blend;
+
+    /// The blend's series about s_a sums to the blend at s_a + sigma (a quintic: exactly, to
+    /// rounding), and its first two coefficients are the blend's slope and half its
+    /// curvature (`quintic_blend`, written independently).
+    #[test]
+    fn the_blend_series_reproduces_the_blend() {
+        for &sa in &[0.0, 0.13, 0.5, 0.77, 1.0] {
+            let c = quintic_blend_series(sa);
+            let (_, db, ddb) = quintic_blend(sa);
+            assert!((c[1] - db).abs() < 1e-13 && (2.0 * c[2] - ddb).abs() < 1e-12);
+            for &sig in &[-0.3, -0.01, 0.05, 0.2, 0.4] {
+                let s = sa + sig;
+                let sum = c.iter().rev().fold(0.0, |acc, &ci| acc * sig + ci);
+                let b = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+                assert!(
+                    (sum - b).abs() < 1e-13,
+                    "s_a {sa}, sigma {sig}: {sum} vs {b}"
+                );
+            }
+        }
+    }
+
+    /// A rigid pendulum (constant J and S, no legs moving): the series' second and third
+    /// coefficients are beta-ddot / 2 and beta-dddot / 6 from the equation and its time
+    /// derivative, J beta-dddot = g beta-dot (-sin beta S_z + cos beta S_y).
+    #[test]
+    fn a_pendulum_series_has_the_equations_derivatives() {
+        let (j, gsz, gsy) = (0.7, -4.1, 1.3);
+        let m = MotionPolys::constant(j, gsz, gsy);
+        let (b, w) = (1.1, 2.3);
+        let sr = expand(&m, (b, w, 0.0), true, 1e-15, 1.0);
+        let acc = (gsz * b.cos() + gsy * b.sin()) / j;
+        let jerk = w * (-gsz * b.sin() + gsy * b.cos()) / j;
+        assert!((2.0 * sr.beta[2] - acc).abs() < 1e-14 * acc.abs());
+        assert!((6.0 * sr.beta[3] - jerk).abs() < 1e-14 * jerk.abs());
+        assert!(sr.work.iter().all(|&v| v == 0.0), "no legs move: no work");
+    }
 }
