@@ -595,8 +595,29 @@ impl Step {
         [b, db / self.h, w]
     }
 
+    /// (beta, beta-dot) at local time `t`, without W.
+    fn motion(&self, t: f64) -> (f64, f64) {
+        let s = (t - self.t0) / self.h;
+        let (mut b, mut db) = (self.beta[ORDER], 0.0);
+        for i in (0..ORDER).rev() {
+            db = db * s + b;
+            b = b * s + self.beta[i];
+        }
+        (b, db / self.h)
+    }
+
+    /// beta at local time `t`.
+    fn beta(&self, t: f64) -> f64 {
+        let s = (t - self.t0) / self.h;
+        self.beta.iter().rev().fold(0.0, |b, &c| b * s + c)
+    }
+
     fn eval(&self, t: f64, c: usize) -> f64 {
-        self.at(t)[c]
+        match c {
+            0 => self.beta(t),
+            1 => self.motion(t).1,
+            _ => self.at(t)[c],
+        }
     }
 }
 
@@ -740,7 +761,7 @@ impl Events {
         // Stall apex: beta-dot falls through zero before touchdown.
         let mut from = (t_prev, *y_prev);
         if self.apex.is_none() && y_prev[1] > 0.0 && y_curr[1] <= 0.0 {
-            let mut g = |t: f64| at(t)[1];
+            let mut g = |t: f64| step.motion(t).1;
             let ta = locate(t_prev, t_curr, y_prev[1], y_curr[1], &mut g);
             let ya = at(ta);
             // Unless touchdown comes first in this interval.
@@ -763,8 +784,8 @@ impl Events {
             return false;
         };
         let mut g = |t: f64| {
-            let y = at(t);
-            (y[0] - target, y[1])
+            let (b, rate) = step.motion(t);
+            (b - target, rate)
         };
         let te = locate_newton(t_a, t_curr, y_a[0] - target, y_curr[0] - target, &mut g);
         let mut y = at(te);
@@ -962,12 +983,12 @@ impl LegPhaseTwo {
                     step.t0 + step.h * (i as f64 / EVENT_SAMPLES as f64)
                 };
                 let tc = tc.min(self.duration_s);
-                let gc = low(tc, step.at(tc)[0]);
+                let gc = low(tc, step.beta(tc));
                 if gp > 0.0 && gc <= 0.0 {
-                    let mut g = |t: f64| low(t, step.at(t)[0]);
+                    let mut g = |t: f64| low(t, step.beta(t));
                     let tg = locate(tp, tc, gp, gc, &mut g);
                     if tg < self.duration_s {
-                        let end = sys.lowest_point(tg, step.at(tg)[0]).1;
+                        let end = sys.lowest_point(tg, step.beta(tg)).1;
                         self.ground_contact = Some(GroundContact { time_s: tg, end });
                     }
                     return;
@@ -1006,10 +1027,7 @@ impl LegPhaseTwo {
         }
         let tau = tau.max(0.0);
         let (beta, rate) = match self.step_at(tau) {
-            Some(st) if tau > 0.0 => {
-                let y = st.at(tau);
-                (y[0], y[1])
-            }
+            Some(st) if tau > 0.0 => st.motion(tau),
             _ => (s.theta0_rad, s.beta_rate_start),
         };
         let (acc, _) = self.system.accel_power(tau, beta, rate);
