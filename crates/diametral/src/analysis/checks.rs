@@ -289,7 +289,7 @@ fn phase_two_grid_legs(model: &Model, p2: &LegPhaseTwo, pts: usize, out: &mut Ve
     out.clear();
     out.extend((0..pts).map(|i| {
         let tau = duration * ((i as f64 + 0.5) / pts as f64);
-        let (sb, cb) = p2.state(tau).beta.sin_cos();
+        let (sb, cb) = p2.beta_at(tau).sin_cos();
         GridPoint {
             tau,
             y: sb * rho,

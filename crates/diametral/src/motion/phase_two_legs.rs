@@ -1038,6 +1038,18 @@ impl LegPhaseTwo {
         }
     }
 
+    /// beta at local time `tau` (clamped to [0, duration]): [`LegPhaseTwo::state`]'s, bit
+    /// for bit, without the acceleration.
+    pub fn beta_at(&self, tau: f64) -> f64 {
+        if tau >= self.duration_s {
+            return self.end_state.beta;
+        }
+        match self.step_at(tau.max(0.0)) {
+            Some(st) if tau > 0.0 => st.beta(tau),
+            _ => self.system.setup().theta0_rad,
+        }
+    }
+
     /// Actuator work from the start to local time `tau` [J].
     pub fn work_until(&self, tau: f64) -> f64 {
         if tau >= self.duration_s {
