@@ -1050,6 +1050,18 @@ impl LegPhaseTwo {
         }
     }
 
+    /// beta-dot at local time `tau`: [`LegPhaseTwo::state`]'s, bit for bit, without the
+    /// acceleration.
+    fn rate_at(&self, tau: f64) -> f64 {
+        if tau >= self.duration_s {
+            return self.end_state.beta_rate;
+        }
+        match self.step_at(tau.max(0.0)) {
+            Some(st) if tau > 0.0 => st.motion(tau).1,
+            _ => self.system.setup().beta_rate_start,
+        }
+    }
+
     /// Actuator work from the start to local time `tau` [J].
     pub fn work_until(&self, tau: f64) -> f64 {
         if tau >= self.duration_s {
@@ -1097,7 +1109,7 @@ impl LegPhaseTwo {
             rel: 0.0,
             abs: 2.5e-13,
         };
-        let m = crate::math::minimize::brent_min(|t| self.state(t).beta_rate, a, b, None, tol);
+        let m = crate::math::minimize::brent_min(|t| self.rate_at(t), a, b, None, tol);
         let x = (m.x, m.f);
         if x.1 < best.1 { x } else { best }
     }
