@@ -754,6 +754,43 @@ fn lean_trial_integrations_equal_the_stored_ones() {
     assert_eq!(seen, (true, true), "a completion and a stall");
 }
 
+/// Random valid robots with leg mass (N = 3..6, 0.1-2.5 kg, legs 0.8-1.6 m, theta0 inside
+/// its range, rates 0.15-1.2 m/s: completions and stalls) and their 3-cycle runs, from
+/// `seed`, endless.
+fn random_leg_runs(
+    seed: u64,
+) -> impl Iterator<Item = (Robot, diametral::motion::run_legs::LegRun)> {
+    let mut rng = Lcg(seed);
+    std::iter::from_fn(move || {
+        loop {
+            let legs = 3 + (rng.next() * 4.0) as u32;
+            let (lo, hi) = theta0_range_deg(legs);
+            let robot = Robot {
+                legs,
+                leg_mass_kg: rng.range(0.1, 2.5),
+                leg_length_m: rng.range(0.8, 1.6),
+                ..paper_robot()
+            };
+            let g = gait(
+                rng.range(lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo)),
+                rng.range(0.15, 1.2),
+            );
+            let Ok(model) = Model::new(&robot, &g) else {
+                continue;
+            };
+            let params = SimulationParams {
+                cycles: 3,
+                sample_rate_hz: 0.0,
+                ..SimulationParams::default()
+            };
+            return Some((
+                robot,
+                diametral::motion::run_legs::solve_with_legs(&model, &params),
+            ));
+        }
+    })
+}
+
 /// The fixed point's coarse trials (`solve_coarse`, used while the residual is above
 /// 2e-7 s) end where the integration at the full tolerance ends: the same outcome and
 /// durations within 2e-11 s (documented: within 5.8e-12 s, a thirtieth of the ~2e-10 s
@@ -761,30 +798,12 @@ fn lean_trial_integrations_equal_the_stored_ones() {
 /// stalling; with fewer series expansions in all.
 #[test]
 fn coarse_trials_end_where_the_full_integration_ends() {
-    let mut rng = Lcg(20261221);
     let (mut worst, mut evals, mut cases, mut stalls) = (0.0f64, (0usize, 0usize), 0, 0);
-    while cases < 60 {
-        let legs = 3 + (rng.next() * 4.0) as u32;
-        let (lo, hi) = theta0_range_deg(legs);
-        let robot = Robot {
-            legs,
-            leg_mass_kg: rng.range(0.1, 2.5),
-            leg_length_m: rng.range(0.8, 1.6),
-            ..paper_robot()
-        };
-        let g = gait(
-            rng.range(lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo)),
-            rng.range(0.15, 1.2),
-        );
-        let Ok(model) = Model::new(&robot, &g) else {
-            continue;
-        };
-        let params = SimulationParams {
-            cycles: 3,
-            sample_rate_hz: 0.0,
-            ..SimulationParams::default()
-        };
-        let run = diametral::motion::run_legs::solve_with_legs(&model, &params);
+    for (robot, run) in random_leg_runs(20261221) {
+        if cases >= 60 {
+            break;
+        }
+        let legs = robot.legs;
         for cyc in &run.cycles {
             let setup = cyc.phase_two.system().setup().clone();
             // The lean trial: the stored integration's duration bit for bit (tested above).
@@ -832,30 +851,12 @@ fn taylor_series_agree_with_a_verner_integration_of_the_pointwise_equation() {
         }
     }
 
-    let mut rng = Lcg(20261222);
     let (mut worst, mut cases, mut stalls) = ([0.0f64; 3], 0, 0);
-    while cases < 40 {
-        let legs = 3 + (rng.next() * 4.0) as u32;
-        let (lo, hi) = theta0_range_deg(legs);
-        let robot = Robot {
-            legs,
-            leg_mass_kg: rng.range(0.1, 2.5),
-            leg_length_m: rng.range(0.8, 1.6),
-            ..paper_robot()
-        };
-        let g = gait(
-            rng.range(lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo)),
-            rng.range(0.15, 1.2),
-        );
-        let Ok(model) = Model::new(&robot, &g) else {
-            continue;
-        };
-        let params = SimulationParams {
-            cycles: 3,
-            sample_rate_hz: 0.0,
-            ..SimulationParams::default()
-        };
-        let run = diametral::motion::run_legs::solve_with_legs(&model, &params);
+    for (robot, run) in random_leg_runs(20261222) {
+        if cases >= 40 {
+            break;
+        }
+        let legs = robot.legs;
         for cyc in &run.cycles {
             let ode = &cyc.phase_two;
             let sys = ode.system();

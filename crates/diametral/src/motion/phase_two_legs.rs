@@ -62,7 +62,7 @@ use crate::motion::schedule::{LegSchedule, Segment, quintic_blend};
 /// beta-dot and W below this times max(1, |value|), i.e. truncation at rounding level.
 /// Against a Verner 9(8) integration of the point-wise equation at rtol 1e-13
 /// (tests/legmass.rs, 40 random cycles): beta within 1.2e-12 rad, beta-dot within 2.1e-14
-/// rad/s, the work within 6e-17 of the energy scale; with M_r = 0 against the closed form
+/// rad/s, the work within 8.5e-17 of the energy scale; with M_r = 0 against the closed form
 /// within the test's 1e-10. 1e-13 saved only ~3 % of the leg-mass evaluation.
 pub const TOL: f64 = 1e-15;
 /// Tolerance of a coarse trial ([`LegPhaseTwo::solve_coarse`]): durations within 5.8e-12 s
