@@ -925,3 +925,55 @@ fn taylor_series_agree_with_a_verner_integration_of_the_pointwise_equation() {
         worst[0], worst[1], worst[2]
     );
 }
+
+/// The least beta-dot of a Phase II (the energy check's simulated apex) against a brute-force
+/// search: 4,000 uniform instants of `state` over the phase, then a golden-section refinement
+/// around the best, over random cycles; `least_rate` is never above the brute force's value
+/// (it does not miss the minimum) and never below it by more than rounding.
+#[test]
+fn the_least_rate_is_the_minimum_of_a_brute_force_search() {
+    let mut cases = 0;
+    for (_, run) in random_leg_runs(20261223) {
+        if cases >= 40 {
+            break;
+        }
+        for cyc in &run.cycles {
+            let p2 = &cyc.phase_two;
+            let d = p2.duration_s;
+            if d <= 0.0 {
+                continue;
+            }
+            let rate = |t: f64| p2.state(t).beta_rate;
+            let n = 4000;
+            let (mut ib, mut vb) = (0, f64::INFINITY);
+            for i in 0..=n {
+                let v = rate(d * i as f64 / n as f64);
+                if v < vb {
+                    (ib, vb) = (i, v);
+                }
+            }
+            // Golden section on the two neighbouring intervals.
+            let (mut a, mut b) = (
+                d * (ib.max(1) - 1) as f64 / n as f64,
+                d * (ib + 1).min(n) as f64 / n as f64,
+            );
+            let r = 0.5 * (5f64.sqrt() - 1.0);
+            for _ in 0..80 {
+                let (x1, x2) = (b - r * (b - a), a + r * (b - a));
+                if rate(x1) < rate(x2) {
+                    b = x2;
+                } else {
+                    a = x1;
+                }
+            }
+            let brute = vb.min(rate(0.5 * (a + b)));
+            let (tau, least) = p2.least_rate();
+            assert!(
+                least <= brute + 1e-12 && least >= brute - 1e-9,
+                "least {least} at {tau} vs brute force {brute}"
+            );
+            assert!((rate(tau) - least).abs() <= 1e-12);
+            cases += 1;
+        }
+    }
+}

@@ -555,8 +555,8 @@ impl LegSystem {
 /// at their ends; a sign change of beta - target, beta-dot or the lowest height between two
 /// of them is located on the series).
 const EVENT_SAMPLES: usize = 4;
-/// Sample points of a step, s = (t - t0)/h, for the least beta-dot.
-const S_NODES: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
+/// Uniform sub-intervals of a step on which beta-dot is sampled for its least value.
+const RATE_SAMPLES: usize = 16;
 /// Most steps of one integration.
 const MAX_STEPS: usize = 1_000_000;
 
@@ -1083,19 +1083,28 @@ impl LegPhaseTwo {
     }
 
     /// The least beta-dot over the phase and its local time, (tau, beta-dot): each step's
-    /// interpolant sampled at its nodes, then the least refined by Brent's method
-    /// ([`crate::math::minimize`]) over the neighbouring nodes (to ~1e-12 s of the
-    /// interpolant's minimum).
+    /// series sampled at [`RATE_SAMPLES`] uniform sub-intervals up to the phase's end (a few
+    /// milliseconds apart, where beta-dot varies on the pendulum's and the plans' time
+    /// scales of tenths of a second), and the end state, then the least refined by Brent's
+    /// method ([`crate::math::minimize`]) between its neighbouring samples (to ~1e-12 s of
+    /// the series' minimum).
     pub fn least_rate(&self) -> (f64, f64) {
         let mut best = (0.0, self.system.setup().beta_rate_start);
         let mut at: Option<(f64, f64)> = None;
-        for st in &self.steps {
-            for w in S_NODES.windows(2) {
-                let t = st.t0 + w[1] * st.h;
-                let v = st.eval(t, 1);
+        let ds = 1.0 / RATE_SAMPLES as f64;
+        let end = self.duration_s;
+        // The last step runs past the event that ends the phase: its series beyond is not
+        // this phase's motion (the end state is compared below).
+        'steps: for st in &self.steps {
+            for i in 1..=RATE_SAMPLES {
+                let t = st.t0 + (i as f64 * ds) * st.h;
+                if t >= end {
+                    break 'steps;
+                }
+                let v = st.motion(t).1;
                 if v < best.1 {
                     best = (t, v);
-                    at = Some((st.t0 + w[0] * st.h, t + 0.25 * st.h));
+                    at = Some((t - ds * st.h, (t + ds * st.h).min(end)));
                 }
             }
         }
