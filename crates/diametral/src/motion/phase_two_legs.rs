@@ -1083,7 +1083,7 @@ impl LegPhaseTwo {
     }
 
     /// The least beta-dot over the phase and its local time, (tau, beta-dot): each step's
-    /// series sampled at [`RATE_SAMPLES`] uniform sub-intervals up to the phase's end (a few
+    /// series sampled at 16 uniform sub-intervals up to the phase's end (a few
     /// milliseconds apart, where beta-dot varies on the pendulum's and the plans' time
     /// scales of tenths of a second), and the end state, then the least refined by Brent's
     /// method ([`crate::math::minimize`]) between its neighbouring samples (to ~1e-12 s of
