@@ -225,7 +225,7 @@ pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
 /// Gauss-Legendre points per panel.
 const GL_POINTS: usize = 20;
 /// Initial panels per smooth piece of a phase (the energy table's; the summary's Phase I
-/// work starts from one, [`phase_one_work`]).
+/// work starts from one, [`cycle_input_quadrature`]).
 const GL_PANELS: usize = 4;
 /// Relative tolerance of the adaptive quadrature (against the integral of |integrand|).
 const GL_RTOL: f64 = 1e-12;
@@ -580,7 +580,10 @@ pub fn cycle_input_exact(
 }
 
 /// [`cycle_input_exact`] where it has no exact form (the `particle` model with leg mass):
-/// the Phase I work by quadrature ([`phase_one_work`]), the rest (W_II, E_jump) as there.
+/// the Phase I work by quadrature, the rest (W_II, E_jump) as there. The quadrature is the
+/// energy table's adaptive Gauss-Legendre rule on sum_k F_m p-dot, started from one panel per
+/// smooth piece of the profile instead of the table's four (a smooth Phase I is then
+/// accepted after 60 evaluations instead of 240; the same acceptance test and tolerance).
 /// `solver` and `legs` are scratch for `sim`'s model.
 pub fn cycle_input_quadrature(
     sim: &Motion,
@@ -590,22 +593,6 @@ pub fn cycle_input_quadrature(
     solver: &mut ForceSolver,
     legs: &mut [LegForce],
 ) -> (f64, f64) {
-    let work = phase_one_work(sim, c, force_model, kin, solver, legs);
-    cycle_input_from(sim, c, work, kin)
-}
-
-/// The actuator work over solved cycle `c`'s Phase I under `force_model` [J]: the adaptive
-/// Gauss-Legendre quadrature of sum_k F_m p-dot of the energy table, started from one panel
-/// per smooth piece of the profile instead of the table's four (a smooth Phase I is then
-/// accepted after 60 evaluations instead of 240; the same acceptance test and tolerance).
-pub fn phase_one_work(
-    sim: &Motion,
-    c: u32,
-    force_model: ForceModel,
-    kin: &mut Kinematics,
-    solver: &mut ForceSolver,
-    legs: &mut [LegForce],
-) -> f64 {
     let model = &sim.model;
     let robot = &model.robot;
     let n = robot.legs as usize;
@@ -627,7 +614,7 @@ pub fn phase_one_work(
             out[0] = legs.iter().map(|l| l.power_w).sum();
         },
     );
-    v[0]
+    cycle_input_from(sim, c, v[0], kin)
 }
 
 /// Actuator input of solved cycle `c` and its travel from its Phase I work `work` [J]:
