@@ -86,6 +86,10 @@ pub fn combine(unit: &Kinematics, drift: &Kinematics, rate: f64, out: &mut Kinem
     }
 }
 
+/// The plastic impact: s-dot+ = (<J, v->_M - <J, b>_M) / <J, J>_M (or `rate_after` as a
+/// rule gives it) and the kinetic energies before and after. The inner products of
+/// [`kinetic_inner`], term by term in its order (so bit for bit its values), with each
+/// leg's axis computed once for all of them (the states share one configuration).
 fn impact(
     model: &Model,
     before: &Kinematics,
@@ -93,18 +97,57 @@ fn impact(
     drift: &Kinematics,
     rate_after: Option<f64>,
 ) -> LegImpact {
+    let robot = &model.robot;
+    let n = robot.legs as f64;
+    let mr = robot.leg_mass_kg;
+    let jr = mr * robot.leg_length_m * robot.leg_length_m / 12.0;
+    let (md, spin_inertia) = (model.mass.mass_kg, model.mass.inertia_kgm2 + n * jr);
+    let core = |a: &Kinematics, b: &Kinematics| {
+        md * a.velocity.dot(b.velocity) + spin_inertia * a.spin * b.spin
+    };
+    let off = robot.core_radius_m - 0.5 * robot.leg_length_m;
+    let phi = model.geometry.phi_rad;
+    // Leg k's centre velocity in state `a`: C-dot + p-dot u + d psi-dot perp(u)
+    // (`leg_centres`).
+    let centre = |a: &Kinematics, u: Vec2, d: f64, k: usize| {
+        a.velocity + u * a.legs[k].rate_mps + u.perp() * (d * a.spin)
+    };
+    let axis = |k: usize| {
+        (
+            Vec2::polar(before.angle_rad + k as f64 * phi),
+            before.legs[k].protrusion_m + off,
+        )
+    };
     let rate = rate_after.unwrap_or_else(|| {
-        (kinetic_inner(model, unit, before) - kinetic_inner(model, unit, drift))
-            / kinetic_inner(model, unit, unit)
+        let (mut jv, mut jb, mut jj) = (core(unit, before), core(unit, drift), core(unit, unit));
+        if mr > 0.0 {
+            for k in 0..before.legs.len() {
+                let (u, d) = axis(k);
+                let vj = centre(unit, u, d, k);
+                jv += mr * vj.dot(centre(before, u, d, k));
+                jb += mr * vj.dot(centre(drift, u, d, k));
+                jj += mr * vj.dot(vj);
+            }
+        }
+        (jv - jb) / jj
     });
     let mut after = before.clone();
     combine(unit, drift, rate, &mut after);
+    let (mut kb, mut ka) = (core(before, before), core(&after, &after));
+    if mr > 0.0 {
+        for k in 0..before.legs.len() {
+            let (u, d) = axis(k);
+            let (vb, va) = (centre(before, u, d, k), centre(&after, u, d, k));
+            kb += mr * vb.dot(vb);
+            ka += mr * va.dot(va);
+        }
+    }
     LegImpact {
         rate_after: rate,
         speed_before_mps: before.velocity.norm(),
         speed_after_mps: after.velocity.norm(),
-        kinetic_before_j: 0.5 * kinetic_inner(model, before, before),
-        kinetic_after_j: 0.5 * kinetic_inner(model, &after, &after),
+        kinetic_before_j: 0.5 * kb,
+        kinetic_after_j: 0.5 * ka,
     }
 }
 
