@@ -96,7 +96,13 @@ fn no_doc_calls_a_used_key_unused_or_later() {
         .iter()
         .map(|k| (k.path.to_string(), format!("{} {}", k.meaning, k.range())))
         .collect();
-    for name in ["config.md", "output.md", "model.md", "forces.md", "performance.md"] {
+    for name in [
+        "config.md",
+        "output.md",
+        "model.md",
+        "forces.md",
+        "performance.md",
+    ] {
         texts.push((format!("docs/{name}"), doc(name)));
     }
     let root = workspace_root();

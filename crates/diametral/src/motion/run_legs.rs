@@ -47,6 +47,7 @@
 //! the search tries and completes with those legs holding, no plan is consistent: the run
 //! is reported stalled (with the stall found) and `consistent` is false.
 
+use crate::math::band::BandMatrix;
 use crate::model::Model;
 use crate::motion::body::{Kinematics, fill_phase_one_with};
 use crate::motion::impact_legs::{
@@ -457,14 +458,11 @@ fn sweep(
 }
 
 /// Every cycle integrated on the schedule of the completing durations `x` (Jacobi), or
-/// `None` as soon as one stalls (or `x` leaves (0, [`MAX_DURATION_S`])). With `only`, just
-/// the cycles in that range, the others taken from `base`.
+/// `None` as soon as one stalls (or `x` leaves (0, [`MAX_DURATION_S`])).
 fn evaluate_all(
     motion: &mut Motion,
     model: &Model,
     x: &[f64],
-    only: Option<(usize, usize)>,
-    base: Option<&[LegCycle]>,
     trial: Trial,
 ) -> Option<Vec<LegCycle>> {
     if x.iter().any(|&d| !(d > 0.0 && d < MAX_DURATION_S)) {
@@ -475,16 +473,113 @@ fn evaluate_all(
     let schedule = schedule_of(motion, spans);
     let mut out = Vec::with_capacity(x.len());
     for (c, &t1s) in starts.iter().enumerate() {
-        let cyc = match (only, base) {
-            (Some((lo, hi)), Some(b)) if c < lo || c > hi => b[c].clone(),
-            _ => solve_cycle_with(model, &schedule, c as u32, t1s, trial),
-        };
+        let cyc = solve_cycle_with(model, &schedule, c as u32, t1s, trial);
         if !cyc.phase_two.completes() {
             return None;
         }
         out.push(cyc);
     }
     Some(out)
+}
+
+/// The durations F(x)_c of the cycles `c` with `rows[c]`, integrated as `trial` says on the
+/// schedule of the completing durations `x`, written to `out[c]` (the other entries
+/// untouched); `None` as soon as one of them stalls (or `x` leaves (0,
+/// [`MAX_DURATION_S`])). The Jacobian's columns, which move only the cycles within the band.
+fn durations_into(
+    motion: &mut Motion,
+    model: &Model,
+    x: &[f64],
+    rows: &[bool],
+    trial: Trial,
+    out: &mut [f64],
+) -> Option<()> {
+    if x.iter().any(|&d| !(d > 0.0 && d < MAX_DURATION_S)) {
+        return None;
+    }
+    let spans = spans_of(motion, x, false);
+    let starts: Vec<f64> = spans.iter().map(|s| s.t1s).collect();
+    let schedule = schedule_of(motion, spans);
+    for (c, &t1s) in starts.iter().enumerate().filter(|&(c, _)| rows[c]) {
+        let cyc = solve_cycle_with(model, &schedule, c as u32, t1s, trial);
+        if !cyc.phase_two.completes() {
+            return None;
+        }
+        out[c] = cyc.phase_two.duration_s;
+    }
+    Some(())
+}
+
+/// The Jacobian of g(x) = F(x) - x over the Phase II durations of the run.
+///
+/// Dense for at most [`DENSE_JACOBIAN_MAX_CYCLES`] cycles, updated by Broyden's rank-one
+/// formula (which fills it); banded beyond (K x (2 (N - 2) + 1) entries; a dense matrix
+/// and its O(K^3) elimination took gigabytes and most of an hour at K = 10,000), updated by
+/// Schubert's sparse form of Broyden's formula, row by row within the band (the true
+/// Jacobian's pattern, so the update keeps the secant condition row by row), solved by
+/// [`BandMatrix::solve`]: memory and time linear in K.
+enum Jacobian {
+    Dense(Vec<Vec<f64>>),
+    Band(BandMatrix),
+}
+
+impl Jacobian {
+    fn zeros(k: usize, band: usize) -> Self {
+        if k <= DENSE_JACOBIAN_MAX_CYCLES {
+            Jacobian::Dense(vec![vec![0.0; k]; k])
+        } else {
+            Jacobian::Band(BandMatrix::zeros(k, band, band))
+        }
+    }
+
+    fn set(&mut self, i: usize, j: usize, v: f64) {
+        match self {
+            Jacobian::Dense(a) => a[i][j] = v,
+            Jacobian::Band(a) => a.set(i, j, v),
+        }
+    }
+
+    /// The Newton step s of J s = -g.
+    fn step(&self, g: &[f64]) -> Option<Vec<f64>> {
+        let minus_g: Vec<f64> = g.iter().map(|v| -v).collect();
+        match self {
+            Jacobian::Dense(a) => solve_linear(a.clone(), minus_g),
+            Jacobian::Band(a) => a.solve(&minus_g),
+        }
+    }
+
+    /// The secant update after the step `s` changed g by `dg`: Broyden's
+    /// J += (dg - J s) s^T / (s^T s) for the dense matrix, Schubert's row by row over the
+    /// band (s restricted to row i's band) for the band matrix.
+    fn update(&mut self, s: &[f64], dg: &[f64]) {
+        match self {
+            Jacobian::Dense(jac) => {
+                let k = s.len();
+                let ss: f64 = s.iter().map(|v| v * v).sum();
+                if ss > 0.0 {
+                    for i in 0..k {
+                        let js: f64 = (0..k).map(|j| jac[i][j] * s[j]).sum();
+                        let r = (dg[i] - js) / ss;
+                        for j in 0..k {
+                            jac[i][j] += r * s[j];
+                        }
+                    }
+                }
+            }
+            Jacobian::Band(a) => {
+                for i in 0..a.order() {
+                    let ss: f64 = a.band_of(i).map(|j| s[j] * s[j]).sum();
+                    if ss > 0.0 {
+                        let r = (dg[i] - a.row_dot(i, s)) / ss;
+                        for j in a.band_of(i) {
+                            let v = a.get(i, j) + r * s[j];
+                            a.set(i, j, v);
+                        }
+                    }
+                }
+            }
+        }
+    }
 }
 
 /// g(x) = F(x) - x of the cycles solved on the schedule of `x`.
@@ -534,6 +629,8 @@ fn solve_linear(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
 
 /// Finite-difference step of the Jacobian [s].
 const JACOBIAN_STEP_S: f64 = 1e-6;
+/// Runs of up to this many cycles keep a dense Jacobian ([`Jacobian`]).
+const DENSE_JACOBIAN_MAX_CYCLES: usize = 16;
 /// Most integrations of the quasi-Newton iteration, per cycle, before it gives up.
 const NEWTON_MAX_EVALS: usize = 24;
 /// A step from a residual below this [s] is expected to converge: its integrations keep
@@ -586,35 +683,47 @@ fn newton_fixed_point(
     // while the residual is large (the first guess, the massless timing, is 1e-3..1e-1 s
     // off).
     let mut trial = Trial::Coarse;
-    let mut cycles = evaluate_all(motion, model, &x, None, None, trial)?;
+    let mut cycles = evaluate_all(motion, model, &x, trial)?;
     let mut g = residual(&cycles, &x);
     let budget = NEWTON_MAX_EVALS * k;
-    // The Jacobian of g at x, column by column.
+    // The Jacobian of g at x by finite differences, the columns in 2 band + 1 groups: the
+    // columns j = r, r + (2 band + 1), ... moved together, each moving only the cycles within
+    // `band` of it, so each cycle sees one of them (with at most 2 band + 1 cycles, one
+    // column at a time). At the accuracy of the base point (a difference of like
+    // integrations).
     let jacobian = |motion: &mut Motion,
                     x: &[f64],
                     g: &[f64],
-                    cycles: &[LegCycle],
                     trial: Trial,
                     spent: &mut usize|
-     -> Option<Vec<Vec<f64>>> {
-        let mut jac = vec![vec![0.0; k]; k];
-        for j in 0..k {
-            let (lo, hi) = (j.saturating_sub(band), (j + band).min(k - 1));
+     -> Option<Jacobian> {
+        let mut jac = Jacobian::zeros(k, band);
+        let stride = 2 * band + 1;
+        let h = JACOBIAN_STEP_S;
+        let mut dur = vec![0.0; k];
+        for r in 0..stride.min(k) {
             let mut xp = x.to_vec();
-            let h = JACOBIAN_STEP_S;
-            xp[j] += h;
-            *spent += hi - lo + 1;
-            // At the accuracy of the base point (a difference of like integrations).
-            let cp = evaluate_all(motion, model, &xp, Some((lo, hi)), Some(cycles), trial)?;
-            let gp = residual(&cp, &xp);
-            for i in 0..k {
-                jac[i][j] = (gp[i] - g[i]) / h;
+            let mut rows = vec![false; k];
+            for j in (r..k).step_by(stride) {
+                xp[j] += h;
+                for row in &mut rows[j.saturating_sub(band)..=(j + band).min(k - 1)] {
+                    *row = true;
+                }
+            }
+            *spent += rows.iter().filter(|&&m| m).count();
+            durations_into(motion, model, &xp, &rows, trial, &mut dur)?;
+            for i in (0..k).filter(|&i| rows[i]) {
+                // The one moved column within the band of row i.
+                let j = (i.saturating_sub(band)..=(i + band).min(k - 1))
+                    .find(|j| j % stride == r)
+                    .expect("a moved column within the band of every moved row");
+                jac.set(i, j, ((dur[i] - xp[i]) - g[i]) / h);
             }
         }
         Some(jac)
     };
     let start = *spent;
-    let mut jac = jacobian(motion, &x, &g, &cycles, trial, spent)?;
+    let mut jac = jacobian(motion, &x, &g, trial, spent)?;
     let mut iterations = 0;
     let mut best = f64::INFINITY;
     let mut stuck = 0;
@@ -637,7 +746,7 @@ fn newton_fixed_point(
             // the integration's tolerance decides.
             *spent += k;
             trial = Trial::Lean;
-            cycles = evaluate_all(motion, model, &x, None, None, trial)?;
+            cycles = evaluate_all(motion, model, &x, trial)?;
             g = residual(&cycles, &x);
             continue;
         }
@@ -671,7 +780,7 @@ fn newton_fixed_point(
                 iterations,
             });
         }
-        let step = solve_linear(jac.clone(), g.iter().map(|v| -v).collect())?;
+        let step = jac.step(&g)?;
         // Halve the step while it leads to a stall.
         let mut scale = 1.0;
         let (xn, cn, next) = loop {
@@ -684,7 +793,7 @@ fn newton_fixed_point(
             } else {
                 Trial::Lean
             };
-            if let Some(cn) = evaluate_all(motion, model, &xn, None, None, next) {
+            if let Some(cn) = evaluate_all(motion, model, &xn, next) {
                 break (xn, cn, next);
             }
             scale *= 0.5;
@@ -694,19 +803,13 @@ fn newton_fixed_point(
         };
         iterations += 1;
         let gn = residual(&cn, &xn);
-        // Broyden's update: jac += (dg - jac s) s^T / (s^T s); not across a change of
-        // accuracy, whose difference of errors (~1e-10 s) is not the Jacobian's.
+        // The secant update ([`Jacobian::update`]); not across a change of accuracy, whose
+        // difference of errors (~1e-10 s) is not the Jacobian's.
         let s: Vec<f64> = xn.iter().zip(&x).map(|(a, b)| a - b).collect();
-        let ss: f64 = s.iter().map(|v| v * v).sum();
+        let dg: Vec<f64> = gn.iter().zip(&g).map(|(a, b)| a - b).collect();
         let like = (next == Trial::Coarse) == (trial == Trial::Coarse);
-        if ss > 0.0 && like {
-            for i in 0..k {
-                let js: f64 = (0..k).map(|j| jac[i][j] * s[j]).sum();
-                let r = (gn[i] - g[i] - js) / ss;
-                for j in 0..k {
-                    jac[i][j] += r * s[j];
-                }
-            }
+        if like {
+            jac.update(&s, &dg);
         }
         x = xn;
         g = gn;
