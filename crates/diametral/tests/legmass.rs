@@ -711,6 +711,53 @@ mod runs {
             );
         }
     }
+
+    /// Runs longer than the dense Jacobian's reach (16 cycles) take the band matrix and
+    /// Schubert's update: for N = 3 (band 1) over 60 cycles and N = 5 (band 3) over 40 the
+    /// iteration converges, every cycle re-simulated from scratch on the reported schedule
+    /// lasts what the schedule says, and the integrations grow linearly with the cycles
+    /// (before, the dense Jacobian and a copy of every other cycle per column made a
+    /// 10,000-cycle run take >600 s and 1.6 GB).
+    #[test]
+    fn long_runs_solve_the_fixed_point_in_a_band() {
+        use diametral::motion::run_legs::FIXED_POINT_TOL_S;
+        for (legs, theta0, k) in [(3, 70.0, 60u32), (5, 80.0, 40)] {
+            let r = Robot { legs, ..robot(1.0) };
+            let model = Model::new(&r, &gait(theta0, 0.3)).unwrap();
+            let params = SimulationParams {
+                cycles: k,
+                ..params()
+            };
+            let run = solve_with_legs(&model, &params);
+            assert!(
+                run.consistent && run.sweeps == 0,
+                "N {legs}: change {}, {} sweeps",
+                run.fixed_point_change_s,
+                run.sweeps
+            );
+            assert_eq!(run.motion.outcome.status, Status::Completed, "N {legs}");
+            assert_eq!(run.motion.spans.len(), k as usize);
+            assert_eq!(build_schedule(&run.motion), run.motion.schedule);
+            let res = fixed_point_residual(&model, &run);
+            assert!(
+                res <= 2.0 * FIXED_POINT_TOL_S,
+                "N {legs}: re-simulated residual {res:e}"
+            );
+            // Guess, 2 band + 1 column groups of at most every cycle, a few steps.
+            let band = legs as usize - 2;
+            let bound = (1 + (2 * band + 1) + 6) * k as usize;
+            assert!(
+                run.integrations <= bound,
+                "N {legs}: {} integrations for {k} cycles",
+                run.integrations
+            );
+            eprintln!(
+                "N {legs}, {k} cycles: {} quasi-Newton steps, {} integrations, re-simulated \
+                 residual {res:.1e} s",
+                run.newton_iterations, run.integrations
+            );
+        }
+    }
 }
 
 /// The fixed point's trial integrations skip the ground-contact search: the same steps,

@@ -1157,7 +1157,8 @@ pub fn steady_cycle(model: &Model) -> SteadyCycle {
 
 #[cfg(test)]
 mod tests {
-    use super::solve_linear;
+    use super::*;
+    use crate::{Gait, ImpactModel, Profile, Robot};
 
     /// Gaussian elimination against a system built from a known solution (with a zero
     /// leading entry, so the pivoting matters), and a singular system.
@@ -1180,5 +1181,133 @@ mod tests {
         }
         let singular = vec![vec![1.0, 2.0], vec![2.0, 4.0]];
         assert!(solve_linear(singular, vec![1.0, 1.0]).is_none());
+    }
+
+    /// Both secant updates satisfy the secant condition J+ s = J s + dg - J s = dg exactly
+    /// in exact arithmetic (row by row for Schubert's, over each row's band), the band
+    /// update leaves every entry outside the band zero, and a row whose band sees no step
+    /// is unchanged.
+    #[test]
+    fn the_secant_updates_satisfy_the_secant_condition() {
+        let mut seed = 11u64;
+        let mut noise = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        for (k, band) in [(4, 1), (20, 1), (30, 3)] {
+            let mut jac = Jacobian::zeros(k, band);
+            for i in 0..k {
+                for j in i.saturating_sub(band)..=(i + band).min(k - 1) {
+                    jac.set(i, j, noise());
+                }
+            }
+            let mut s: Vec<f64> = (0..k).map(|_| noise()).collect();
+            // Rows 0..=band see no step (their band's entries of s are zero): the band
+            // update must leave row 0 unchanged.
+            for v in &mut s[..=2 * band] {
+                *v = 0.0;
+            }
+            let dg: Vec<f64> = (0..k).map(|_| noise()).collect();
+            let before = match &jac {
+                Jacobian::Band(a) => Some(a.clone()),
+                Jacobian::Dense(_) => None,
+            };
+            jac.update(&s, &dg);
+            for i in 0..k {
+                let js = match &jac {
+                    Jacobian::Dense(a) => (0..k).map(|j| a[i][j] * s[j]).sum::<f64>(),
+                    Jacobian::Band(a) => a.row_dot(i, &s),
+                };
+                let band_sees_step = match &jac {
+                    Jacobian::Dense(_) => true,
+                    Jacobian::Band(a) => a.band_of(i).any(|j| s[j] != 0.0),
+                };
+                if band_sees_step {
+                    assert!(
+                        (js - dg[i]).abs() < 1e-12,
+                        "k {k} row {i}: {js} vs {}",
+                        dg[i]
+                    );
+                }
+            }
+            if let (Jacobian::Band(a), Some(b)) = (&jac, before) {
+                for j in 0..k {
+                    assert_eq!(a.get(0, j), b.get(0, j), "row 0 moved");
+                    for i in 0..k {
+                        if i.abs_diff(j) > band {
+                            assert_eq!(a.get(i, j), 0.0, "({i}, {j}) outside the band");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The quasi-Newton iteration with the band Jacobian (24 cycles, beyond the dense
+    /// reach) and the Gauss-Seidel sweeps (each cycle solved for its own consistency by
+    /// false position, a different algorithm on the same fixed point) reach the same Phase
+    /// II durations.
+    #[test]
+    fn the_band_iteration_and_the_sweeps_reach_the_same_fixed_point() {
+        let robot = Robot {
+            core_radius_m: 0.15,
+            legs: 3,
+            leg_length_m: 0.6,
+            core_mass_kg: 5.0,
+            core_inertia_kgm2: Some(0.0562),
+            leg_mass_kg: 1.0,
+            ..Robot::default()
+        };
+        let gait = Gait {
+            theta0_deg: 70.0,
+            r10_m: 0.15,
+            profile: Profile::ConstantRate { rate_mps: 0.3 },
+            impact_model: ImpactModel::Paper,
+        };
+        let model = Model::new(&robot, &gait).unwrap();
+        let k = 24;
+        assert!(k > DENSE_JACOBIAN_MAX_CYCLES);
+        let params = SimulationParams {
+            cycles: k as u32,
+            sample_rate_hz: 0.0,
+            ..SimulationParams::default()
+        };
+        let run = solve_with_legs(&model, &params);
+        assert!(run.consistent && run.sweeps == 0 && run.newton_iterations > 0);
+        let mut motion = solve(&model, &params);
+        let guess: Vec<f64> = motion.spans.iter().map(|s| s.t2e - s.t1e).collect();
+        let mut t2 = guess.clone();
+        let mut slopes = Vec::new();
+        let mut change = f64::INFINITY;
+        for _ in 0..MAX_SWEEPS {
+            let x = t2.clone();
+            let (pass, ok, _) = sweep(&mut motion, &mut t2, k, false, &guess, &mut slopes);
+            assert!(ok && !pass.stalled);
+            change = t2
+                .iter()
+                .zip(&x)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            if change <= FIXED_POINT_TOL_S {
+                break;
+            }
+        }
+        assert!(
+            change <= FIXED_POINT_TOL_S,
+            "the sweeps did not converge: {change:e}"
+        );
+        let worst = run
+            .motion
+            .spans
+            .iter()
+            .zip(&t2)
+            .map(|(s, d)| ((s.t2e - s.t1e) - d).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            worst < 5.0 * FIXED_POINT_TOL_S,
+            "durations differ by {worst:e} s"
+        );
     }
 }
