@@ -567,10 +567,10 @@ impl Jacobian {
                 }
             }
             Jacobian::Band(a) => {
-                for i in 0..a.order() {
+                for (i, &dgi) in dg.iter().enumerate().take(a.order()) {
                     let ss: f64 = a.band_of(i).map(|j| s[j] * s[j]).sum();
                     if ss > 0.0 {
-                        let r = (dg[i] - a.row_dot(i, s)) / ss;
+                        let r = (dgi - a.row_dot(i, s)) / ss;
                         for j in a.band_of(i) {
                             let v = a.get(i, j) + r * s[j];
                             a.set(i, j, v);
