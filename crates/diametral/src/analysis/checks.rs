@@ -836,13 +836,8 @@ mod tests {
     #[test]
     fn the_free_end_floor_is_below_every_height_of_the_end() {
         let (mut checked, mut floors) = (0usize, 0usize);
-        let mut seed = 7u64;
-        let mut next = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut lcg = crate::math::lcg::Lcg(7u64);
+        let mut next = move || lcg.next();
         for k in 0..24 {
             let legs = 2 + (k % 7) as u32;
             let (lo, hi) = crate::theta0_range_deg(legs);
@@ -960,13 +955,8 @@ mod tests {
     #[test]
     fn a_skipped_end_repeats_an_earlier_cycle() {
         let (mut skipped, mut differing) = (0usize, 0usize);
-        let mut seed = 11u64;
-        let mut next = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut lcg = crate::math::lcg::Lcg(11u64);
+        let mut next = move || lcg.next();
         for k in 0..28 {
             let legs = 3 + (k % 7) as u32;
             let (lo, hi) = crate::theta0_range_deg(legs);

@@ -132,19 +132,13 @@ impl BandMatrix {
 mod tests {
     use super::*;
 
-    /// A deterministic pseudo-random sequence in [-1, 1) (a linear congruential generator).
-    fn noise(seed: &mut u64) -> f64 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
+    use crate::math::lcg::Lcg;
 
     /// Random band systems built from a known solution, with small diagonals so that the
     /// pivoting exchanges rows (and some zero leading entries): the solution recovered.
     #[test]
     fn band_solve_recovers_known_solutions() {
-        let mut seed = 7;
+        let mut lcg = Lcg(7);
         for (n, lower, upper) in [
             (1, 0, 0),
             (5, 1, 1),
@@ -157,7 +151,7 @@ mod tests {
                 let mut a = BandMatrix::zeros(n, lower, upper);
                 for i in 0..n {
                     for j in a.band_of(i) {
-                        let v = noise(&mut seed);
+                        let v = lcg.signed();
                         // Tiny diagonals, or zero ones at every third row: the elimination
                         // must exchange rows.
                         let zero = if i % 3 == 0 { 0.0 } else { 1.0 };
@@ -169,7 +163,7 @@ mod tests {
                         a.set(i, j, v);
                     }
                 }
-                let x: Vec<f64> = (0..n).map(|_| noise(&mut seed)).collect();
+                let x: Vec<f64> = (0..n).map(|_| lcg.signed()).collect();
                 let b: Vec<f64> = (0..n).map(|i| a.row_dot(i, &x)).collect();
                 let Some(s) = a.solve(&b) else {
                     // A random band matrix is singular only by accident: count it a failure

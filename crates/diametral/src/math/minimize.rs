@@ -589,17 +589,7 @@ mod tests {
 mod end_bracket_tests {
     use super::end_bracket_is_monotone;
 
-    /// A deterministic stream of numbers in [0, 1).
-    struct Lcg(u64);
-    impl Lcg {
-        fn next(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    use crate::math::lcg::Lcg;
 
     /// The least of `f` over the bracket [0, 1.5] (grid step 1), by a dense scan.
     fn dense_min(f: impl Fn(f64) -> f64) -> f64 {

@@ -3,6 +3,8 @@
 
 pub mod band;
 pub mod elliptic;
+#[cfg(test)]
+pub(crate) mod lcg;
 pub mod minimize;
 pub mod poly;
 pub mod vec2;

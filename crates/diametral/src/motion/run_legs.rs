@@ -1189,13 +1189,8 @@ mod tests {
     /// is unchanged.
     #[test]
     fn the_secant_updates_satisfy_the_secant_condition() {
-        let mut seed = 11u64;
-        let mut noise = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut lcg = crate::math::lcg::Lcg(11);
+        let mut noise = || lcg.signed();
         for (k, band) in [(4, 1), (20, 1), (30, 3)] {
             let mut jac = Jacobian::zeros(k, band);
             for i in 0..k {
