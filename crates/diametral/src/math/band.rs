@@ -3,8 +3,8 @@
 //!
 //! Used by the leg-mass schedule's fixed point ([`crate::motion::run_legs`]), whose Jacobian
 //! over the Phase II durations of K cycles is banded (a cycle's duration depends only on the
-//! durations of the cycles within N - 2 of it): a dense K x K matrix and its O(K^3)
-//! elimination made a 10,000-cycle run take gigabytes and most of an hour. Hand-written
+//! durations of the cycles within N - 2 of it): with a dense K x K matrix and its O(K^3)
+//! elimination a 10,000-cycle run had not finished after 600 s and 1.6 GB. Hand-written
 //! (~100 lines, no allocation beyond the matrix): the band solvers of the linear-algebra
 //! crates come with a LAPACK binding, a heavy dependency for one small system.
 //!

@@ -12,7 +12,9 @@
 //! First by a quasi-Newton iteration on the vector of durations (`newton_fixed_point`):
 //! the residual g(x) = F(x) - x with every cycle integrated on the schedule of x, a
 //! finite-difference Jacobian at the guess (banded: cycle c's plans involve only the
-//! durations within N - 2 cycles of it), then Broyden's updates; converged when
+//! durations within N - 2 cycles of it, so its columns are taken in 2 (N - 2) + 1 groups),
+//! then Broyden's updates (beyond 16 cycles a band matrix and Schubert's band-keeping
+//! update, so that memory and time stay linear in the cycles); converged when
 //! max |g| <= [`FIXED_POINT_TOL_S`] (the first guess, the Jacobian and the steps from a
 //! residual above 2e-7 s integrated coarsely, [`LegPhaseTwo::solve_coarse`]: ~6e-12 s in a
 //! duration, far below the residuals they lead to; the last steps at the full tolerance;
@@ -457,6 +459,17 @@ fn sweep(
     (pass, true, evals)
 }
 
+/// The schedule of the completing durations `x` and each cycle's start time, or `None` if
+/// `x` leaves (0, [`MAX_DURATION_S`]).
+fn schedule_for(motion: &mut Motion, x: &[f64]) -> Option<(LegSchedule, Vec<f64>)> {
+    if x.iter().any(|&d| !(d > 0.0 && d < MAX_DURATION_S)) {
+        return None;
+    }
+    let spans = spans_of(motion, x, false);
+    let starts: Vec<f64> = spans.iter().map(|s| s.t1s).collect();
+    Some((schedule_of(motion, spans), starts))
+}
+
 /// Every cycle integrated on the schedule of the completing durations `x` (Jacobi), or
 /// `None` as soon as one stalls (or `x` leaves (0, [`MAX_DURATION_S`])).
 fn evaluate_all(
@@ -465,12 +478,7 @@ fn evaluate_all(
     x: &[f64],
     trial: Trial,
 ) -> Option<Vec<LegCycle>> {
-    if x.iter().any(|&d| !(d > 0.0 && d < MAX_DURATION_S)) {
-        return None;
-    }
-    let spans = spans_of(motion, x, false);
-    let starts: Vec<f64> = spans.iter().map(|s| s.t1s).collect();
-    let schedule = schedule_of(motion, spans);
+    let (schedule, starts) = schedule_for(motion, x)?;
     let mut out = Vec::with_capacity(x.len());
     for (c, &t1s) in starts.iter().enumerate() {
         let cyc = solve_cycle_with(model, &schedule, c as u32, t1s, trial);
@@ -494,12 +502,7 @@ fn durations_into(
     trial: Trial,
     out: &mut [f64],
 ) -> Option<()> {
-    if x.iter().any(|&d| !(d > 0.0 && d < MAX_DURATION_S)) {
-        return None;
-    }
-    let spans = spans_of(motion, x, false);
-    let starts: Vec<f64> = spans.iter().map(|s| s.t1s).collect();
-    let schedule = schedule_of(motion, spans);
+    let (schedule, starts) = schedule_for(motion, x)?;
     for (c, &t1s) in starts.iter().enumerate().filter(|&(c, _)| rows[c]) {
         let cyc = solve_cycle_with(model, &schedule, c as u32, t1s, trial);
         if !cyc.phase_two.completes() {
@@ -513,8 +516,9 @@ fn durations_into(
 /// The Jacobian of g(x) = F(x) - x over the Phase II durations of the run.
 ///
 /// Dense for at most [`DENSE_JACOBIAN_MAX_CYCLES`] cycles, updated by Broyden's rank-one
-/// formula (which fills it); banded beyond (K x (2 (N - 2) + 1) entries; a dense matrix
-/// and its O(K^3) elimination took gigabytes and most of an hour at K = 10,000), updated by
+/// formula (which fills it); banded beyond (K x (2 (N - 2) + 1) entries; with a dense
+/// matrix, its O(K^3) elimination and a copy of every other cycle per column a 10,000-cycle
+/// run had not finished after 600 s and 1.6 GB), updated by
 /// Schubert's sparse form of Broyden's formula, row by row within the band (the true
 /// Jacobian's pattern, so the update keeps the secant condition row by row), solved by
 /// [`BandMatrix::solve`]: memory and time linear in K.
