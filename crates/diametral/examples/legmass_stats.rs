@@ -51,10 +51,9 @@ fn main() {
     for (c, cyc) in run.cycles.iter().enumerate() {
         let p = &cyc.phase_two;
         println!(
-            "cycle {c}: T2 {:.15} steps {} evals {} completes {}",
+            "cycle {c}: T2 {:.15} steps {} completes {}",
             p.duration_s,
             p.accepted_steps,
-            p.evaluations,
             p.completes()
         );
     }

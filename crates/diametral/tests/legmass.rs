@@ -439,8 +439,8 @@ fn energy_balance_closes_with_the_independent_energy() {
             ode.work_j
         );
         println!(
-            "M_r {mr}: {:?}, {} steps, {} evaluations, W = {} J",
-            ode.end, ode.accepted_steps, ode.evaluations, ode.work_j
+            "M_r {mr}: {:?}, {} steps, W = {} J",
+            ode.end, ode.accepted_steps, ode.work_j
         );
     }
 }
@@ -866,15 +866,15 @@ fn coarse_trials_end_where_the_full_integration_ends() {
                 coarse.duration_s
             );
             worst = worst.max(d);
-            evals.0 += full.evaluations;
-            evals.1 += coarse.evaluations;
+            evals.0 += full.accepted_steps;
+            evals.1 += coarse.accepted_steps;
             stalls += usize::from(!full.completes());
             cases += 1;
         }
     }
     assert!(stalls > 0 && stalls < cases, "{stalls} of {cases} stall");
     assert!(evals.1 < evals.0, "{evals:?}");
-    eprintln!("coarse trials: worst {worst:.2e} s, evaluations {evals:?}");
+    eprintln!("coarse trials: worst {worst:.2e} s, steps {evals:?}");
 }
 
 /// The Taylor-series integration against an independent one: Verner's 9(8) pair of the

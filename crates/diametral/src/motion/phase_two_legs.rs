@@ -639,8 +639,6 @@ pub struct LegPhaseTwo {
     pub work_j: f64,
     /// Accepted integration steps.
     pub accepted_steps: usize,
-    /// Series expansions of the motion (one per step).
-    pub evaluations: usize,
     stored: bool,
     ground_searched: bool,
     tolerance: f64,
@@ -954,7 +952,6 @@ impl LegPhaseTwo {
             ground_contact: None,
             work_j: y_end[2],
             accepted_steps: accepted,
-            evaluations: accepted,
             system,
             stored: store,
             ground_searched: false,
