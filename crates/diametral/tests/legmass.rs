@@ -760,45 +760,64 @@ mod runs {
     }
 }
 
-/// The fixed point's trial integrations skip the ground-contact search: the same steps,
-/// duration, end, end state and work, bit for bit, as the integration that searches (the
-/// same series and event search), over the top and in a stall; `with_steps` adds the
-/// search without integrating again.
+/// The first ground contact of a Phase II with leg mass (`LegPhaseTwo::ground_contact`,
+/// 16 samples per step and the samples' local minima refined) against a brute-force scan
+/// of the lowest height at 4,000 instants, over random cycles: a contact it reports is on
+/// the ground (to 1e-9 m; or below it at the start) and no scanned instant before it is; a
+/// contact the scan sees is reported, no later than the scan's first instant below the
+/// ground.
 #[test]
-fn lean_trial_integrations_equal_the_stored_ones() {
-    let model = Model::new(&robot(1.0), &gait(70.0, 0.3)).unwrap();
-    let mut seen = (false, false);
-    for scale in [1.0, 0.5, 1.3] {
-        let setup = cycle_one_setup(&model, scale);
-        let full = LegPhaseTwo::solve(setup.clone());
-        if full.completes() {
-            seen.0 = true;
-        } else {
-            seen.1 = true;
+fn the_first_ground_contact_matches_a_brute_force_search() {
+    use diametral::motion::phase_two_legs::GROUND_TOL_M;
+    let (mut cases, mut contacts, mut falling) = (0, 0, 0);
+    for (_, run) in random_leg_runs(20261224) {
+        if cases >= 60 {
+            break;
         }
-        let lean = LegPhaseTwo::solve_lean(setup);
-        assert!(full.has_steps() && lean.has_steps());
-        assert_eq!(
-            full.duration_s.to_bits(),
-            lean.duration_s.to_bits(),
-            "{scale}"
-        );
-        assert_eq!(full.end, lean.end);
-        assert_eq!(full.end_state, lean.end_state);
-        assert_eq!(full.work_j.to_bits(), lean.work_j.to_bits());
-        assert_eq!(full.accepted_steps, lean.accepted_steps);
-        for tau in [0.05, 0.15, 0.25] {
-            assert_eq!(lean.state(tau), full.state(tau));
-        }
-        let again = lean.with_steps();
-        assert!(again.has_steps());
-        assert_eq!(again.duration_s.to_bits(), full.duration_s.to_bits());
-        assert_eq!(again.ground_contact, full.ground_contact);
-        for tau in [0.1, 0.2, 0.3] {
-            assert_eq!(again.state(tau), full.state(tau));
+        for cyc in &run.cycles {
+            let p2 = &cyc.phase_two;
+            let d = p2.duration_s;
+            if d <= 0.0 {
+                continue;
+            }
+            let sys = p2.system();
+            let low = |t: f64| sys.lowest_point(t, p2.beta_at(t)).0 - GROUND_TOL_M;
+            let n = 4000;
+            let first_below = (0..n)
+                .map(|i| d * i as f64 / n as f64)
+                .find(|&t| low(t) <= 0.0);
+            let found = p2.ground_contact();
+            if let Some(c) = found {
+                contacts += 1;
+                falling += usize::from(c.time_s > 0.0);
+                assert!(c.time_s >= 0.0 && c.time_s < d, "{c:?} in [0, {d})");
+                // On the ground where it comes down; below it if it starts there.
+                let h = low(c.time_s);
+                assert!(
+                    h.abs() <= 1e-9 || (c.time_s == 0.0 && h <= 0.0),
+                    "{c:?}: height {h}"
+                );
+                assert_eq!(c.end, sys.lowest_point(c.time_s, p2.beta_at(c.time_s)).1);
+                if let Some(tb) = first_below {
+                    assert!(tb >= c.time_s - 1e-9, "{c:?} after the scan's {tb}");
+                }
+            }
+            if let Some(tb) = first_below {
+                let c = found.unwrap_or_else(|| {
+                    panic!(
+                        "the scan finds a contact at {tb}: height {} of {:?}, duration {d}, {:?}",
+                        low(tb),
+                        sys.lowest_point(tb, p2.beta_at(tb)).1,
+                        p2.end
+                    )
+                });
+                assert!(c.time_s <= tb, "{c:?} after the scan's {tb}");
+            }
+            cases += 1;
         }
     }
-    assert_eq!(seen, (true, true), "a completion and a stall");
+    assert!(falling > 0, "no random cycle came down onto the ground");
+    eprintln!("{contacts} ground contacts in {cases} cycles, {falling} after the start");
 }
 
 /// Random valid robots with leg mass (N = 3..6, 0.1-2.5 kg, legs 0.8-1.6 m, theta0 inside
@@ -854,7 +873,7 @@ fn coarse_trials_end_where_the_full_integration_ends() {
         for cyc in &run.cycles {
             let setup = cyc.phase_two.system().setup().clone();
             // The lean trial: the stored integration's duration bit for bit (tested above).
-            let full = LegPhaseTwo::solve_lean(setup.clone());
+            let full = LegPhaseTwo::solve(setup.clone());
             let coarse = LegPhaseTwo::solve_coarse(setup);
             assert_eq!(full.completes(), coarse.completes());
             assert!(!coarse.has_steps());

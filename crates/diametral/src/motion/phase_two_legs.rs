@@ -41,9 +41,9 @@
 //! Events are sought on four sub-intervals of every step and located on the series to
 //! 1e-13 s: touchdown (beta = 180 deg - theta0, upward) and the fall back after a stall
 //! (beta = theta0, downward) by safeguarded Newton with the series' beta-dot as slope
-//! (bracket kept), the stall apex (beta-dot = 0, downward) and the first ground contact of
-//! the core or of any non-pivot leg end (height below -1e-12 m) by bracketed Illinois false
-//! position. (Until session 11 the integrator was Verner's 9(8) pair of the
+//! (bracket kept) and the stall apex (beta-dot = 0, downward) by bracketed Illinois false
+//! position; the first ground contact of the core or of any non-pivot leg end (height below
+//! -1e-12 m) on demand, [`LegPhaseTwo::ground_contact`]. (Until session 11 the integrator was Verner's 9(8) pair of the
 //! `differential-equations` crate on the point-wise right-hand side; it is now the tests'
 //! independent oracle, tests/legmass.rs.)
 
@@ -552,11 +552,14 @@ impl LegSystem {
 }
 
 /// Sub-intervals of a step on which the events are sought (the step's series is evaluated
-/// at their ends; a sign change of beta - target, beta-dot or the lowest height between two
-/// of them is located on the series).
+/// at their ends; a sign change of beta - target or beta-dot between two of them is located
+/// on the series).
 const EVENT_SAMPLES: usize = 4;
 /// Uniform sub-intervals of a step on which beta-dot is sampled for its least value.
 const RATE_SAMPLES: usize = 16;
+/// Uniform sub-intervals of a step on which the lowest height is sampled for the first
+/// ground contact.
+pub const GROUND_SAMPLES: usize = 16;
 /// Most steps of one integration.
 const MAX_STEPS: usize = 1_000_000;
 
@@ -633,14 +636,11 @@ pub struct LegPhaseTwo {
     pub duration_s: f64,
     /// State at the end of the mode.
     pub end_state: PhaseTwoState,
-    /// The first ground contact of the core or a non-pivot end, if any.
-    pub ground_contact: Option<GroundContact>,
     /// Actuator work over the mode [J].
     pub work_j: f64,
     /// Accepted integration steps.
     pub accepted_steps: usize,
     stored: bool,
-    ground_searched: bool,
     tolerance: f64,
 }
 
@@ -803,24 +803,14 @@ impl LegPhaseTwo {
     /// [`LegPhaseTwo::solve`] at local tolerance `tol` (relative to max(1, |value|) of
     /// beta, beta-dot and W).
     pub fn solve_with_tolerance(setup: LegPhaseTwoSetup, tol: f64) -> Self {
-        Self::solve_inner(setup, tol, (true, true, true))
+        Self::solve_inner(setup, tol, (true, true))
     }
 
-    /// [`LegPhaseTwo::solve`] without the ground contact search: the same steps, duration,
-    /// end, end state, work and apex, bit for bit; for the schedule's fixed point, whose
-    /// trial integrations need only the duration. [`LegPhaseTwo::with_steps`] adds the
-    /// search (keeping the steps costs a copy of each step's series, nothing next to
-    /// computing it, so a trial that turns out to be the run's cycle is not integrated
-    /// again).
-    pub fn solve_lean(setup: LegPhaseTwoSetup) -> Self {
-        Self::solve_inner(setup, TOL, (true, false, true))
-    }
-
-    /// [`LegPhaseTwo::solve_lean`] at the coarse tolerance [`COARSE_TOL`] and without the
+    /// [`LegPhaseTwo::solve`] at the coarse tolerance [`COARSE_TOL`] and without the
     /// actuator work (`work_j` is 0): the fixed point's trials far from it. Not for
     /// [`LegPhaseTwo::with_steps`], which would keep that tolerance.
     pub fn solve_coarse(setup: LegPhaseTwoSetup) -> Self {
-        Self::solve_inner(setup, COARSE_TOL, (false, false, false))
+        Self::solve_inner(setup, COARSE_TOL, (false, false))
     }
 
     /// Whether the steps were kept (always, except after [`LegPhaseTwo::solve_coarse`]).
@@ -828,24 +818,16 @@ impl LegPhaseTwo {
         self.stored
     }
 
-    /// This phase with its steps and its ground contact (integrated again if the steps
-    /// were not kept).
-    pub fn with_steps(mut self) -> Self {
-        if !self.stored {
-            Self::solve_inner(self.system.setup, self.tolerance, (true, true, true))
-        } else {
-            if !self.ground_searched {
-                self.search_ground();
-            }
+    /// This phase with its steps (integrated again if they were not kept).
+    pub fn with_steps(self) -> Self {
+        if self.stored {
             self
+        } else {
+            Self::solve_inner(self.system.setup, self.tolerance, (true, true))
         }
     }
 
-    fn solve_inner(
-        setup: LegPhaseTwoSetup,
-        tol: f64,
-        (store, ground, work): (bool, bool, bool),
-    ) -> Self {
+    fn solve_inner(setup: LegPhaseTwoSetup, tol: f64, (store, work): (bool, bool)) -> Self {
         let system = LegSystem::new(setup);
         let s = system.setup();
         let beta_start = s.theta0_rad;
@@ -940,7 +922,7 @@ impl LegPhaseTwo {
                 apex_time_s: f64::INFINITY,
             },
         };
-        let mut out = Self {
+        Self {
             steps,
             end,
             duration_s: t_end,
@@ -949,53 +931,74 @@ impl LegPhaseTwo {
                 beta_rate: y_end[1],
                 beta_accel: acc_end,
             },
-            ground_contact: None,
             work_j: y_end[2],
             accepted_steps: accepted,
             system,
             stored: store,
-            ground_searched: false,
             tolerance: tol,
-        };
-        if ground {
-            out.search_ground();
         }
-        out
     }
 
-    /// Finds the first ground contact of the core or a non-pivot end before the end of the
-    /// phase on the kept steps: the lowest height at the ends of every step's
-    /// [`EVENT_SAMPLES`] sub-intervals, a fall through [`GROUND_TOL_M`] located on the
-    /// series.
-    fn search_ground(&mut self) {
-        self.ground_searched = true;
+    /// The first contact of the core or a non-pivot leg end with the ground before the end
+    /// of the phase (a height below [`GROUND_TOL_M`]; at 0 when one is below the ground
+    /// from the start), if any: the lowest height sampled at
+    /// [`GROUND_SAMPLES`] uniform sub-intervals of every step up to the phase's end; a
+    /// sample below the ground, or a local minimum of the samples whose true minimum
+    /// (refined by Brent's method between its neighbouring samples, [`crate::math::minimize`])
+    /// is, brackets the contact, located by Illinois false position on the series. So a
+    /// touch-and-go between two samples is found, as the clearance check finds its minima.
+    /// Computed on demand: the verdict is the clearance check's, over the whole motion.
+    /// Needs the steps ([`LegPhaseTwo::has_steps`]); `None` without them.
+    pub fn ground_contact(&self) -> Option<GroundContact> {
         let sys = &self.system;
-        let low = |t: f64, y: f64| sys.lowest_point(t, y).0 - GROUND_TOL_M;
-        let (mut tp, mut gp) = (0.0, low(0.0, sys.setup().theta0_rad));
-        for step in &self.steps {
-            for i in 1..=EVENT_SAMPLES {
-                let tc = if i == EVENT_SAMPLES {
-                    step.t0 + step.h
-                } else {
-                    step.t0 + step.h * (i as f64 / EVENT_SAMPLES as f64)
-                };
-                let tc = tc.min(self.duration_s);
-                let gc = low(tc, step.beta(tc));
-                if gp > 0.0 && gc <= 0.0 {
-                    let mut g = |t: f64| low(t, step.beta(t));
-                    let tg = locate(tp, tc, gp, gc, &mut g);
-                    if tg < self.duration_s {
-                        let end = sys.lowest_point(tg, step.beta(tg)).1;
-                        self.ground_contact = Some(GroundContact { time_s: tg, end });
-                    }
-                    return;
+        let end = self.duration_s;
+        let low = |t: f64| sys.lowest_point(t, self.beta_at(t)).0 - GROUND_TOL_M;
+        let contact = |t: f64| {
+            (t < end).then(|| GroundContact {
+                time_s: t,
+                end: sys.lowest_point(t, self.beta_at(t)).1,
+            })
+        };
+        let mut samples = vec![(0.0, low(0.0))];
+        let ds = 1.0 / GROUND_SAMPLES as f64;
+        'steps: for st in &self.steps {
+            for i in 1..=GROUND_SAMPLES {
+                let t = st.t0 + (i as f64 * ds) * st.h;
+                if t >= end {
+                    break 'steps;
                 }
-                if tc >= self.duration_s {
-                    return;
-                }
-                (tp, gp) = (tc, gc);
+                samples.push((t, low(t)));
             }
         }
+        if !self.steps.is_empty() {
+            samples.push((end, low(end)));
+        }
+        if samples[0].1 <= 0.0 {
+            // Below the ground from the start (the lifting end is on it, not below).
+            return contact(0.0);
+        }
+        let tol = crate::math::minimize::Tolerance {
+            rel: 0.0,
+            abs: 1e-12,
+        };
+        for i in 1..samples.len() {
+            let (tp, gp) = samples[i - 1];
+            let (tc, gc) = samples[i];
+            if gp > 0.0 && gc <= 0.0 {
+                return contact(locate(tp, tc, gp, gc, &mut |t| low(t)));
+            }
+            if let Some(&(tn, gn)) = samples.get(i + 1)
+                && gc < gp
+                && gc <= gn
+            {
+                // A dip between the neighbouring samples may reach the ground.
+                let m = crate::math::minimize::brent_min(low, tp, tn, Some((tc, gc)), tol);
+                if m.f <= 0.0 {
+                    return contact(locate(tp, m.x, gp, m.f, &mut |t| low(t)));
+                }
+            }
+        }
+        None
     }
 
     /// The system (EOM, energy, leg plans).

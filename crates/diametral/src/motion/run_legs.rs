@@ -139,8 +139,7 @@ enum Trial {
     /// ([`LegPhaseTwo::solve_coarse`]): far from the fixed point, where the residual is much
     /// larger than this integration's error.
     Coarse,
-    /// At the integration's tolerance, the steps kept but no ground contact sought and no
-    /// touchdown impact ([`LegPhaseTwo::solve_lean`]).
+    /// At the integration's tolerance with its steps, but without the touchdown impact.
     Lean,
     /// At the integration's tolerance, the steps and the touchdown impact kept: a cycle of
     /// the run.
@@ -167,8 +166,7 @@ fn solve_cycle_with(
     let setup = LegPhaseTwoSetup::for_cycle(model, schedule, c, t1s + t1, braking.rate_after);
     let phase_two = match trial {
         Trial::Coarse => LegPhaseTwo::solve_coarse(setup),
-        Trial::Lean => LegPhaseTwo::solve_lean(setup),
-        Trial::Kept => LegPhaseTwo::solve(setup),
+        Trial::Lean | Trial::Kept => LegPhaseTwo::solve(setup),
     };
     let touchdown = match trial {
         Trial::Kept => touchdown_of(model, c, &phase_two),
@@ -682,10 +680,9 @@ fn newton_fixed_point(
     let band = (model.robot.legs as usize).saturating_sub(2);
     let mut x = guess.to_vec();
     *spent += k;
-    // The trials skip the ground contact and the touchdown until the iteration is about to
-    // converge, and are coarse
-    // while the residual is large (the first guess, the massless timing, is 1e-3..1e-1 s
-    // off).
+    // The trials skip the touchdown impact until the iteration is about to converge, and
+    // are coarse while the residual is large (the first guess, the massless timing, is
+    // 1e-3..1e-1 s off).
     let mut trial = Trial::Coarse;
     let mut cycles = evaluate_all(motion, model, &x, trial)?;
     let mut g = residual(&cycles, &x);
@@ -755,8 +752,8 @@ fn newton_fixed_point(
             continue;
         }
         if change <= FIXED_POINT_TOL_S {
-            // The same integrations, now with their ground contacts and touchdowns where the
-            // trial had none (a lean trial kept its steps; a coarse one is never the last).
+            // The same integrations, now with their touchdowns where the trial had none (a
+            // lean trial kept its steps; a coarse one is never the last).
             *spent += cycles.iter().filter(|c| !c.phase_two.has_steps()).count();
             let cycles: Vec<LegCycle> = cycles
                 .into_iter()
