@@ -994,7 +994,9 @@ impl LegPhaseTwo {
                 // A dip between the neighbouring samples may reach the ground.
                 let m = crate::math::minimize::brent_min(low, tp, tn, Some((tc, gc)), tol);
                 if m.f <= 0.0 {
-                    return contact(locate(tp, m.x, gp, m.f, &mut |t| low(t)));
+                    // From the nearer sample before the dip's lowest point.
+                    let (ta, ga) = if m.x > tc { (tc, gc) } else { (tp, gp) };
+                    return contact(locate(ta, m.x, ga, m.f, &mut |t| low(t)));
                 }
             }
         }
