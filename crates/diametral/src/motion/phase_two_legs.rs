@@ -706,6 +706,43 @@ fn locate_newton(
     b
 }
 
+/// The first instant at which `g` is at or below zero, from its values at `times`
+/// (increasing): the first time if `g` starts there; else the first sample at or below
+/// zero, or the first local minimum of the samples whose true minimum (Brent's method
+/// between its neighbouring samples) is, brackets the crossing, located by Illinois false
+/// position from the nearer sample before it. A dip between two samples that reaches zero
+/// is found; one that no local minimum of the samples brackets is not (as in the clearance
+/// check).
+fn first_crossing(times: &[f64], g: impl Fn(f64) -> f64) -> Option<f64> {
+    let samples: Vec<(f64, f64)> = times.iter().map(|&t| (t, g(t))).collect();
+    let &(t0, g0) = samples.first()?;
+    if g0 <= 0.0 {
+        return Some(t0);
+    }
+    let tol = crate::math::minimize::Tolerance {
+        rel: 0.0,
+        abs: 1e-12,
+    };
+    for i in 1..samples.len() {
+        let (tp, gp) = samples[i - 1];
+        let (tc, gc) = samples[i];
+        if gc <= 0.0 {
+            return Some(locate(tp, tc, gp, gc, &mut |t| g(t)));
+        }
+        if let Some(&(tn, gn)) = samples.get(i + 1)
+            && gc < gp
+            && gc <= gn
+        {
+            let m = crate::math::minimize::brent_min(&g, tp, tn, Some((tc, gc)), tol);
+            if m.f <= 0.0 {
+                let (ta, ga) = if m.x > tc { (tc, gc) } else { (tp, gp) };
+                return Some(locate(ta, m.x, ga, m.f, &mut |t| g(t)));
+            }
+        }
+    }
+    None
+}
+
 /// Root of g on [a, b] with g(a) > 0 >= g(b) (or the reverse), by Illinois false position.
 fn locate(mut a: f64, mut b: f64, mut fa: f64, mut fb: f64, g: &mut impl FnMut(f64) -> f64) -> f64 {
     if fb == 0.0 {
@@ -945,8 +982,9 @@ impl LegPhaseTwo {
     /// [`GROUND_SAMPLES`] uniform sub-intervals of every step up to the phase's end; a
     /// sample below the ground, or a local minimum of the samples whose true minimum
     /// (refined by Brent's method between its neighbouring samples, [`crate::math::minimize`])
-    /// is, brackets the contact, located by Illinois false position on the series. So a
-    /// touch-and-go between two samples is found, as the clearance check finds its minima.
+    /// is, brackets the contact, located by Illinois false position on the series
+    /// (`first_crossing`). So a touch-and-go between two samples is found, as the clearance
+    /// check finds its minima.
     /// Computed on demand: the verdict is the clearance check's, over the whole motion.
     /// Needs the steps ([`LegPhaseTwo::has_steps`]); `None` without them.
     pub fn ground_contact(&self) -> Option<GroundContact> {
@@ -959,7 +997,7 @@ impl LegPhaseTwo {
                 end: sys.lowest_point(t, self.beta_at(t)).1,
             })
         };
-        let mut samples = vec![(0.0, low(0.0))];
+        let mut times = vec![0.0];
         let ds = 1.0 / GROUND_SAMPLES as f64;
         'steps: for st in &self.steps {
             for i in 1..=GROUND_SAMPLES {
@@ -967,40 +1005,13 @@ impl LegPhaseTwo {
                 if t >= end {
                     break 'steps;
                 }
-                samples.push((t, low(t)));
+                times.push(t);
             }
         }
         if !self.steps.is_empty() {
-            samples.push((end, low(end)));
+            times.push(end);
         }
-        if samples[0].1 <= 0.0 {
-            // Below the ground from the start (the lifting end is on it, not below).
-            return contact(0.0);
-        }
-        let tol = crate::math::minimize::Tolerance {
-            rel: 0.0,
-            abs: 1e-12,
-        };
-        for i in 1..samples.len() {
-            let (tp, gp) = samples[i - 1];
-            let (tc, gc) = samples[i];
-            if gp > 0.0 && gc <= 0.0 {
-                return contact(locate(tp, tc, gp, gc, &mut |t| low(t)));
-            }
-            if let Some(&(tn, gn)) = samples.get(i + 1)
-                && gc < gp
-                && gc <= gn
-            {
-                // A dip between the neighbouring samples may reach the ground.
-                let m = crate::math::minimize::brent_min(low, tp, tn, Some((tc, gc)), tol);
-                if m.f <= 0.0 {
-                    // From the nearer sample before the dip's lowest point.
-                    let (ta, ga) = if m.x > tc { (tc, gc) } else { (tp, gp) };
-                    return contact(locate(ta, m.x, ga, m.f, &mut |t| low(t)));
-                }
-            }
-        }
-        None
+        first_crossing(&times, low).and_then(contact)
     }
 
     /// The system (EOM, energy, leg plans).
@@ -1201,5 +1212,42 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// `first_crossing` on functions with known crossings: a plain fall through zero, a
+    /// narrow dip between two samples that reaches below zero (a touch-and-go: no sample is
+    /// below), a dip that stays above, a start below, and a shallow dip before a deep one.
+    #[test]
+    fn the_first_crossing_finds_dips_between_samples() {
+        let times: Vec<f64> = (0..=16).map(|i| i as f64 / 16.0).collect();
+        // g(t) = 0.3 - t: the root at 0.3.
+        let t = first_crossing(&times, |t| 0.3 - t).unwrap();
+        assert!((t - 0.3).abs() < 1e-12, "{t}");
+        // A parabolic dip of half-width 0.01 centred between samples 4 and 5, reaching
+        // -0.05: g = 0.1 - 0.15 (1 - ((t - c) / w)^2) inside, 0.1 outside; its first root at
+        // c - w sqrt(1/3).
+        let (c, w) = (0.281, 0.01);
+        let dip = |depth: f64, c: f64| {
+            move |t: f64| {
+                let u = (t - c) / w;
+                0.1 - (0.1 + depth) * (1.0 - u * u).max(0.0) + 1e-3 * (t - c).abs()
+            }
+        };
+        assert!(
+            times.iter().all(|&t| dip(0.05, c)(t) > 0.0),
+            "no sample below"
+        );
+        let t = first_crossing(&times, dip(0.05, c)).expect("the dip is found");
+        let root = c - w * (0.05f64 / 0.15).sqrt();
+        assert!((t - root).abs() < 1e-4, "{t} vs about {root}");
+        assert!(dip(0.05, c)(t).abs() < 1e-9, "on the ground at {t}");
+        // Not reaching zero (lowest 0.1 - 0.1 - ... > 0 with depth -0.02): nothing.
+        assert_eq!(first_crossing(&times, dip(-0.02, c)), None);
+        // Below from the start.
+        assert_eq!(first_crossing(&times, |t| t - 0.5), Some(0.0));
+        // A shallow dip at 0.281 (not reaching) and a deep one at 0.657: the deep one's.
+        let two = |t: f64| dip(-0.02, 0.281)(t).min(dip(0.05, 0.657)(t));
+        let t = first_crossing(&times, two).expect("the second dip");
+        assert!(t > 0.6 && t < 0.657 && two(t).abs() < 1e-9, "{t}");
     }
 }
