@@ -770,51 +770,42 @@ mod runs {
 fn the_first_ground_contact_matches_a_brute_force_search() {
     use diametral::motion::phase_two_legs::GROUND_TOL_M;
     let (mut cases, mut contacts, mut falling) = (0, 0, 0);
-    for (_, run) in random_leg_runs(20261224) {
-        if cases >= 60 {
-            break;
-        }
-        for cyc in &run.cycles {
-            let p2 = &cyc.phase_two;
-            let d = p2.duration_s;
-            if d <= 0.0 {
-                continue;
-            }
-            let sys = p2.system();
-            let low = |t: f64| sys.lowest_point(t, p2.beta_at(t)).0 - GROUND_TOL_M;
-            let n = 4000;
-            let first_below = (0..n)
-                .map(|i| d * i as f64 / n as f64)
-                .find(|&t| low(t) <= 0.0);
-            let found = p2.ground_contact();
-            if let Some(c) = found {
-                contacts += 1;
-                falling += usize::from(c.time_s > 0.0);
-                assert!(c.time_s >= 0.0 && c.time_s < d, "{c:?} in [0, {d})");
-                // On the ground where it comes down; below it if it starts there.
-                let h = low(c.time_s);
-                assert!(
-                    h.abs() <= 1e-9 || (c.time_s == 0.0 && h <= 0.0),
-                    "{c:?}: height {h}"
-                );
-                assert_eq!(c.end, sys.lowest_point(c.time_s, p2.beta_at(c.time_s)).1);
-                if let Some(tb) = first_below {
-                    assert!(tb >= c.time_s - 1e-9, "{c:?} after the scan's {tb}");
-                }
-            }
+    for p2 in &random_phase_twos(20261224, 60) {
+        let d = p2.duration_s;
+        let sys = p2.system();
+        let low = |t: f64| sys.lowest_point(t, p2.beta_at(t)).0 - GROUND_TOL_M;
+        let n = 4000;
+        let first_below = (0..n)
+            .map(|i| d * i as f64 / n as f64)
+            .find(|&t| low(t) <= 0.0);
+        let found = p2.ground_contact();
+        if let Some(c) = found {
+            contacts += 1;
+            falling += usize::from(c.time_s > 0.0);
+            assert!(c.time_s >= 0.0 && c.time_s < d, "{c:?} in [0, {d})");
+            // On the ground where it comes down; below it if it starts there.
+            let h = low(c.time_s);
+            assert!(
+                h.abs() <= 1e-9 || (c.time_s == 0.0 && h <= 0.0),
+                "{c:?}: height {h}"
+            );
+            assert_eq!(c.end, sys.lowest_point(c.time_s, p2.beta_at(c.time_s)).1);
             if let Some(tb) = first_below {
-                let c = found.unwrap_or_else(|| {
-                    panic!(
-                        "the scan finds a contact at {tb}: height {} of {:?}, duration {d}, {:?}",
-                        low(tb),
-                        sys.lowest_point(tb, p2.beta_at(tb)).1,
-                        p2.end
-                    )
-                });
-                assert!(c.time_s <= tb, "{c:?} after the scan's {tb}");
+                assert!(tb >= c.time_s - 1e-9, "{c:?} after the scan's {tb}");
             }
-            cases += 1;
         }
+        if let Some(tb) = first_below {
+            let c = found.unwrap_or_else(|| {
+                panic!(
+                    "the scan finds a contact at {tb}: height {} of {:?}, duration {d}, {:?}",
+                    low(tb),
+                    sys.lowest_point(tb, p2.beta_at(tb)).1,
+                    p2.end
+                )
+            });
+            assert!(c.time_s <= tb, "{c:?} after the scan's {tb}");
+        }
+        cases += 1;
     }
     assert!(falling > 0, "no random cycle came down onto the ground");
     eprintln!("{contacts} ground contacts in {cases} cycles, {falling} after the start");
@@ -855,6 +846,15 @@ fn random_leg_runs(
             ));
         }
     })
+}
+
+/// The first `count` Phase IIs of positive duration of [`random_leg_runs`]`(seed)`.
+fn random_phase_twos(seed: u64, count: usize) -> Vec<LegPhaseTwo> {
+    random_leg_runs(seed)
+        .flat_map(|(_, run)| run.cycles.into_iter().map(|c| c.phase_two))
+        .filter(|p2| p2.duration_s > 0.0)
+        .take(count)
+        .collect()
 }
 
 /// The fixed point's coarse trials (`solve_coarse`, used while the residual is above
@@ -998,48 +998,37 @@ fn taylor_series_agree_with_a_verner_integration_of_the_pointwise_equation() {
 /// (it does not miss the minimum) and never below it by more than rounding.
 #[test]
 fn the_least_rate_is_the_minimum_of_a_brute_force_search() {
-    let mut cases = 0;
-    for (_, run) in random_leg_runs(20261223) {
-        if cases >= 40 {
-            break;
+    for p2 in &random_phase_twos(20261223, 40) {
+        let d = p2.duration_s;
+        let rate = |t: f64| p2.state(t).beta_rate;
+        let n = 4000;
+        let (mut ib, mut vb) = (0, f64::INFINITY);
+        for i in 0..=n {
+            let v = rate(d * i as f64 / n as f64);
+            if v < vb {
+                (ib, vb) = (i, v);
+            }
         }
-        for cyc in &run.cycles {
-            let p2 = &cyc.phase_two;
-            let d = p2.duration_s;
-            if d <= 0.0 {
-                continue;
+        // Golden section on the two neighbouring intervals.
+        let (mut a, mut b) = (
+            d * (ib.max(1) - 1) as f64 / n as f64,
+            d * (ib + 1).min(n) as f64 / n as f64,
+        );
+        let r = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..80 {
+            let (x1, x2) = (b - r * (b - a), a + r * (b - a));
+            if rate(x1) < rate(x2) {
+                b = x2;
+            } else {
+                a = x1;
             }
-            let rate = |t: f64| p2.state(t).beta_rate;
-            let n = 4000;
-            let (mut ib, mut vb) = (0, f64::INFINITY);
-            for i in 0..=n {
-                let v = rate(d * i as f64 / n as f64);
-                if v < vb {
-                    (ib, vb) = (i, v);
-                }
-            }
-            // Golden section on the two neighbouring intervals.
-            let (mut a, mut b) = (
-                d * (ib.max(1) - 1) as f64 / n as f64,
-                d * (ib + 1).min(n) as f64 / n as f64,
-            );
-            let r = 0.5 * (5f64.sqrt() - 1.0);
-            for _ in 0..80 {
-                let (x1, x2) = (b - r * (b - a), a + r * (b - a));
-                if rate(x1) < rate(x2) {
-                    b = x2;
-                } else {
-                    a = x1;
-                }
-            }
-            let brute = vb.min(rate(0.5 * (a + b)));
-            let (tau, least) = p2.least_rate();
-            assert!(
-                least <= brute + 1e-12 && least >= brute - 1e-9,
-                "least {least} at {tau} vs brute force {brute}"
-            );
-            assert!((rate(tau) - least).abs() <= 1e-12);
-            cases += 1;
         }
+        let brute = vb.min(rate(0.5 * (a + b)));
+        let (tau, least) = p2.least_rate();
+        assert!(
+            least <= brute + 1e-12 && least >= brute - 1e-9,
+            "least {least} at {tau} vs brute force {brute}"
+        );
+        assert!((rate(tau) - least).abs() <= 1e-12);
     }
 }
