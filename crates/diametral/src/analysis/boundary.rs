@@ -40,7 +40,7 @@ use crate::motion::phase_two::{PhaseTwoEnd, PhaseTwoState};
 use crate::motion::run::{
     EventKind, Mode, Motion, Sample, core_state, leg_protrusion, phase_two_sample,
 };
-use crate::motion::schedule::Segment;
+use crate::motion::schedule::{Segment, repeats_an_earlier_cycle};
 
 /// A local minimum of one end's values over the check grid of one mode: a grid instant no
 /// higher than its neighbours (a mode's first or last instant has one neighbour, the mode
@@ -84,7 +84,7 @@ enum Kind {
 
 /// The state of cycle `c`'s `mode` at local time `tau`, marked as the mode's last instant
 /// when `at_end` (so that a leg lifting off or landing then is still in its old segment).
-fn state_at(m: &Motion, mode: Mode, c: u32, tau: f64, at_end: bool) -> Sample {
+pub(crate) fn state_at(m: &Motion, mode: Mode, c: u32, tau: f64, at_end: bool) -> Sample {
     let mut s = core_state(m, mode, c, tau);
     if at_end {
         let span = &m.spans[c as usize];
@@ -194,8 +194,15 @@ pub(crate) fn include_boundaries_and_minima(
     let n_ends = 2 * m.model.robot.legs as usize;
     at_ends.clear();
     at_ends.resize(m.spans.len() * 4 * n_ends, f64::NAN);
-    // Exact event instants.
+    // Exact event instants, but not of an end whose motion an earlier solved cycle already
+    // had, with its event instants (the grid skips those ends too, so no grid minimum of
+    // theirs reads `at_ends`).
+    let n = m.model.robot.legs as usize;
+    let periodic = m.ends_repeat();
     for (ci, span) in m.spans.iter().enumerate() {
+        if periodic && (0..n_ends).all(|j| repeats_an_earlier_cycle(n, ci, j)) {
+            continue;
+        }
         let c = ci as u32;
         for (mode, t0, t1) in [
             (Mode::PhaseOne, span.t1s, span.t1e),
@@ -211,6 +218,9 @@ pub(crate) fn include_boundaries_and_minima(
                         continue;
                     };
                     let j = (e + n_ends - ci % n_ends) % n_ends;
+                    if periodic && repeats_an_earlier_cycle(n, ci, j) {
+                        continue;
+                    }
                     // On the ground by definition: the lifting end at lift-off (and when a
                     // stalled robot falls back onto it), the landing end at touchdown.
                     if mode == Mode::PhaseTwo

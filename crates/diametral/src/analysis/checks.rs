@@ -8,7 +8,7 @@ use crate::model::Model;
 use crate::motion::phase_two::{PhaseTwo, PhaseTwoEnd};
 use crate::motion::phase_two_legs::LegPhaseTwo;
 use crate::motion::run::{Mode, Motion};
-use crate::motion::schedule::{Segment, first_touchdown_cycle, quintic_blend};
+use crate::motion::schedule::{Segment, quintic_blend, repeats_an_earlier_cycle};
 
 pub use crate::analysis::check_kind::{
     Check, CheckKind, CheckValue, DynamicExtrema, Measurements, StaticMeasure,
@@ -501,21 +501,6 @@ pub fn dynamic_extrema(sim: &Motion) -> DynamicExtrema {
     dynamic_extrema_with(sim, &mut ClearanceScratch::default())
 }
 
-/// Whether the end at offset `j` from the rear end of solved cycle `c` moves, relative to its
-/// cycle, as the end at offset `j` of an earlier solved cycle of a run of massless legs
-/// with `n` legs whose every solved cycle completed. The core's motion is the same in every
-/// cycle; the end's leg follows the periodic schedule once it is past its first touchdown
-/// (leg l >= 2 holds its first touchdown protrusion through cycle l - 2, then lands; legs 0
-/// and 1 start in contact), and every such leg's contact and free motions are the same
-/// relative to the cycle with the roles rotated (docs/model.md, "Which cycles are distinct").
-/// So both ends are past their legs' first touchdowns: the same height at every instant of
-/// the mode.
-fn repeats_an_earlier_cycle(n: usize, c: usize, j: usize) -> bool {
-    let periodic_in =
-        |c: usize| first_touchdown_cycle(((c + j) % (2 * n)) % n).is_none_or(|t| t < c);
-    periodic_in(c) && (0..c).any(periodic_in)
-}
-
 /// [`dynamic_extrema`] with caller-owned buffers: the grid's extremes ([`grid_extrema_with`])
 /// lowered by every end's value at the exact event instants and by the true minimum inside
 /// the bracket of every local minimum of the grid that can reach the extreme
@@ -582,10 +567,9 @@ pub fn grid_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> Dynami
     let mut free = (f64::INFINITY, 0.0, 0usize);
     let mut swing = (f64::INFINITY, 0.0, 0usize);
     let mut found = (false, false);
-    // Massless legs and every solved cycle completed: an end whose motion an earlier
-    // solved cycle already had is not scanned again (equal values go to the earlier
-    // instant: the first occurrence is the one reported).
-    let periodic = model.robot.leg_mass_kg == 0.0 && sim.spans.iter().all(|s| s.completed);
+    // An end whose motion an earlier solved cycle already had is not scanned again (equal
+    // values go to the earlier instant: the first occurrence is the one reported).
+    let periodic = sim.ends_repeat();
     for (ci, span) in sim.spans.iter().enumerate() {
         let c = ci as u32;
         let rear = ci % n_ends;
@@ -950,7 +934,9 @@ mod tests {
     /// The premise of the grid's skip of repeated ends ([`repeats_an_earlier_cycle`]): every
     /// end it skips has, at every instant of the mode relative to the cycle, the height of
     /// the same offset in an earlier solved cycle, from the full samples (core state and
-    /// schedule lookup), over random completed runs of massless legs (N = 3..9, up to N + 1
+    /// schedule lookup; at the mode's last instant the state marked as its event, as the
+    /// event-instant pass of [`crate::analysis::boundary`] takes it, which skips the same ends),
+    /// over random completed runs of massless legs (N = 3..9, up to N + 1
     /// cycles); and the ends it keeps include ones that differ (the rule is not vacuous).
     #[test]
     fn a_skipped_end_repeats_an_earlier_cycle() {
@@ -993,7 +979,8 @@ mod tests {
                     Mode::PhaseOne => span.t1e - span.t1s,
                     Mode::PhaseTwo => span.t2e - span.t1e,
                 };
-                let st = core_state(&sim, mode, c as u32, dur * f);
+                let st =
+                    crate::analysis::boundary::state_at(&sim, mode, c as u32, dur * f, f == 1.0);
                 let e = (c + j) % n_ends;
                 let p_ref = leg_protrusion(&sim, e % n, &st).0;
                 let p = if e < n {

@@ -345,6 +345,13 @@ impl Motion {
         }
     }
 
+    /// Whether the ends of later solved cycles repeat earlier ones'
+    /// ([`crate::motion::schedule::repeats_an_earlier_cycle`]): massless legs and every
+    /// solved cycle completed.
+    pub(crate) fn ends_repeat(&self) -> bool {
+        self.model.robot.leg_mass_kg == 0.0 && self.spans.iter().all(|s| s.completed)
+    }
+
     /// Cycle `c`'s solution with leg mass, if the run was solved with it.
     pub fn leg_cycle(&self, c: u32) -> Option<&LegCycle> {
         self.legs.get(c as usize)

@@ -79,6 +79,21 @@ pub fn first_touchdown_cycle(leg: usize) -> Option<usize> {
     leg.checked_sub(2)
 }
 
+/// Whether the end at offset `j` from the rear end of solved cycle `c` moves, relative to its
+/// cycle, as the end at offset `j` of an earlier solved cycle of a run of massless legs
+/// with `n` legs whose every solved cycle completed ([`crate::Motion::ends_repeat`]). The
+/// core's motion is the same in every cycle; the end's leg follows the periodic schedule once
+/// it is past its first touchdown (leg l >= 2 holds its first touchdown protrusion through
+/// cycle l - 2, then lands; legs 0 and 1 start in contact), and every such leg's contact and
+/// free motions are the same relative to the cycle with the roles rotated (docs/model.md,
+/// "Which cycles are distinct"). So both ends are past their legs' first touchdowns: the
+/// same height at every instant of the mode, its exact ends included.
+pub(crate) fn repeats_an_earlier_cycle(n: usize, c: usize, j: usize) -> bool {
+    let periodic_in =
+        |c: usize| first_touchdown_cycle(((c + j) % (2 * n)) % n).is_none_or(|t| t < c);
+    periodic_in(c) && (0..c).any(periodic_in)
+}
+
 /// Rest-to-rest quintic blend: value, first and second derivative of s -> 10s^3-15s^4+6s^5.
 pub fn quintic_blend(s: f64) -> (f64, f64, f64) {
     let s2 = s * s;
