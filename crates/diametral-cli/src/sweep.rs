@@ -179,12 +179,9 @@ pub fn run_plan(plan: &Plan, mut progress: impl FnMut(u64)) -> Vec<Row> {
     rows
 }
 
-fn opt(v: Option<f64>) -> String {
-    v.map(|x| format!("{x}")).unwrap_or_default()
-}
-
 /// Writes `sweep.csv`.
 pub fn write_csv(axes: &[Axis], rows: &[Row], w: &mut dyn Write) -> Result<()> {
+    use std::fmt::Write as _;
     let mut out = csv::Writer::from_writer(w);
     let header: Vec<&str> = axes
         .iter()
@@ -192,24 +189,38 @@ pub fn write_csv(axes: &[Axis], rows: &[Row], w: &mut dyn Write) -> Result<()> {
         .chain(RESULT_COLUMNS.iter().copied())
         .collect();
     out.write_record(&header)?;
+    // Each axis value's text, formatted once (a row repeats one of them per axis).
+    let texts: Vec<Vec<String>> = axes
+        .iter()
+        .map(|a| a.values.iter().map(|&v| a.text(v)).collect())
+        .collect();
     let mut picks = vec![0usize; axes.len()];
+    // One buffer for the numbers of every row (`Display`'s shortest round-trip digits).
+    let mut num = String::new();
+    let mut field = |out: &mut csv::Writer<&mut dyn Write>, v: Option<f64>| {
+        num.clear();
+        if let Some(x) = v {
+            write!(num, "{x}").expect("formatting into a String cannot fail");
+        }
+        out.write_field(&num)
+    };
     for (index, row) in rows.iter().enumerate() {
         diametral::sweep::decode(axes, index as u64, &mut picks);
-        for (a, &p) in axes.iter().zip(&picks) {
-            out.write_field(a.text(a.values[p]))?;
+        for (t, &p) in texts.iter().zip(&picks) {
+            out.write_field(&t[p])?;
         }
         match row {
             Row::Done(s) => {
                 out.write_field(if s.feasible { "true" } else { "false" })?;
                 out.write_field(s.status.name())?;
                 out.write_field(s.first_failed_check.unwrap_or(""))?;
-                out.write_field(opt(s.first_failed_margin))?;
-                out.write_field(format!("{}", s.step_length_m))?;
-                out.write_field(opt(s.period_s))?;
-                out.write_field(opt(s.average_speed_mps))?;
-                out.write_field(opt(s.peak_actuator_force_n))?;
-                out.write_field(opt(s.max_mu_required))?;
-                out.write_field(opt(s.cost_of_transport))?;
+                field(&mut out, s.first_failed_margin)?;
+                field(&mut out, Some(s.step_length_m))?;
+                field(&mut out, s.period_s)?;
+                field(&mut out, s.average_speed_mps)?;
+                field(&mut out, s.peak_actuator_force_n)?;
+                field(&mut out, s.max_mu_required)?;
+                field(&mut out, s.cost_of_transport)?;
                 out.write_field("")?;
             }
             Row::Invalid(reason) => {
