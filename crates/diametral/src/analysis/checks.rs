@@ -501,6 +501,47 @@ pub fn dynamic_extrema(sim: &Motion) -> DynamicExtrema {
     dynamic_extrema_with(sim, &mut ClearanceScratch::default())
 }
 
+/// Whether the landing end (offset 2) of solved cycle `c` in Phase II moves as the mirror
+/// image of the lifting end (offset 0) of the earlier solved cycle `c - (N - 2)`: its height
+/// and its clearance ratio at local time T - tau equal the lifting end's at tau, T the Phase
+/// II duration, so the lifting end's lowest ratio (earlier, and equal) is the pair's.
+///
+/// Why: the lifting end's leg lifts off at that cycle's braking and lands, on its other end
+/// (end c + 2 = (c - N + 2) + N), at cycle c's touchdown, in one rest-to-rest quintic from the
+/// locked extension x to the other end's touchdown protrusion x (its reference protrusion
+/// from p0 to p1 = L - 2r - p0, the leg travel minus p0). The quintic's blend B satisfies
+/// B(1 - s) = 1 - B(s), so the landing end's protrusion L - 2r - p(t1 - tau) equals the
+/// lifting end's p(t0 + tau). A massless Phase II ending in a touchdown is symmetric about
+/// the upright (beta(T - tau) = pi - beta(tau)), which maps the centre's height rho sin beta
+/// to itself and the lifting end's direction 2 pi - beta - phi to the landing end's
+/// 2 pi - beta + phi at pi - beta (both sines -sin(beta + phi)); the ratio's locked height
+/// maps the same way. Checked here: N >= 3 (for N = 2 the pair is in one cycle), massless
+/// legs with every solved cycle completed ([`Motion::ends_repeat`]), the two cycles' Phase
+/// IIs the same touchdown motion, and the leg's schedule one `Move` from the earlier
+/// cycle's braking to cycle `c`'s touchdown with p0 + p1 the travel to rounding.
+fn landing_end_mirrors_a_lifting_end(sim: &Motion, c: usize) -> bool {
+    let n = sim.model.robot.legs as usize;
+    if n < 3 || c < n - 2 || !sim.ends_repeat() {
+        return false;
+    }
+    let c0 = c - (n - 2);
+    let (a, b) = (&sim.spans[c0], &sim.spans[c]);
+    if a.phase_two != b.phase_two || !matches!(a.phase_two.end, PhaseTwoEnd::Touchdown { .. }) {
+        return false;
+    }
+    let leg = (c0 % (2 * n)) % n;
+    let Some(segs) = sim.schedule.legs.get(leg) else {
+        return false;
+    };
+    let travel = sim.model.leg_travel_m();
+    segs.iter().any(|seg| match *seg {
+        Segment::Move { t0, t1, p0, p1 } => {
+            t0 == a.t1e && t1 == b.t2e && (p0 + p1 - travel).abs() <= 4.0 * f64::EPSILON * travel
+        }
+        _ => false,
+    })
+}
+
 /// [`dynamic_extrema`] with caller-owned buffers: the grid's extremes ([`grid_extrema_with`])
 /// lowered by every end's value at the exact event instants and by the true minimum inside
 /// the bracket of every local minimum of the grid that can reach the extreme
@@ -631,6 +672,14 @@ pub fn grid_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> Dynami
                     continue;
                 }
                 if periodic && repeats_an_earlier_cycle(n, ci, j) {
+                    continue;
+                }
+                // The mirror image of an earlier cycle's lifting end: its values, later.
+                if mode == Mode::PhaseTwo
+                    && j == 2 % n_ends
+                    && span.completed
+                    && landing_end_mirrors_a_lifting_end(sim, ci)
+                {
                     continue;
                 }
                 let (leg, flip) = if e < n { (e, false) } else { (e - n, true) };
@@ -1024,6 +1073,99 @@ mod tests {
             }
         }
         assert!(skipped > 200 && differing > 20, "{skipped} {differing}");
+    }
+
+    /// The premise of the grid's skip of mirrored landing ends
+    /// ([`landing_end_mirrors_a_lifting_end`]): wherever it holds, the landing end of the
+    /// cycle at local time T - tau has the centre's height, the protrusion and the direction
+    /// sine of the lifting end of the earlier cycle at tau (so the same height and clearance
+    /// ratio), from the full samples (core state and schedule lookup) at 201 instants of the
+    /// whole Phase II, over random completed runs of massless legs (N = 2..8, up to N + 1
+    /// cycles); where it does not (the landing leg still holds its first touchdown
+    /// protrusion, compared with the first cycle's lifting end), the mirrored poses differ
+    /// somewhere (the rule is not vacuous); with two legs it never holds.
+    #[test]
+    fn a_skipped_landing_end_mirrors_a_lifting_end() {
+        let (mut mirrored, mut differing) = (0usize, 0usize);
+        let mut lcg = crate::math::lcg::Lcg(29u64);
+        let mut next = move || lcg.next();
+        for k in 0..36 {
+            let legs = 2 + (k % 7) as u32;
+            let (lo, hi) = crate::theta0_range_deg(legs);
+            let robot = Robot {
+                legs,
+                leg_length_m: 1.0 + 0.8 * next(),
+                ..Robot::default()
+            };
+            let gait = Gait {
+                theta0_deg: lo + (hi - lo) * (0.05 + 0.9 * next()),
+                profile: Profile::ConstantRate {
+                    rate_mps: 0.6 + 1.5 * next(),
+                },
+                ..Gait::default()
+            };
+            let Ok(model) = Model::new(&robot, &gait) else {
+                continue;
+            };
+            let params = SimulationParams {
+                cycles: legs + 1,
+                sample_rate_hz: 0.0,
+                check_points_per_mode: 8,
+            };
+            let sim = crate::motion::run::solve_distinct(&model, &params);
+            if sim.spans.len() < 2 || !sim.spans.iter().all(|s| s.completed) {
+                continue;
+            }
+            let n = legs as usize;
+            let n_ends = 2 * n;
+            let phi = model.geometry.phi_rad;
+            // (centre height, protrusion, direction sine) of end offset j of cycle c at
+            // fraction f of its Phase II.
+            let pose = |c: usize, f: f64, j: usize| {
+                let span = &sim.spans[c];
+                let tau = (span.t2e - span.t1e) * f;
+                let st = crate::analysis::boundary::state_at(
+                    &sim,
+                    Mode::PhaseTwo,
+                    c as u32,
+                    tau,
+                    f == 1.0,
+                );
+                let e = (c + j) % n_ends;
+                let p_ref = leg_protrusion(&sim, e % n, &st).0;
+                let p = if e < n {
+                    p_ref
+                } else {
+                    model.leg_travel_m() - p_ref
+                };
+                let sin_a = (st.core_angle_rad + e as f64 * phi).sin();
+                (st.center.y, p, sin_a)
+            };
+            if n < 3 {
+                // The pair would be in one cycle: never skipped.
+                assert!((0..sim.spans.len()).all(|c| !landing_end_mirrors_a_lifting_end(&sim, c)));
+                continue;
+            }
+            for c in 0..sim.spans.len() {
+                // Before cycle N - 2 the landing leg holds: compared with cycle 0's lifting end.
+                let c0 = c.saturating_sub(n - 2);
+                let worst = (0..=200)
+                    .map(|i| {
+                        let f = f64::from(i) / 200.0;
+                        let (ya, pa, sa) = pose(c0, f, 0);
+                        let (yb, pb, sb) = pose(c, 1.0 - f, 2);
+                        (ya - yb).abs().max((pa - pb).abs()).max((sa - sb).abs())
+                    })
+                    .fold(0.0, f64::max);
+                if landing_end_mirrors_a_lifting_end(&sim, c) {
+                    assert!(worst < 1e-9, "design {k} cycle {c}: {worst}");
+                    mirrored += 1;
+                } else if c < n - 2 && worst > 1e-6 {
+                    differing += 1;
+                }
+            }
+        }
+        assert!(mirrored > 20 && differing > 5, "{mirrored} {differing}");
     }
 
     #[test]
