@@ -501,24 +501,25 @@ pub fn dynamic_extrema(sim: &Motion) -> DynamicExtrema {
     dynamic_extrema_with(sim, &mut ClearanceScratch::default())
 }
 
-/// Whether the landing end (offset 2) of solved cycle `c` in Phase II moves as the mirror
-/// image of the lifting end (offset 0) of the earlier solved cycle `c - (N - 2)`: its height
-/// and its clearance ratio at local time T - tau equal the lifting end's at tau, T the Phase
-/// II duration, so the lifting end's lowest ratio (earlier, and equal) is the pair's.
+/// Whether the landing leg's two ends (offsets 2 and N + 2) of solved cycle `c` in Phase II
+/// move as the mirror images of the lifting leg's (offsets 0 and N) of the earlier solved
+/// cycle `c - (N - 2)`: each end's height (and the landing end's clearance ratio) at local
+/// time T - tau equals its partner's at tau, T the Phase II duration, so the partner's lowest
+/// value (earlier, and equal) is the pair's.
 ///
-/// Why: the lifting end's leg lifts off at that cycle's braking and lands, on its other end
-/// (end c + 2 = (c - N + 2) + N), at cycle c's touchdown, in one rest-to-rest quintic from the
-/// locked extension x to the other end's touchdown protrusion x (its reference protrusion
-/// from p0 to p1 = L - 2r - p0, the leg travel minus p0). The quintic's blend B satisfies
-/// B(1 - s) = 1 - B(s), so the landing end's protrusion L - 2r - p(t1 - tau) equals the
-/// lifting end's p(t0 + tau). A massless Phase II ending in a touchdown is symmetric about
-/// the upright (beta(T - tau) = pi - beta(tau)), which maps the centre's height rho sin beta
-/// to itself and the lifting end's direction 2 pi - beta - phi to the landing end's
-/// 2 pi - beta + phi at pi - beta (both sines -sin(beta + phi)); the ratio's locked height
-/// maps the same way. Checked here: N >= 3 (for N = 2 the pair is in one cycle), massless
-/// legs with every solved cycle completed ([`Motion::ends_repeat`]), the two cycles' Phase
-/// IIs the same touchdown motion, and the leg's schedule one `Move` from the earlier
-/// cycle's braking to cycle `c`'s touchdown with p0 + p1 the travel to rounding.
+/// Why: they are one leg. It lifts off at the earlier cycle's braking and lands, on its
+/// other end (end c + 2 = (c - N + 2) + N), at cycle c's touchdown, in one rest-to-rest
+/// quintic from the locked extension x to the other end's touchdown protrusion x (its
+/// reference protrusion from p0 to p1 = L - 2r - p0, the leg travel minus p0). The quintic's
+/// blend B satisfies B(1 - s) = 1 - B(s), so each end's protrusion at t1 - tau is the other
+/// end's at t0 + tau. A massless Phase II ending in a touchdown is symmetric about the
+/// upright (beta(T - tau) = pi - beta(tau)), which maps the centre's height rho sin beta to
+/// itself and the direction 2 pi - beta - phi + j phi of offset j at beta to that of offset
+/// 2 - j at pi - beta (the same sine); the ratio's locked height maps the same way. Checked
+/// here: N >= 3 (for N = 2 the pair is in one cycle), massless legs with every solved cycle
+/// completed ([`Motion::ends_repeat`]), the two cycles' Phase IIs the same touchdown motion,
+/// and the leg's schedule one `Move` from the earlier cycle's braking to cycle `c`'s
+/// touchdown with p0 + p1 the travel to rounding.
 fn landing_end_mirrors_a_lifting_end(sim: &Motion, c: usize) -> bool {
     let n = sim.model.robot.legs as usize;
     if n < 3 || c < n - 2 || !sim.ends_repeat() {
@@ -674,9 +675,10 @@ pub fn grid_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> Dynami
                 if periodic && repeats_an_earlier_cycle(n, ci, j) {
                     continue;
                 }
-                // The mirror image of an earlier cycle's lifting end: its values, later.
+                // The mirror image of an end of an earlier cycle's lifting leg: its values,
+                // later.
                 if mode == Mode::PhaseTwo
-                    && j == 2 % n_ends
+                    && (j == 2 % n_ends || j == (n + 2) % n_ends)
                     && span.completed
                     && landing_end_mirrors_a_lifting_end(sim, ci)
                 {
@@ -1075,10 +1077,11 @@ mod tests {
         assert!(skipped > 200 && differing > 20, "{skipped} {differing}");
     }
 
-    /// The premise of the grid's skip of mirrored landing ends
-    /// ([`landing_end_mirrors_a_lifting_end`]): wherever it holds, the landing end of the
-    /// cycle at local time T - tau has the centre's height, the protrusion and the direction
-    /// sine of the lifting end of the earlier cycle at tau (so the same height and clearance
+    /// The premise of the grid's skip of mirrored landing legs
+    /// ([`landing_end_mirrors_a_lifting_end`]): wherever it holds, each end of the cycle's
+    /// landing leg at local time T - tau has the centre's height, the protrusion and the
+    /// direction sine of its partner on the earlier cycle's lifting leg at tau (so the same
+    /// height and clearance
     /// ratio), from the full samples (core state and schedule lookup) at 201 instants of the
     /// whole Phase II, over random completed runs of massless legs (N = 2..8, up to N + 1
     /// cycles); where it does not (the landing leg still holds its first touchdown
@@ -1149,11 +1152,13 @@ mod tests {
             for c in 0..sim.spans.len() {
                 // Before cycle N - 2 the landing leg holds: compared with cycle 0's lifting end.
                 let c0 = c.saturating_sub(n - 2);
+                // The lifting leg's ends (offsets 0 and N) against the landing leg's (2, N + 2).
                 let worst = (0..=200)
-                    .map(|i| {
+                    .flat_map(|i| [(i, 0), (i, n)])
+                    .map(|(i, j)| {
                         let f = f64::from(i) / 200.0;
-                        let (ya, pa, sa) = pose(c0, f, 0);
-                        let (yb, pb, sb) = pose(c, 1.0 - f, 2);
+                        let (ya, pa, sa) = pose(c0, f, j);
+                        let (yb, pb, sb) = pose(c, 1.0 - f, j + 2);
                         (ya - yb).abs().max((pa - pb).abs()).max((sa - sb).abs())
                     })
                     .fold(0.0, f64::max);
