@@ -95,24 +95,39 @@ pub struct ClearanceScratch {
     at_ends: Vec<f64>,
 }
 
-/// The least of sin over the angle interval [lo, hi] (hi - lo < 2 pi) [rad].
-fn min_sin(lo: f64, hi: f64) -> f64 {
+/// The least of sin over the angle interval [lo, hi] (hi - lo < 2 pi) [rad], given the sines
+/// `sin_lo`, `sin_hi` of its ends.
+fn min_sin(lo: f64, hi: f64, sin_lo: f64, sin_hi: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
     let k = ((lo - 1.5 * PI) / TAU).ceil();
     if 1.5 * PI + k * TAU <= hi {
         -1.0
     } else {
-        lo.sin().min(hi.sin())
+        sin_lo.min(sin_hi)
     }
 }
 
+/// sin(a + j phi) from (sin a, cos a) and (sin j phi, cos j phi) (the grid's table): the
+/// sines of the floor's angle range for every end from one `sin_cos` per end of the range
+/// (a few ulps from the direct sine, far inside the floor's 1e-12 m shave).
+#[inline]
+fn rotated_sin((s, c): (f64, f64), (sj, cj): (f64, f64)) -> f64 {
+    s * cj + c * sj
+}
+
 /// A floor under the height of a free end over a mode [m], from the range [lo, hi] of its
-/// direction angle, the floor `y_lo` of the centre's height and the range [p_lo, p_hi] of
-/// its protrusion (0 <= p_lo <= p_hi): y_C + (r + p) sin(alpha) >= y_lo + (r + p_lo) s when
-/// the least sine s over the range is >= 0, and >= y_lo + (r + p_hi) s when it is negative
-/// (r + p > 0). Shaved by 1e-12 m against rounding.
-fn free_end_height_floor(lo: f64, hi: f64, y_lo: f64, r: f64, (p_lo, p_hi): (f64, f64)) -> f64 {
-    let s = min_sin(lo, hi);
+/// direction angle with the sines `sines` of its ends, the floor `y_lo` of the centre's height
+/// and the range [p_lo, p_hi] of its protrusion (0 <= p_lo <= p_hi): y_C + (r + p) sin(alpha)
+/// >= y_lo + (r + p_lo) s when the least sine s over the range is >= 0, and >= y_lo + (r +
+/// p_hi) s when it is negative (r + p > 0). Shaved by 1e-12 m against rounding.
+fn free_end_height_floor(
+    (lo, hi): (f64, f64),
+    (sin_lo, sin_hi): (f64, f64),
+    y_lo: f64,
+    r: f64,
+    (p_lo, p_hi): (f64, f64),
+) -> f64 {
+    let s = min_sin(lo, hi, sin_lo, sin_hi);
     let p = if s < 0.0 { p_hi } else { p_lo };
     y_lo + (r + p) * s - 1e-12 * (1.0 + y_lo.abs() + r + p)
 }
@@ -661,6 +676,8 @@ pub fn grid_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> Dynami
             // later one replaces the best only when strictly lower, or as low and earlier,
             // so the result is the first occurrence in time (then end) order.
             let reach = free_end_floor(sim, c, mode);
+            // sin/cos of the rear end's direction range, rotated to each end below.
+            let reach_sc = reach.map(|(lo, hi, _)| (lo.sin_cos(), hi.sin_cos()));
             let mut e = rear;
             for (j, &(sj, cj)) in rot.iter().enumerate() {
                 if j > 0 {
@@ -690,15 +707,14 @@ pub fn grid_extrema_with(sim: &Motion, scratch: &mut ClearanceScratch) -> Dynami
                 // the mode (between the grid instants too) can neither be the lowest nor
                 // hold a minimum worth refining: not scanned.
                 if !is_swing
-                    && reach.is_some_and(|(lo, hi, y_lo)| {
-                        free_end_height_floor(
-                            lo + j as f64 * g.phi_rad,
-                            hi + j as f64 * g.phi_rad,
-                            y_lo,
-                            r,
-                            protrusion_range(plans[leg], flip, travel),
-                        ) > free.0
-                    })
+                    && let (Some((lo, hi, y_lo)), Some((sc_lo, sc_hi))) = (reach, reach_sc)
+                    && free_end_height_floor(
+                        (lo + j as f64 * g.phi_rad, hi + j as f64 * g.phi_rad),
+                        (rotated_sin(sc_lo, (sj, cj)), rotated_sin(sc_hi, (sj, cj))),
+                        y_lo,
+                        r,
+                        protrusion_range(plans[leg], flip, travel),
+                    ) > free.0
                 {
                     continue;
                 }
@@ -857,7 +873,7 @@ mod tests {
             let dense = (0..=4000)
                 .map(|i| (lo + (hi - lo) * f64::from(i) / 4000.0).sin())
                 .fold(f64::INFINITY, f64::min);
-            let m = min_sin(lo, hi);
+            let m = min_sin(lo, hi, lo.sin(), hi.sin());
             assert!(
                 m <= dense + 1e-15 && m >= dense - 2e-6,
                 "[{lo}, {hi}]: {m} vs {dense}"
@@ -948,9 +964,14 @@ mod tests {
                             Plan::Lookup
                         };
                         let range = protrusion_range(plan, e >= n, travel);
+                        // The sines as the grid takes them: rotated from the rear end's.
+                        let rot = (j as f64 * phi).sin_cos();
                         let floor = free_end_height_floor(
-                            a_lo + j as f64 * phi,
-                            a_hi + j as f64 * phi,
+                            (a_lo + j as f64 * phi, a_hi + j as f64 * phi),
+                            (
+                                rotated_sin(a_lo.sin_cos(), rot),
+                                rotated_sin(a_hi.sin_cos(), rot),
+                            ),
                             y_lo,
                             r,
                             range,
