@@ -116,10 +116,11 @@ fn rotated_sin((s, c): (f64, f64), (sj, cj): (f64, f64)) -> f64 {
 }
 
 /// A floor under the height of a free end over a mode [m], from the range [lo, hi] of its
-/// direction angle with the sines `sines` of its ends, the floor `y_lo` of the centre's height
-/// and the range [p_lo, p_hi] of its protrusion (0 <= p_lo <= p_hi): y_C + (r + p) sin(alpha)
-/// >= y_lo + (r + p_lo) s when the least sine s over the range is >= 0, and >= y_lo + (r +
-/// p_hi) s when it is negative (r + p > 0). Shaved by 1e-12 m against rounding.
+/// direction angle with the sines of its ends, the floor `y_lo` of the centre's height and
+/// the range [p_lo, p_hi] of its protrusion (0 <= p_lo <= p_hi): the height
+/// y_C + (r + p) sin(alpha) is at least y_lo + (r + p_lo) s when the least sine s over the
+/// range is >= 0, and y_lo + (r + p_hi) s when it is negative (r + p > 0). Shaved by
+/// 1e-12 m against rounding.
 fn free_end_height_floor(
     (lo, hi): (f64, f64),
     (sin_lo, sin_hi): (f64, f64),
