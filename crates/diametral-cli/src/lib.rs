@@ -29,6 +29,7 @@ pub mod commands;
 pub mod compare;
 pub mod config;
 pub mod console;
+pub mod decimal;
 pub mod design;
 pub mod error;
 pub mod export;

@@ -181,7 +181,6 @@ pub fn run_plan(plan: &Plan, mut progress: impl FnMut(u64)) -> Vec<Row> {
 
 /// Writes `sweep.csv`.
 pub fn write_csv(axes: &[Axis], rows: &[Row], w: &mut dyn Write) -> Result<()> {
-    use std::fmt::Write as _;
     let mut out = csv::Writer::from_writer(w);
     let header: Vec<&str> = axes
         .iter()
@@ -195,12 +194,13 @@ pub fn write_csv(axes: &[Axis], rows: &[Row], w: &mut dyn Write) -> Result<()> {
         .map(|a| a.values.iter().map(|&v| a.text(v)).collect())
         .collect();
     let mut picks = vec![0usize; axes.len()];
-    // One buffer for the numbers of every row (`Display`'s shortest round-trip digits).
+    // One buffer for the numbers of every row, written as `Display` writes them (the
+    // shortest round-trip digits, no exponent; `crate::decimal`).
     let mut num = String::new();
     let mut field = |out: &mut csv::Writer<&mut dyn Write>, v: Option<f64>| {
         num.clear();
         if let Some(x) = v {
-            write!(num, "{x}").expect("formatting into a String cannot fail");
+            crate::decimal::push_display(&mut num, x);
         }
         out.write_field(&num)
     };
