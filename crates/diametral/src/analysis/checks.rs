@@ -1004,20 +1004,16 @@ mod tests {
         assert!(floors > 100 && checked > 100_000, "{floors} {checked}");
     }
 
-    /// The premise of the grid's skip of repeated ends ([`repeats_an_earlier_cycle`]): every
-    /// end it skips has, at every instant of the mode relative to the cycle, the height of
-    /// the same offset in an earlier solved cycle, from the full samples (core state and
-    /// schedule lookup; at the mode's last instant the state marked as its event, as the
-    /// event-instant pass of [`crate::analysis::boundary`] takes it, which skips the same ends),
-    /// over random completed runs of massless legs (N = 3..9, up to N + 1
-    /// cycles); and the ends it keeps include ones that differ (the rule is not vacuous).
-    #[test]
-    fn a_skipped_end_repeats_an_earlier_cycle() {
-        let (mut skipped, mut differing) = (0usize, 0usize);
-        let mut lcg = crate::math::lcg::Lcg(11u64);
+    /// Random completed runs of massless legs with at least two solved cycles, each with its
+    /// draw's index: `designs` draws from `seed` of N = `min_legs` + (k mod 7), a leg of
+    /// 1.0-1.8 m, theta0 inside its range and a constant rate of 0.6-2.1 m/s, over N + 1
+    /// cycles at 8 check points per mode (invalid and stalled ones left out).
+    fn random_completed_runs(seed: u64, designs: u32, min_legs: u32) -> Vec<(u32, Motion)> {
+        let mut lcg = crate::math::lcg::Lcg(seed);
         let mut next = move || lcg.next();
-        for k in 0..28 {
-            let legs = 3 + (k % 7) as u32;
+        let mut runs = Vec::new();
+        for k in 0..designs {
+            let legs = min_legs + k % 7;
             let (lo, hi) = crate::theta0_range_deg(legs);
             let robot = Robot {
                 legs,
@@ -1040,12 +1036,28 @@ mod tests {
                 check_points_per_mode: 8,
             };
             let sim = crate::motion::run::solve_distinct(&model, &params);
-            if sim.spans.len() < 2 || !sim.spans.iter().all(|s| s.completed) {
-                continue;
+            if sim.spans.len() >= 2 && sim.spans.iter().all(|s| s.completed) {
+                runs.push((k, sim));
             }
-            let n = legs as usize;
+        }
+        runs
+    }
+
+    /// The premise of the grid's skip of repeated ends ([`repeats_an_earlier_cycle`]): every
+    /// end it skips has, at every instant of the mode relative to the cycle, the height of
+    /// the same offset in an earlier solved cycle, from the full samples (core state and
+    /// schedule lookup; at the mode's last instant the state marked as its event, as the
+    /// event-instant pass of [`crate::analysis::boundary`] takes it, which skips the same ends),
+    /// over random completed runs of massless legs (N = 3..9, up to N + 1
+    /// cycles); and the ends it keeps include ones that differ (the rule is not vacuous).
+    #[test]
+    fn a_skipped_end_repeats_an_earlier_cycle() {
+        let (mut skipped, mut differing) = (0usize, 0usize);
+        for (k, sim) in random_completed_runs(11, 28, 3) {
+            let model = &sim.model;
+            let n = model.robot.legs as usize;
             let n_ends = 2 * n;
-            let (phi, r) = (model.geometry.phi_rad, robot.core_radius_m);
+            let (phi, r) = (model.geometry.phi_rad, model.robot.core_radius_m);
             let height = |c: usize, mode: Mode, f: f64, j: usize| {
                 let span = &sim.spans[c];
                 let dur = match mode {
@@ -1112,36 +1124,9 @@ mod tests {
     #[test]
     fn a_skipped_landing_end_mirrors_a_lifting_end() {
         let (mut mirrored, mut differing) = (0usize, 0usize);
-        let mut lcg = crate::math::lcg::Lcg(29u64);
-        let mut next = move || lcg.next();
-        for k in 0..36 {
-            let legs = 2 + (k % 7) as u32;
-            let (lo, hi) = crate::theta0_range_deg(legs);
-            let robot = Robot {
-                legs,
-                leg_length_m: 1.0 + 0.8 * next(),
-                ..Robot::default()
-            };
-            let gait = Gait {
-                theta0_deg: lo + (hi - lo) * (0.05 + 0.9 * next()),
-                profile: Profile::ConstantRate {
-                    rate_mps: 0.6 + 1.5 * next(),
-                },
-                ..Gait::default()
-            };
-            let Ok(model) = Model::new(&robot, &gait) else {
-                continue;
-            };
-            let params = SimulationParams {
-                cycles: legs + 1,
-                sample_rate_hz: 0.0,
-                check_points_per_mode: 8,
-            };
-            let sim = crate::motion::run::solve_distinct(&model, &params);
-            if sim.spans.len() < 2 || !sim.spans.iter().all(|s| s.completed) {
-                continue;
-            }
-            let n = legs as usize;
+        for (k, sim) in random_completed_runs(29, 36, 2) {
+            let model = &sim.model;
+            let n = model.robot.legs as usize;
             let n_ends = 2 * n;
             let phi = model.geometry.phi_rad;
             // (centre height, protrusion, direction sine) of end offset j of cycle c at
