@@ -87,6 +87,13 @@ impl<'w> Rows<'w> {
         self.record.push_field(self.buf.as_bytes());
     }
 
+    /// A number, as `Display` writes it ([`crate::decimal`]: the same text, faster).
+    fn number(&mut self, x: f64) {
+        self.buf.clear();
+        crate::decimal::push_display(&mut self.buf, x);
+        self.record.push_field(self.buf.as_bytes());
+    }
+
     fn end_row(&mut self) -> Result<()> {
         self.out.write_byte_record(&self.record)?;
         self.record.clear();
@@ -124,7 +131,7 @@ pub fn trajectory_numbers(s: &Sample) -> [f64; 16] {
 }
 
 fn sample_prefix(rows: &mut Rows<'_>, s: &Sample) {
-    rows.field(s.t_s);
+    rows.number(s.t_s);
     rows.field(s.mode.number());
     rows.field(s.cycle);
 }
@@ -137,7 +144,7 @@ pub fn write_trajectory(sim: &Simulation, w: &mut dyn Write) -> Result<()> {
         sample_prefix(&mut rows, s);
         rows.field(s.event.map_or("", |e| e.name()));
         for v in trajectory_numbers(s) {
-            rows.field(v);
+            rows.number(v);
         }
         rows.end_row()?;
     }
@@ -152,10 +159,10 @@ pub fn write_legs(sim: &Simulation, w: &mut dyn Write) -> Result<()> {
     for (i, s) in sim.samples.iter().enumerate() {
         sample_prefix(&mut rows, s);
         for &p in sim.legs_at(i) {
-            rows.field(p);
+            rows.number(p);
         }
         for &r in &sim.leg_rate_mps[i * n..(i + 1) * n] {
-            rows.field(r);
+            rows.number(r);
         }
         rows.end_row()?;
     }
@@ -178,7 +185,7 @@ pub fn write_forces(forces: Option<&ForceAnalysis>, legs: u32, w: &mut dyn Write
         series.row(i, &mut row);
         for v in &row {
             match v {
-                Some(x) => rows.field(x),
+                Some(x) => rows.number(*x),
                 None => rows.field(""),
             }
         }
