@@ -1,6 +1,6 @@
 //! Numbers written as `Display` writes them, fast.
 //!
-//! The sweep CSV writes its numbers as Rust's `Display` for `f64` does: the shortest digits
+//! The CSV files write their numbers as Rust's `Display` for `f64` does: the shortest digits
 //! that parse back to the same number, in plain decimal notation (`72`, `0.5`, `0.0000001`,
 //! never an exponent). `Display` finds those digits by Grisu with a Dragon fallback, at
 //! about 1,200 instructions a number. Ryu (the `ryu` crate, which `csv` and `serde_json`
